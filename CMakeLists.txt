@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(gimbal_stabilization VERSION 0.1.0 LANGUAGES CXX)
+
+# The portable core (estimator/, control/) builds without exceptions and RTTI, as the board
+# and bare-metal builds will; tools/ and tests/ are host-only and may use the standard library
+# freely.
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GIMBAL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(GIMBAL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GIMBAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GIMBAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(cmake/warnings.cmake)
+include(cmake/sanitizers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(estimator)
+add_subdirectory(control)
+add_subdirectory(tools)
+
+if(GIMBAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GIMBAL_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,82 @@
+// Error-state extended Kalman filter of Section 3: sight-line attitude C^(n,m) and gyro biases.
+//
+// Nominal state: C_hat = C^(n,m) estimate, b_hat (3, rad/s, m axes). Error state
+// dx = [dpsi(3), db(3)] with the convention (docs/conventions.md):
+//   C_true = (I - [dpsi x]) C_hat          (eq. 14)
+//   b_true = b_hat + db
+// which gives the error dynamics dpsi' = +C_hat T db + C_hat T n (not the -C_hat of eq. 16 as
+// printed), and the measurement z = vee(log(C_hat C_mea^T)) = dpsi - dpsi_mea (eq. 25 to first
+// order is I + Psi - Psi_mea), H = [I 0].
+//
+// Bias states: x is the error of the rebuilt roll rate that comes from the INS (p, q through
+// eq. 4); y, z are the DTG biases. The raw rate vector [p_m(eq. 4 with raw r_m), q_m, r_m]
+// carries T b with T = [1 0 -tan(theta_m); 0 1 0; 0 0 1] (or I with the coupling off).
+//
+// Pure: no heap, no exceptions, no clock: every call carries its own dt or sample.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "gimbal/estimator/attitude_measurement.hpp"
+#include "gimbal/estimator/ekf_config.hpp"
+
+namespace gimbal::est {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// Integrated raw rates of m over one estimator period.
+struct RateIncrement {
+  Vec3 dtheta_m_rad = Vec3::Zero();  ///< int w_m_0_m dt: x from eq. (4) with the raw r_m, y,z DTG
+  double dt_s = 0.0;
+  double theta_m_rad = 0.0;          ///< elevation over the period (for T)
+};
+
+struct UpdateResult {
+  Vec3 innovation_rad = Vec3::Zero();  ///< z = vee(log(C_hat C_mea^T)), in n
+  Mat3 innovation_cov_rad2 = Mat3::Zero();
+  double nis = 0.0;        ///< innovation' S^-1 innovation (chi-square, 3 dof)
+  bool accepted = false;   ///< false: gated out (nis above the gate) or S not invertible
+};
+
+enum class EkfStatus { kOk, kBadConfig, kNotInitialized, kBadInput };
+
+class AttitudeBiasEkf {
+ public:
+  [[nodiscard]] EkfStatus configure(const EkfConfig& config);
+  /// Initial attitude from one measurement (eq. 22), bias b0, covariance from the priors.
+  [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s = Vec3::Zero());
+  /// DCM step (12)-(13) with the bias-corrected increment and the covariance step.
+  [[nodiscard]] EkfStatus propagate(const RateIncrement& inc);
+  /// Measurement update (22)-(26), Joseph form, then the error-state reset.
+  [[nodiscard]] UpdateResult update(const AttitudeMeasurement& z);
+  /// Forget the bias estimate (operator "bias reset"): b_hat = 0, bias covariance = prior.
+  void reset_bias();
+
+  /// Raw rate vector minus the effective bias T b_hat (what the inner loop should use).
+  [[nodiscard]] Vec3 corrected_rate(const Vec3& raw_w_m_0_m_rad_s, double theta_m_rad) const;
+  [[nodiscard]] Mat3 coupling(double theta_m_rad) const;  ///< T
+
+  [[nodiscard]] bool initialized() const { return initialized_; }
+  [[nodiscard]] const Mat3& C_n_m() const { return c_n_m_; }
+  [[nodiscard]] const Vec3& bias_rad_s() const { return b_rad_s_; }
+  [[nodiscard]] const Mat6& covariance() const { return p_; }
+  [[nodiscard]] Vec3 bias_sigma_rad_s() const { return p_.diagonal().tail<3>().cwiseSqrt(); }
+  [[nodiscard]] Vec3 attitude_sigma_rad() const { return p_.diagonal().head<3>().cwiseSqrt(); }
+  /// Covariance finite, symmetric and positive definite (for the health monitor).
+  [[nodiscard]] bool covariance_healthy() const;
+  [[nodiscard]] const EkfConfig& config() const { return config_; }
+
+ private:
+  EkfConfig config_{};
+  Mat3 c_n_m_ = Mat3::Identity();
+  Vec3 b_rad_s_ = Vec3::Zero();
+  Mat6 p_ = Mat6::Identity();
+  Vec3 w_ie_n_rad_s_ = Vec3::Zero();
+  Vec3 q_n_ = Vec3::Zero();  ///< white rate noise PSD per axis
+  Vec3 q_b_ = Vec3::Zero();  ///< bias driving noise PSD per axis
+  bool configured_ = false;
+  bool initialized_ = false;
+};
+
+}  // namespace gimbal::est

@@ -1,0 +1,189 @@
+#include "gimbal/estimator/ekf.hpp"
+
+#include <cmath>
+
+#include "gimbal/estimator/discretization.hpp"
+
+namespace gimbal::est {
+
+namespace {
+
+bool all_finite_positive(const Vec3& v) { return v.allFinite() && (v.array() > 0.0).all(); }
+bool all_finite_nonneg(const Vec3& v) { return v.allFinite() && (v.array() >= 0.0).all(); }
+
+void symmetrize(Mat6& p) { p = 0.5 * (p + p.transpose()).eval(); }
+
+}  // namespace
+
+EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
+  configured_ = false;
+  initialized_ = false;
+  const bool tau_ok = ((config.bias_state_tau_s.array() > 0.0).all()) &&
+                      !config.bias_state_tau_s.hasNaN();
+  if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0) ||
+      !std::isfinite(config.latitude_rad) || !all_finite_nonneg(config.arw_rad_sqrt_s) ||
+      !all_finite_nonneg(config.bias_instability_rad_s) ||
+      !all_finite_positive(config.bias_instability_tau_s) || !tau_ok ||
+      !all_finite_positive(config.bias_prior_rad_s) ||
+      !all_finite_positive(config.attitude_prior_rad) ||
+      !all_finite_nonneg(config.ins_euler_sigma_rad) ||
+      !all_finite_nonneg(config.encoder_sigma_rad) || !std::isfinite(config.innovation_gate_nis) ||
+      config.innovation_gate_nis < 0.0) {
+    return EkfStatus::kBadConfig;
+  }
+  config_ = config;
+  w_ie_n_rad_s_ = config.earth_rate_enabled ? earth_rate_n(config.latitude_rad) : Vec3::Zero();
+  q_n_ = config.arw_rad_sqrt_s.cwiseAbs2();
+  q_b_ = 2.0 * config.bias_instability_rad_s.cwiseAbs2().cwiseQuotient(config.bias_instability_tau_s);
+  configured_ = true;
+  return EkfStatus::kOk;
+}
+
+EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s) {
+  if (!configured_) {
+    return EkfStatus::kBadConfig;
+  }
+  const Mat3 c = measured_C_n_m(z);
+  if (!c.allFinite() || !b0_rad_s.allFinite()) {
+    return EkfStatus::kBadInput;
+  }
+  c_n_m_ = c;
+  b_rad_s_ = b0_rad_s;
+  p_.setZero();
+  p_.topLeftCorner<3, 3>() = config_.attitude_prior_rad.cwiseAbs2().asDiagonal();
+  p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+  initialized_ = true;
+  return EkfStatus::kOk;
+}
+
+Mat3 AttitudeBiasEkf::coupling(double theta_m_rad) const {
+  Mat3 t = Mat3::Identity();
+  if (config_.model_roll_coupling) {
+    t(0, 2) = -std::tan(theta_m_rad);
+  }
+  return t;
+}
+
+Vec3 AttitudeBiasEkf::corrected_rate(const Vec3& raw_w_m_0_m_rad_s, double theta_m_rad) const {
+  return raw_w_m_0_m_rad_s - coupling(theta_m_rad) * b_rad_s_;
+}
+
+EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
+  if (!initialized_) {
+    return EkfStatus::kNotInitialized;
+  }
+  if (!inc.dtheta_m_rad.allFinite() || !std::isfinite(inc.dt_s) || inc.dt_s <= 0.0 ||
+      !std::isfinite(inc.theta_m_rad)) {
+    return EkfStatus::kBadInput;
+  }
+  const double dt = inc.dt_s;
+  const Mat3 t = coupling(inc.theta_m_rad);
+
+  // Per-axis Gauss-Markov factors of the bias state.
+  Vec3 phi;
+  Vec3 g;
+  Vec3 i_g2;
+  Vec3 i_ge;
+  Vec3 i_e2;
+  for (int i = 0; i < 3; ++i) {
+    const GaussMarkovStep s = gauss_markov_step(dt, config_.bias_state_tau_s(i));
+    phi(i) = s.phi;
+    g(i) = s.g;
+    i_g2(i) = s.i_g2;
+    i_ge(i) = s.i_ge;
+    i_e2(i) = s.i_e2;
+  }
+
+  // Nominal attitude (12)-(13): rotation vector of m w.r.t. n over the step, from the
+  // bias-corrected increment minus the earth rate seen in m. The bias integrates as
+  // int b(s) ds = g b_hat under its own model.
+  const Vec3 b_int = g.cwiseProduct(b_rad_s_);
+  const Vec3 dtheta_m_n = inc.dtheta_m_rad - t * b_int - c_n_m_.transpose() * w_ie_n_rad_s_ * dt;
+  const Mat3 c_mid = c_n_m_ * exp_so3(0.5 * dtheta_m_n);
+  c_n_m_ = orthonormalize(c_n_m_ * exp_so3(dtheta_m_n));
+  b_rad_s_ = phi.cwiseProduct(b_rad_s_);
+
+  // Covariance: Phi = [I A; 0 D], A = C T diag(g), D = diag(phi); Q from discretization.hpp.
+  const Mat3 ct = c_mid * t;
+  const Mat3 a = ct * g.asDiagonal();
+  const Mat3 p_pp = p_.topLeftCorner<3, 3>();
+  const Mat3 p_pb = p_.topRightCorner<3, 3>();
+  const Mat3 p_bb = p_.bottomRightCorner<3, 3>();
+  const Mat3 a_pbb = a * p_bb;
+  const Mat3 q_pp = ct * (dt * q_n_ + q_b_.cwiseProduct(i_g2)).asDiagonal() * ct.transpose();
+  const Mat3 q_pb = ct * q_b_.cwiseProduct(i_ge).asDiagonal();
+  const Mat3 q_bb = q_b_.cwiseProduct(i_e2).asDiagonal();
+  const Mat3 pb_a = p_pb * a.transpose();
+  p_.topLeftCorner<3, 3>() = p_pp + pb_a + pb_a.transpose() + a_pbb * a.transpose() + q_pp;
+  const Mat3 new_pb = (p_pb + a_pbb) * phi.asDiagonal() + q_pb;
+  p_.topRightCorner<3, 3>() = new_pb;
+  p_.bottomLeftCorner<3, 3>() = new_pb.transpose();
+  p_.bottomRightCorner<3, 3>() = phi.asDiagonal() * p_bb * phi.asDiagonal() + q_bb;
+  symmetrize(p_);
+  return EkfStatus::kOk;
+}
+
+UpdateResult AttitudeBiasEkf::update(const AttitudeMeasurement& z) {
+  UpdateResult r;
+  if (!initialized_) {
+    return r;
+  }
+  const Mat3 c_mea = measured_C_n_m(z);
+  if (!c_mea.allFinite()) {
+    return r;
+  }
+  // Eqs. (25)-(26): M = C_hat C_mea^T = exp([dpsi - dpsi_mea] x) to first order.
+  r.innovation_rad = log_so3(c_n_m_ * c_mea.transpose());
+  const Mat3 r_n = measurement_covariance_n(z, config_.ins_euler_sigma_rad, config_.encoder_sigma_rad);
+  const Mat3 s = p_.topLeftCorner<3, 3>() + r_n;
+  r.innovation_cov_rad2 = s;
+  const Eigen::LLT<Mat3> llt(s);
+  if (llt.info() != Eigen::Success) {
+    return r;
+  }
+  r.nis = r.innovation_rad.dot(llt.solve(r.innovation_rad));
+  if (!std::isfinite(r.nis) ||
+      (config_.innovation_gate_nis > 0.0 && r.nis > config_.innovation_gate_nis)) {
+    return r;
+  }
+
+  // K = P H^T S^-1 with H = [I 0].
+  const Eigen::Matrix<double, 6, 3> ph = p_.leftCols<3>();
+  const Eigen::Matrix<double, 6, 3> k = llt.solve(ph.transpose()).transpose();
+  const Vec6 dx = k * r.innovation_rad;
+
+  // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T.
+  Mat6 i_kh = Mat6::Identity();
+  i_kh.leftCols<3>() -= k;
+  p_ = i_kh * p_ * i_kh.transpose() + k * r_n * k.transpose();
+
+  // Error-state reset: C_hat <- exp(-[dpsi x]) C_hat, b_hat <- b_hat + db, and the covariance
+  // through the reset Jacobian G = diag(I - [dpsi/2 x], I).
+  const Vec3 dpsi = dx.head<3>();
+  c_n_m_ = orthonormalize(exp_so3(-dpsi) * c_n_m_);
+  b_rad_s_ += dx.tail<3>();
+  const Mat3 g = Mat3::Identity() - 0.5 * skew(dpsi);
+  p_.topLeftCorner<3, 3>() = g * p_.topLeftCorner<3, 3>() * g.transpose();
+  p_.topRightCorner<3, 3>() = g * p_.topRightCorner<3, 3>();
+  p_.bottomLeftCorner<3, 3>() = p_.topRightCorner<3, 3>().transpose();
+  symmetrize(p_);
+  r.accepted = true;
+  return r;
+}
+
+void AttitudeBiasEkf::reset_bias() {
+  b_rad_s_.setZero();
+  p_.topRightCorner<3, 3>().setZero();
+  p_.bottomLeftCorner<3, 3>().setZero();
+  p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+}
+
+bool AttitudeBiasEkf::covariance_healthy() const {
+  if (!p_.allFinite() || !p_.isApprox(p_.transpose(), 1e-9)) {
+    return false;
+  }
+  const Eigen::LLT<Mat6> llt(p_);
+  return llt.info() == Eigen::Success;
+}
+
+}  // namespace gimbal::est
