@@ -1,0 +1,16 @@
+// Fixed-step RK4 integration of the gimbal dynamics with the base motion sampled at the
+// stage times, torques held over the step (zero-order hold, as the amplifiers do).
+#pragma once
+
+#include "gimbal/plant/gimbal_dynamics.hpp"
+
+namespace gimbal::plant {
+
+/// base_at(t_s) -> BaseMotion. Called at t, t + h/2 (twice reused) and t + h.
+template <typename BaseAt>
+[[nodiscard]] GimbalState rk4_step(const GimbalDynamics& dyn, const GimbalState& s, double t_s,
+                                   double h_s, const JointTorques& u, BaseAt&& base_at);
+
+}  // namespace gimbal::plant
+
+#include "gimbal/plant/integrator_impl.hpp"
