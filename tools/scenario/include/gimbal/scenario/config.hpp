@@ -1,0 +1,95 @@
+// The simulator's whole configuration, its defaults (the paper's values), and its TOML form.
+//
+// The structs hold SI units (rad, rad/s, s, Hz, kg, m). The TOML document uses degrees, deg/h,
+// deg/sqrt(h), Hz and SI, with the unit in each key's name; docs/config.md lists every key,
+// its unit, default and valid range. A document overlays the defaults: a key it leaves out
+// keeps its default.
+//
+// Errors are values: loading returns every problem found (one per line), each naming the full
+// key path (e.g. "sensors.dtg.fixed_bias_deg_h") and the reason: TOML syntax error (with
+// line), unknown key, wrong type, wrong array length, non-finite number, out-of-range value.
+//
+// Derived fields: the scenario's rates and latitude are the single source of
+// estimator.rate_hz, estimator.latitude_rad and controller.rate_hz. apply_derived() copies
+// them; the loader and default_config() call it; validate_config() refuses a config whose
+// copies disagree.
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "gimbal/control/gimbal_params.hpp"
+#include "gimbal/control/stabilizer.hpp"
+#include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/scenario/motion.hpp"
+#include "gimbal/scenario/sensors/dtg_model.hpp"
+#include "gimbal/scenario/sensors/encoder_model.hpp"
+#include "gimbal/scenario/sensors/ins_model.hpp"
+
+namespace gimbal::sim {
+
+struct ScenarioConfig {
+  double duration_s = 120.0;
+  std::uint64_t seed = 1;         ///< at most 2^63 - 1 (a TOML integer)
+  double inner_rate_hz = 2000.0;  ///< DTG sampling and stabilizer step
+  int plant_substeps = 1;  ///< plant integration steps per inner step (plant rate = inner * n)
+  double estimator_rate_hz = 200.0;  ///< inner_rate_hz must be an integer multiple of it
+  double latitude_rad = 39.9 * est::units::kDeg;
+  bool earth_rate_enabled = true;  ///< the simulated world turns with the earth
+  bool bias_estimation = true;     ///< feed the estimator's bias to the inner loop
+  int output_decimation = 20;      ///< one output record every N inner steps
+  double initial_psi_m_rad = 0.0;
+  double initial_theta_m_rad = 0.0;
+  double initial_psi_m_rate_rad_s = 0.0;
+  double initial_theta_m_rate_rad_s = 0.0;
+  std::string motion_preset = "paper";  ///< the preset `motion` started from (for the record)
+  MotionProfile motion = paper_motion();
+  bool operator==(const ScenarioConfig&) const = default;
+};
+
+struct SensorsConfig {
+  DtgConfig dtg;
+  InsConfig ins;
+  EncoderConfig encoders;
+  bool operator==(const SensorsConfig&) const = default;
+};
+
+struct SimConfig {
+  ScenarioConfig scenario;
+  SensorsConfig sensors;
+  ctl::GimbalParams plant;
+  est::EkfConfig estimator;
+  ctl::StabilizerConfig controller;
+};
+
+/// The paper's values (derived fields applied).
+[[nodiscard]] SimConfig default_config();
+
+/// Overlay a TOML document on default_config(), then validate. source_name appears in syntax
+/// error messages.
+[[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
+    std::string_view toml_text, std::string_view source_name = "<string>");
+[[nodiscard]] std::expected<SimConfig, std::string> load_config_file(
+    const std::filesystem::path& path);
+
+/// Copies scenario.estimator_rate_hz, scenario.latitude_rad and scenario.inner_rate_hz into
+/// estimator.rate_hz, estimator.latitude_rad and controller.rate_hz.
+void apply_derived(SimConfig& config);
+
+/// Range and consistency checks of a config built in code (the loader runs them too).
+[[nodiscard]] std::expected<void, std::string> validate_config(const SimConfig& config);
+
+/// The full effective config as a TOML document (every key), which load_config_string() turns
+/// back into the same struct bit for bit (for values that came from a TOML document or from
+/// the defaults; a value set in code may come back 1 ulp off when its unit is converted).
+[[nodiscard]] std::string to_toml(const SimConfig& config);
+
+/// Inner-loop period, 1 / inner_rate_hz.
+[[nodiscard]] double inner_period_s(const ScenarioConfig& s);
+/// Inner steps per estimator step, inner_rate_hz / estimator_rate_hz (an integer once valid).
+[[nodiscard]] int inner_steps_per_estimator_step(const ScenarioConfig& s);
+
+}  // namespace gimbal::sim

@@ -1,0 +1,25 @@
+#include "gimbal/scenario/config.hpp"
+
+#include <cmath>
+
+namespace gimbal::sim {
+
+SimConfig default_config() {
+  SimConfig c;
+  apply_derived(c);
+  return c;
+}
+
+void apply_derived(SimConfig& config) {
+  config.estimator.rate_hz = config.scenario.estimator_rate_hz;
+  config.estimator.latitude_rad = config.scenario.latitude_rad;
+  config.controller.rate_hz = config.scenario.inner_rate_hz;
+}
+
+double inner_period_s(const ScenarioConfig& s) { return 1.0 / s.inner_rate_hz; }
+
+int inner_steps_per_estimator_step(const ScenarioConfig& s) {
+  return static_cast<int>(std::lround(s.inner_rate_hz / s.estimator_rate_hz));
+}
+
+}  // namespace gimbal::sim

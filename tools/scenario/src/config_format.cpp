@@ -1,0 +1,58 @@
+#include "config_format.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <string_view>
+
+namespace gimbal::sim::detail {
+
+std::string format_double(double x) {
+  if (std::isnan(x)) {
+    return "nan";
+  }
+  if (std::isinf(x)) {
+    return x > 0.0 ? "inf" : "-inf";
+  }
+  // Plain decimals for the magnitudes people write; shortest scientific form outside them.
+  const double ax = std::abs(x);
+  const bool plain = ax == 0.0 || (ax >= 1e-5 && ax < 1e15);
+  std::array<char, 400> buf{};
+  const auto res =
+      plain ? std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::fixed)
+            : std::to_chars(buf.data(), buf.data() + buf.size(), x);
+  std::string out(buf.data(), res.ptr);
+  if (out.find_first_of(".e") == std::string::npos) {
+    out += ".0";
+  }
+  return out;
+}
+
+double to_toml_unit(double si, double unit) {
+  if (unit == 1.0 || !std::isfinite(si)) {
+    return unit == 1.0 ? si : si / unit;
+  }
+  const double guess = si / unit;
+  constexpr int kUlps = 16;
+  double best = guess;
+  std::size_t best_len = std::numeric_limits<std::size_t>::max();
+  double down = guess;
+  double up = guess;
+  for (int i = 0; i <= kUlps; ++i) {
+    for (const double candidate : {down, up}) {
+      if (candidate * unit == si) {
+        const std::size_t len = format_double(candidate).size();
+        if (len < best_len) {
+          best_len = len;
+          best = candidate;
+        }
+      }
+    }
+    down = std::nextafter(down, -std::numeric_limits<double>::infinity());
+    up = std::nextafter(up, std::numeric_limits<double>::infinity());
+  }
+  return best;
+}
+
+}  // namespace gimbal::sim::detail

@@ -1,0 +1,248 @@
+// Range and consistency checks of a SimConfig. Per-key ranges come from config_schema.hpp;
+// the cross-field rules are below. Every message names the TOML key path.
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config_format.hpp"
+#include "config_schema.hpp"
+#include "gimbal/scenario/config.hpp"
+
+namespace gimbal::sim {
+
+namespace {
+
+using detail::Choice;
+using detail::format_double;
+using detail::Range;
+using detail::to_toml_unit;
+
+// A bound as people write it: "0", "90", "1e+06".
+std::string bound(double b) {
+  std::string s = format_double(b);
+  if (s.size() > 2 && s.ends_with(".0")) {
+    s.resize(s.size() - 2);
+  }
+  return s;
+}
+
+std::string describe(const Range& r) {
+  const bool has_lo = std::isfinite(r.lo);
+  const bool has_hi = std::isfinite(r.hi);
+  if (has_lo && has_hi) {
+    return "must be in " + std::string(r.lo_open ? "(" : "[") + bound(r.lo) + ", " + bound(r.hi) +
+           (r.hi_open ? ")" : "]");
+  }
+  if (has_lo) {
+    return std::string("must be ") + (r.lo_open ? "> " : ">= ") + bound(r.lo);
+  }
+  if (has_hi) {
+    return std::string("must be ") + (r.hi_open ? "< " : "<= ") + bound(r.hi);
+  }
+  return "must be a finite number";
+}
+
+class Validator {
+ public:
+  [[nodiscard]] std::vector<std::string>& errors() { return errors_; }
+
+  template <class F>
+  void section(std::string_view key, F&& fn) {
+    path_.emplace_back(key);
+    fn();
+    path_.pop_back();
+  }
+
+  void number(std::string_view key, double field, double unit, const Range& range) {
+    check(path_of(key), to_toml_unit(field, unit), range);
+  }
+
+  template <class Vec>
+  void vector(std::string_view key, const Vec& field, double unit, const Range& range) {
+    for (Eigen::Index i = 0; i < field.size(); ++i) {
+      check(path_of(key) + "[" + std::to_string(i) + "]", to_toml_unit(field[i], unit), range);
+    }
+  }
+
+  void matrix3(std::string_view key, const Eigen::Matrix3d& field, double unit) {
+    for (Eigen::Index r = 0; r < 3; ++r) {
+      for (Eigen::Index c = 0; c < 3; ++c) {
+        check(path_of(key) + "[" + std::to_string(r) + "][" + std::to_string(c) + "]",
+              to_toml_unit(field(r, c), unit), detail::kAny);
+      }
+    }
+  }
+
+  void boolean(std::string_view /*key*/, bool /*field*/) {}
+
+  template <class I>
+  void integer(std::string_view key, const I& field, std::int64_t lo, std::int64_t hi) {
+    check_integer(path_of(key), field, lo, hi);
+  }
+
+  template <class I, std::size_t N>
+  void integer_array(std::string_view key, const std::array<I, N>& field, std::int64_t lo,
+                     std::int64_t hi) {
+    for (std::size_t i = 0; i < N; ++i) {
+      check_integer(path_of(key) + "[" + std::to_string(i) + "]", field[i], lo, hi);
+    }
+  }
+
+  template <class E>
+  void choice(std::string_view key, const E& field, std::span<const Choice<E>> choices) {
+    for (const Choice<E>& c : choices) {
+      if (c.value == field) {
+        return;
+      }
+    }
+    add(path_of(key), "not one of the known values");
+  }
+
+  void preset(std::string_view key, const std::string& name, const MotionProfile& /*motion*/) {
+    if (auto p = motion_preset(name); !p) {
+      add(path_of(key), p.error());
+    }
+  }
+
+  template <class T, class F>
+  void table_array(std::string_view key, const std::vector<T>& list, F&& fn) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      path_.push_back(std::string(key) + "[" + std::to_string(i) + "]");
+      fn(*this, list[i]);
+      path_.pop_back();
+    }
+  }
+
+  void add(const std::string& path, const std::string& reason) {
+    errors_.push_back(path + ": " + reason);
+  }
+
+ private:
+  [[nodiscard]] std::string path_of(std::string_view key) const {
+    std::string p;
+    for (const std::string& part : path_) {
+      p += part + ".";
+    }
+    return p + std::string(key);
+  }
+
+  void check(const std::string& path, double v, const Range& r) {
+    if (std::isnan(v) || (std::isinf(v) && !r.allow_inf)) {
+      add(path, "must be a finite number (got " + format_double(v) + ")");
+      return;
+    }
+    const bool lo_ok = r.lo_open ? v > r.lo : v >= r.lo;
+    const bool hi_ok = r.hi_open ? v < r.hi : v <= r.hi;
+    if (!lo_ok || !hi_ok) {
+      add(path, describe(r) + " (got " + format_double(v) + ")");
+    }
+  }
+
+  template <class I>
+  void check_integer(const std::string& path, I v, std::int64_t lo, std::int64_t hi) {
+    // Compare in the widest types: v may be unsigned 64-bit.
+    const bool below = std::cmp_less(v, lo);
+    const bool above = std::cmp_greater(v, hi);
+    if (below || above) {
+      add(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
+                    std::to_string(v) + ")");
+    }
+  }
+
+  std::vector<std::string> path_;
+  std::vector<std::string> errors_;
+};
+
+bool near_integer(double x) { return std::abs(x - std::round(x)) <= 1e-9 * std::max(1.0, x); }
+
+void check_inertia(Validator& v, const std::string& path, const Eigen::Matrix3d& j) {
+  if (!j.allFinite()) {
+    return;  // reported per element
+  }
+  const double scale = j.cwiseAbs().maxCoeff();
+  if ((j - j.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+    v.add(path, "must be symmetric");
+    return;
+  }
+  const Eigen::LLT<Eigen::Matrix3d> llt(j);
+  if (scale <= 0.0 || llt.info() != Eigen::Success ||
+      llt.matrixL().toDenseMatrix().diagonal().minCoeff() <= 1e-12 * std::sqrt(scale)) {
+    v.add(path, "must be positive definite");
+  }
+}
+
+double peak_abs_deg(const AngleProfile& a, const std::vector<SineTerm>& structural) {
+  double peak = std::abs(a.offset_rad);
+  for (const SineTerm& t : a.terms) {
+    peak += std::abs(t.amplitude_rad);
+  }
+  for (const SineTerm& t : structural) {
+    peak += std::abs(t.amplitude_rad);
+  }
+  return peak / est::units::kDeg;
+}
+
+void check_cross_field(Validator& v, const SimConfig& c) {
+  const ScenarioConfig& s = c.scenario;
+  if (s.inner_rate_hz > 0.0 && s.estimator_rate_hz > 0.0) {
+    const double ratio = s.inner_rate_hz / s.estimator_rate_hz;
+    if (ratio < 1.0 - 1e-12 || !near_integer(ratio)) {
+      v.add("scenario.estimator_rate_hz", "scenario.inner_rate_hz (" +
+                                              format_double(s.inner_rate_hz) +
+                                              ") must be an integer multiple of it (got " +
+                                              format_double(s.estimator_rate_hz) + ")");
+    }
+  }
+  if (c.sensors.ins.rate_hz > s.inner_rate_hz) {
+    v.add("sensors.ins.rate_hz", "must not exceed scenario.inner_rate_hz (" +
+                                     format_double(s.inner_rate_hz) + ") (got " +
+                                     format_double(c.sensors.ins.rate_hz) + ")");
+  }
+  if (c.controller.wn_hz >= 0.5 * s.inner_rate_hz) {
+    v.add("controller.wn_hz", "must be below half of scenario.inner_rate_hz (got " +
+                                  format_double(c.controller.wn_hz) + ")");
+  }
+  if (std::abs(s.initial_theta_m_rad) >= c.controller.max_elevation_rad) {
+    v.add("scenario.initial.theta_m_deg", "must be inside controller.max_elevation_deg");
+  }
+  if (const double peak = peak_abs_deg(s.motion.pitch, s.motion.structural); !(peak < 90.0)) {
+    v.add("scenario.motion.pitch",
+          "the peak pitch (|offset| + sum of |amplitudes|, structural terms included) must stay "
+          "below 90 deg (got " +
+              format_double(peak) + ")");
+  }
+  check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
+  check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
+  // Derived copies (apply_derived).
+  if (c.estimator.rate_hz != s.estimator_rate_hz) {
+    v.add("estimator.rate_hz", "differs from scenario.estimator_rate_hz (call apply_derived)");
+  }
+  if (c.estimator.latitude_rad != s.latitude_rad) {
+    v.add("estimator.latitude_rad", "differs from scenario.latitude_deg (call apply_derived)");
+  }
+  if (c.controller.rate_hz != s.inner_rate_hz) {
+    v.add("controller.rate_hz", "differs from scenario.inner_rate_hz (call apply_derived)");
+  }
+}
+
+}  // namespace
+
+std::expected<void, std::string> validate_config(const SimConfig& config) {
+  Validator v;
+  detail::visit_config(v, config);
+  check_cross_field(v, config);
+  if (v.errors().empty()) {
+    return {};
+  }
+  std::string out;
+  for (const std::string& e : v.errors()) {
+    out += (out.empty() ? "" : "\n") + e;
+  }
+  return std::unexpected(std::move(out));
+}
+
+}  // namespace gimbal::sim
