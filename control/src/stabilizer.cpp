@@ -78,7 +78,7 @@ void Stabilizer::reset() { integral_.setZero(); }
 
 Eigen::Vector2d Stabilizer::torque(const Eigen::Vector2d& e, const Eigen::Vector2d& integral,
                                    const Eigen::Vector4d& x) const {
-  const Eigen::Vector2d ydd_c_rad_s2 = kp_d_ * e + ki_d_ * integral;  // (31)
+  const Eigen::Vector2d ydd_c_rad_s2 = kp_d_ * e + ki_d_ * integral;    // (31)
   return b_prime_inv_ * (ydd_c_rad_s2 - a_prime_ * x) + tau_trim_N_m_;  // (30) + trim
 }
 
@@ -93,8 +93,7 @@ StabilizerOutput Stabilizer::step(const StabilizerInput& in) {
     return out;
   }
   const Eigen::Vector2d e = joint_rate_error(in, config_.max_elevation_rad);  // (32)
-  const Eigen::Vector4d x(in.psi_m_rad, in.theta_m_rad, in.psi_m_rate_rad_s,
-                          in.theta_m_rate_rad_s);
+  const Eigen::Vector4d x(in.psi_m_rad, in.theta_m_rad, in.psi_m_rate_rad_s, in.theta_m_rate_rad_s);
 
   // Conditional integration, decided on the command built with the previous integral: an
   // axis whose command is already clamped with its error pushing further in is not integrated.

@@ -18,8 +18,8 @@ void symmetrize(Mat6& p) { p = 0.5 * (p + p.transpose()).eval(); }
 EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
   configured_ = false;
   initialized_ = false;
-  const bool tau_ok = ((config.bias_state_tau_s.array() > 0.0).all()) &&
-                      !config.bias_state_tau_s.hasNaN();
+  const bool tau_ok =
+      ((config.bias_state_tau_s.array() > 0.0).all()) && !config.bias_state_tau_s.hasNaN();
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0) ||
       !std::isfinite(config.latitude_rad) || !all_finite_nonneg(config.arw_rad_sqrt_s) ||
       !all_finite_nonneg(config.bias_instability_rad_s) ||
@@ -34,7 +34,8 @@ EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
   config_ = config;
   w_ie_n_rad_s_ = config.earth_rate_enabled ? earth_rate_n(config.latitude_rad) : Vec3::Zero();
   q_n_ = config.arw_rad_sqrt_s.cwiseAbs2();
-  q_b_ = 2.0 * config.bias_instability_rad_s.cwiseAbs2().cwiseQuotient(config.bias_instability_tau_s);
+  q_b_ =
+      2.0 * config.bias_instability_rad_s.cwiseAbs2().cwiseQuotient(config.bias_instability_tau_s);
   configured_ = true;
   return EkfStatus::kOk;
 }
@@ -134,7 +135,8 @@ UpdateResult AttitudeBiasEkf::update(const AttitudeMeasurement& z) {
   }
   // Eqs. (25)-(26): M = C_hat C_mea^T = exp([dpsi - dpsi_mea] x) to first order.
   r.innovation_rad = log_so3(c_n_m_ * c_mea.transpose());
-  const Mat3 r_n = measurement_covariance_n(z, config_.ins_euler_sigma_rad, config_.encoder_sigma_rad);
+  const Mat3 r_n =
+      measurement_covariance_n(z, config_.ins_euler_sigma_rad, config_.encoder_sigma_rad);
   const Mat3 s = p_.topLeftCorner<3, 3>() + r_n;
   r.innovation_cov_rad2 = s;
   const Eigen::LLT<Mat3> llt(s);

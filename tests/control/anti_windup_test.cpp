@@ -25,14 +25,14 @@ struct WindupCase {
 };
 
 struct WindupRun {
-  int held_steps = 0;             ///< steps the stabilizer reported the integral held
-  int held_unsaturated = 0;       ///< held although the output was not clamped (must be 0)
+  int held_steps = 0;        ///< steps the stabilizer reported the integral held
+  int held_unsaturated = 0;  ///< held although the output was not clamped (must be 0)
   int integral_moves_while_held = 0;
   double max_abs_integral_rad = 0.0;
   double integral_bound_rad = 0.0;  ///< what +-tau_max (plus the trim) needs, doubled
-  double overshoot_rad_s = 0.0;   ///< beyond the set-point, in the step's direction
-  bool crossed = false;           ///< the error reversed
-  bool settled = false;           ///< within 1 % of the step at the end of the run
+  double overshoot_rad_s = 0.0;     ///< beyond the set-point, in the step's direction
+  bool crossed = false;             ///< the error reversed
+  bool settled = false;             ///< within 1 % of the step at the end of the run
   /// From the first crossing to the last sample outside 1 % (the rest of the run if never
   /// settled); <= 0 when the rate entered the band before it crossed.
   double settle_after_crossing_s = 0.0;
@@ -52,9 +52,9 @@ WindupRun run(const WindupCase& c, bool anti_windup) {
   // With the integral alone in the command: tau_i = M0_ii ki_d I_i + trim_i.
   r_bound_rad = 2.0 * (c.tau_max_N_m + std::abs(model.tau_trim_N_m(idx))) /
                 (stab.ki_discrete() * model.M0_kg_m2(idx, idx));
-  const auto log = test::run_closed_loop(stab, plant, dt_s, static_cast<int>(c.duration_s * cfg.rate_hz),
-                                         c.axis == 0 ? c.step_rad_s : 0.0,
-                                         c.axis == 1 ? c.step_rad_s : 0.0);
+  const auto log =
+      test::run_closed_loop(stab, plant, dt_s, static_cast<int>(c.duration_s * cfg.rate_hz),
+                            c.axis == 0 ? c.step_rad_s : 0.0, c.axis == 1 ? c.step_rad_s : 0.0);
   WindupRun r;
   r.integral_bound_rad = r_bound_rad;
   const double sign = c.step_rad_s > 0.0 ? 1.0 : -1.0;
@@ -115,12 +115,12 @@ TEST_P(AntiWindup, IntegralHoldsWhileSaturatedAndLoopRecoversWithoutLongOvershoo
   EXPECT_GT(plain.max_abs_integral_rad, 100.0 * plain.integral_bound_rad);
   EXPECT_GT(plain.overshoot_rad_s, 10.0 * overshoot_bound);
   EXPECT_GT(plain.settle_after_crossing_s, 10.0 * settle_bound_s);
-  std::printf("axis %d: overshoot %.3g (plain %.3g) rad/s, settle %.3g (plain %.3g%s) s, "
-              "max |I| %.3g (plain %.3g, bound %.3g) rad, %d held steps\n",
-              c.axis, aw.overshoot_rad_s, plain.overshoot_rad_s, aw.settle_after_crossing_s,
-              plain.settle_after_crossing_s, plain.settled ? "" : ", not settled",
-              aw.max_abs_integral_rad, plain.max_abs_integral_rad, aw.integral_bound_rad,
-              aw.held_steps);
+  std::printf(
+      "axis %d: overshoot %.3g (plain %.3g) rad/s, settle %.3g (plain %.3g%s) s, "
+      "max |I| %.3g (plain %.3g, bound %.3g) rad, %d held steps\n",
+      c.axis, aw.overshoot_rad_s, plain.overshoot_rad_s, aw.settle_after_crossing_s,
+      plain.settle_after_crossing_s, plain.settled ? "" : ", not settled", aw.max_abs_integral_rad,
+      plain.max_abs_integral_rad, aw.integral_bound_rad, aw.held_steps);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothAxesBothSigns, AntiWindup,

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <ostream>
 #include <numbers>
+#include <ostream>
 #include <vector>
 
 #include "linear_plant_sim.hpp"
@@ -79,7 +79,8 @@ TEST_P(ClosedLoopStep, IdentifiedNaturalFrequencyAndDampingMatchDesignWithinTenP
   // Integral action: the set-point is reached.
   EXPECT_NEAR(y.back(), step_rad_s, 1e-4 * step_rad_s);
   // The other axis stays still: the inversion decouples through M0's product of inertia.
-  const double other = c.axis == 0 ? log.back().in.theta_m_rate_rad_s : log.back().in.psi_m_rate_rad_s;
+  const double other =
+      c.axis == 0 ? log.back().in.theta_m_rate_rad_s : log.back().in.psi_m_rate_rad_s;
   EXPECT_LT(std::abs(other), 1e-4 * step_rad_s);
 }
 

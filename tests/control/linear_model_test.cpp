@@ -1,9 +1,10 @@
 // linearize_at_paper_point(): the closed form against hand cases and against a first-principles
 // evaluation (kinetic and potential energy of the two bodies by finite differences of their
 // poses, built with the project's R2/R3 convention).
+#include "gimbal/control/linear_model.hpp"
+
 #include <gtest/gtest.h>
 
-#include "gimbal/control/linear_model.hpp"
 #include "gimbal/estimator/rotation.hpp"
 
 namespace gimbal::ctl {
@@ -107,7 +108,8 @@ TEST(LinearModel, TrimAndStiffnessAreGradientAndHessianOfGravityPotential) {
     for (Eigen::Index j = 0; j < 2; ++j) {
       const Eigen::Vector2d ej = h * Eigen::Vector2d::Unit(j);
       const double hess = (potential_J(p, ei + ej) - potential_J(p, ei - ej) -
-                           potential_J(p, ej - ei) + potential_J(p, -ei - ej)) / (4.0 * h * h);
+                           potential_J(p, ej - ei) + potential_J(p, -ei - ej)) /
+                          (4.0 * h * h);
       EXPECT_NEAR(lm.K_g_N_m_rad(i, j), hess, 1e-6) << i << "," << j;
     }
   }

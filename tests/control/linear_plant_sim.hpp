@@ -63,9 +63,10 @@ struct LoopSample {
 };
 
 /// Runs `steps` periods from rest with constant inertial rate set-points.
-[[nodiscard]] inline std::vector<LoopSample> run_closed_loop(Stabilizer& stab, LinearPlantSim& plant,
-                                                             double dt_s, int steps,
-                                                             double r_md_rad_s, double q_md_rad_s) {
+[[nodiscard]] inline std::vector<LoopSample> run_closed_loop(Stabilizer& stab,
+                                                             LinearPlantSim& plant, double dt_s,
+                                                             int steps, double r_md_rad_s,
+                                                             double q_md_rad_s) {
   std::vector<LoopSample> log;
   log.reserve(static_cast<std::size_t>(steps));
   for (int k = 0; k < steps; ++k) {

@@ -1,12 +1,12 @@
 // pole_matched_pi_gains(): the sampled closed loop of the inverted joint (y[k+1] = y[k] +
 // T ydd_c[k]) has its poles at exp(s_i T) of s^2 + 2 xi wn s + wn^2.
+#include "gimbal/control/pole_matching.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 #include <numbers>
-
-#include "gimbal/control/pole_matching.hpp"
 
 namespace gimbal::ctl {
 namespace {

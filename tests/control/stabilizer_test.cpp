@@ -1,5 +1,7 @@
 // Stabilizer: gains, the task-to-joint error (32), the trim feedforward and configure()'s
 // validation.
+#include "gimbal/control/stabilizer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <numbers>
 
 #include "gimbal/control/pole_matching.hpp"
-#include "gimbal/control/stabilizer.hpp"
 
 namespace gimbal::ctl {
 namespace {

@@ -1,9 +1,10 @@
 // The closed-form discretization against the numerical Van Loan matrix exponential.
+#include "gimbal/estimator/discretization.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "gimbal/estimator/discretization.hpp"
 #include "gimbal/estimator/ekf.hpp"
 
 namespace gimbal::est {
@@ -86,7 +87,8 @@ TEST(Discretization, FilterCovarianceStepEqualsVanLoan) {
   Mat6 phi, qd;
   van_loan(f, g * q.asDiagonal() * g.transpose(), dt, phi, qd);
   const Mat6 expected = phi * p0 * phi.transpose() + qd;
-  EXPECT_LT((ekf.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
+  EXPECT_LT((ekf.covariance() - expected).cwiseAbs().maxCoeff(),
+            1e-12 * expected.cwiseAbs().maxCoeff());
   const Mat6& p = ekf.covariance();
   EXPECT_TRUE((p.block<3, 3>(3, 3).isApprox(expected.block<3, 3>(3, 3), 1e-9)));
   EXPECT_TRUE((p.block<3, 3>(0, 3).isApprox(expected.block<3, 3>(0, 3), 1e-9)));

@@ -34,8 +34,8 @@ class EkfTruthSim {
       c_n_b_ = c_n_b_ * exp_so3(w_b_n_b_ * h);
       // Bias: exact GM/random-walk step with the filter's parameters.
       for (int k = 0; k < 3; ++k) {
-        const double q = 2.0 * config_.bias_instability_rad_s(k) * config_.bias_instability_rad_s(k) /
-                         config_.bias_instability_tau_s(k);
+        const double q = 2.0 * config_.bias_instability_rad_s(k) *
+                         config_.bias_instability_rad_s(k) / config_.bias_instability_tau_s(k);
         const double tau = config_.bias_state_tau_s(k);
         const double phi = std::isinf(tau) ? 1.0 : std::exp(-h / tau);
         const double var = std::isinf(tau) ? q * h : q * tau / 2.0 * (1.0 - phi * phi);

@@ -33,7 +33,8 @@ class RollRateReconstruction : public ::testing::Test {
   std::uniform_real_distribution<double> angle{-1.2, 1.2};
   std::uniform_real_distribution<double> rate{-2.0, 2.0};
   ChainState random_state() {
-    return {Vec3(angle(rng), angle(rng), 3.0 * angle(rng)), Vec3(3.0 * angle(rng), 3.0 * angle(rng), angle(rng))};
+    return {Vec3(angle(rng), angle(rng), 3.0 * angle(rng)),
+            Vec3(3.0 * angle(rng), 3.0 * angle(rng), angle(rng))};
   }
   ChainState random_rates() {
     return {Vec3(rate(rng), rate(rng), rate(rng)), Vec3(rate(rng), rate(rng), rate(rng))};
@@ -72,7 +73,8 @@ TEST_F(RollRateReconstruction, Eq4FailsWithThePrintedR3ElevationTypo) {
     const Vec3 w_m = numeric_w_m(s, d, 1e-6, false);
     const Vec3 w_b = euler_rate_matrix(s.euler.x(), s.euler.y()) * d.euler;
     const JointAngles j{s.joints.x(), s.joints.y(), s.joints.z()};
-    worst = std::max(worst, std::abs(roll_rate_from_kinematics(w_b.x(), w_b.y(), w_m.z(), j) - w_m.x()));
+    worst = std::max(worst,
+                     std::abs(roll_rate_from_kinematics(w_b.x(), w_b.y(), w_m.z(), j) - w_m.x()));
   }
   EXPECT_GT(worst, 0.1);
 }

@@ -1,10 +1,11 @@
 // Pins the rotation convention written in docs/conventions.md.
+#include "gimbal/estimator/rotation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "gimbal/estimator/frames.hpp"
-#include "gimbal/estimator/rotation.hpp"
 
 namespace gimbal::est {
 namespace {
@@ -35,8 +36,8 @@ TEST(Rotation, SkewIsCrossProductAndVeeInvertsIt) {
 }
 
 TEST(Rotation, ExpLogRoundTripIncludingSmallAndLargeAngles) {
-  for (const Vec3& phi : {Vec3(1e-9, -2e-9, 3e-9), Vec3(0.1, 0.2, -0.3), Vec3(1.0, -2.0, 0.5),
-                          Vec3(0.0, 0.0, 3.1)}) {
+  for (const Vec3& phi :
+       {Vec3(1e-9, -2e-9, 3e-9), Vec3(0.1, 0.2, -0.3), Vec3(1.0, -2.0, 0.5), Vec3(0.0, 0.0, 3.1)}) {
     const Mat3 c = exp_so3(phi);
     EXPECT_TRUE((c.transpose() * c).isApprox(Mat3::Identity(), 1e-14));
     EXPECT_NEAR(c.determinant(), 1.0, 1e-14);

@@ -41,25 +41,25 @@
 namespace gimbal::ctl {
 
 struct StabilizerConfig {
-  double wn_hz = 100.0;               ///< closed-loop natural frequency (wn = 2 pi wn_hz rad/s)
-  double xi = 0.8;                    ///< closed-loop damping ratio
-  double rate_hz = 2000.0;            ///< inner-loop rate; step() is called at this rate
-  double tau_max_a_N_m = 20.0;        ///< azimuth amplifier limit
-  double tau_max_e_N_m = 15.0;        ///< elevation amplifier limit
-  double max_elevation_rad = 1.3;     ///< |theta_m| beyond this clamps sec(theta_m)
+  double wn_hz = 100.0;            ///< closed-loop natural frequency (wn = 2 pi wn_hz rad/s)
+  double xi = 0.8;                 ///< closed-loop damping ratio
+  double rate_hz = 2000.0;         ///< inner-loop rate; step() is called at this rate
+  double tau_max_a_N_m = 20.0;     ///< azimuth amplifier limit
+  double tau_max_e_N_m = 15.0;     ///< elevation amplifier limit
+  double max_elevation_rad = 1.3;  ///< |theta_m| beyond this clamps sec(theta_m)
   /// Conditional integration while saturated. Always true in flight code; false exists only so
   /// that tests can show the windup the scheme prevents.
   bool anti_windup = true;
 };
 
 struct StabilizerInput {
-  double q_m_rad_s = 0.0;   ///< bias-corrected inertial pitch rate of m, in m
-  double r_m_rad_s = 0.0;   ///< bias-corrected inertial yaw rate of m, in m
-  double q_md_rad_s = 0.0;  ///< desired inertial pitch rate (0: hold)
-  double r_md_rad_s = 0.0;  ///< desired inertial yaw rate (0: hold)
-  double psi_m_rad = 0.0;   ///< azimuth encoder
-  double theta_m_rad = 0.0; ///< elevation encoder
-  double psi_m_rate_rad_s = 0.0;    ///< joint rate estimate (for the A' x term)
+  double q_m_rad_s = 0.0;         ///< bias-corrected inertial pitch rate of m, in m
+  double r_m_rad_s = 0.0;         ///< bias-corrected inertial yaw rate of m, in m
+  double q_md_rad_s = 0.0;        ///< desired inertial pitch rate (0: hold)
+  double r_md_rad_s = 0.0;        ///< desired inertial yaw rate (0: hold)
+  double psi_m_rad = 0.0;         ///< azimuth encoder
+  double theta_m_rad = 0.0;       ///< elevation encoder
+  double psi_m_rate_rad_s = 0.0;  ///< joint rate estimate (for the A' x term)
   double theta_m_rate_rad_s = 0.0;
 };
 
@@ -95,7 +95,8 @@ class Stabilizer {
   /// costs a large share of the phase margin); xi finite and > 0; torque limits finite and
   /// > 0; max_elevation_rad in (0, pi/2); a finite model with B' invertible. Checked in that
   /// order; the first failure is returned. Resets the integrators in either case.
-  [[nodiscard]] StabilizerStatus configure(const StabilizerConfig& config, const LinearModel& model);
+  [[nodiscard]] StabilizerStatus configure(const StabilizerConfig& config,
+                                           const LinearModel& model);
   /// One inner-loop period. Not configured or non-finite input: zero torque and a status.
   [[nodiscard]] StabilizerOutput step(const StabilizerInput& in);
   void reset();  ///< clears the integrators

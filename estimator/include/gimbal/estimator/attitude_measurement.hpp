@@ -7,7 +7,8 @@
 //   dpsi_mea = J_ins [d_roll, d_pitch, d_yaw] + C^(n,m) J_enc [d_psi_t, d_psi_m, d_theta_m]
 //   J_ins = [R3(psi) R2(theta) e1,  R3(psi) e2,  e3]               (columns, in n)
 //   J_enc = [R2(theta_m)^T e3,  R2(theta_m)^T e3,  e2]             (columns, in m)
-// so the measurement noise covariance in n is R = J_ins R_euler J_ins^T + C J_enc R_enc J_enc^T C^T.
+// so the measurement noise covariance in n is R = J_ins R_euler J_ins^T + C J_enc R_enc J_enc^T
+// C^T.
 #pragma once
 
 #include "gimbal/estimator/frames.hpp"

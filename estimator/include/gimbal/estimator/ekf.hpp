@@ -29,14 +29,14 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 struct RateIncrement {
   Vec3 dtheta_m_rad = Vec3::Zero();  ///< int w_m_0_m dt: x from eq. (4) with the raw r_m, y,z DTG
   double dt_s = 0.0;
-  double theta_m_rad = 0.0;          ///< elevation over the period (for T)
+  double theta_m_rad = 0.0;  ///< elevation over the period (for T)
 };
 
 struct UpdateResult {
   Vec3 innovation_rad = Vec3::Zero();  ///< z = vee(log(C_hat C_mea^T)), in n
   Mat3 innovation_cov_rad2 = Mat3::Zero();
-  double nis = 0.0;        ///< innovation' S^-1 innovation (chi-square, 3 dof)
-  bool accepted = false;   ///< false: gated out (nis above the gate) or S not invertible
+  double nis = 0.0;       ///< innovation' S^-1 innovation (chi-square, 3 dof)
+  bool accepted = false;  ///< false: gated out (nis above the gate) or S not invertible
 };
 
 enum class EkfStatus { kOk, kBadConfig, kNotInitialized, kBadInput };
@@ -45,7 +45,8 @@ class AttitudeBiasEkf {
  public:
   [[nodiscard]] EkfStatus configure(const EkfConfig& config);
   /// Initial attitude from one measurement (eq. 22), bias b0, covariance from the priors.
-  [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s = Vec3::Zero());
+  [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z,
+                                     const Vec3& b0_rad_s = Vec3::Zero());
   /// DCM step (12)-(13) with the bias-corrected increment and the covariance step.
   [[nodiscard]] EkfStatus propagate(const RateIncrement& inc);
   /// Measurement update (22)-(26), Joseph form, then the error-state reset.

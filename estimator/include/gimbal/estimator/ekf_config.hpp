@@ -12,8 +12,8 @@ namespace gimbal::est {
 
 namespace units {
 inline constexpr double kDeg = std::numbers::pi / 180.0;
-inline constexpr double kDegPerHour = kDeg / 3600.0;           ///< deg/h -> rad/s
-inline constexpr double kDegPerSqrtHour = kDeg / 60.0;         ///< deg/sqrt(h) -> rad/sqrt(s)
+inline constexpr double kDegPerHour = kDeg / 3600.0;    ///< deg/h -> rad/s
+inline constexpr double kDegPerSqrtHour = kDeg / 60.0;  ///< deg/sqrt(h) -> rad/sqrt(s)
 }  // namespace units
 
 struct EkfConfig {
@@ -33,7 +33,8 @@ struct EkfConfig {
   /// and the in-run drift. Infinity (the default) keeps the nominal bias constant between
   /// updates, the model for a state "mostly dominated by b_f"; a finite value makes the state
   /// itself Gauss-Markov (eq. 20) and its estimate decays towards zero between updates.
-  Eigen::Vector3d bias_state_tau_s = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d bias_state_tau_s =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   /// Initial standard deviations (eq. 19 for the bias).
   Eigen::Vector3d bias_prior_rad_s = Eigen::Vector3d(10.0, 150.0, 150.0) * units::kDegPerHour;
   Eigen::Vector3d attitude_prior_rad = Eigen::Vector3d::Constant(0.3 * units::kDeg);

@@ -36,7 +36,7 @@ using Mat3 = Eigen::Matrix3d;
   const double c = std::cos(angle_rad);
   const double s = std::sin(angle_rad);
   Mat3 r;
-  r << c, 0.0, s,   //
+  r << c, 0.0, s,     //
       0.0, 1.0, 0.0,  //
       -s, 0.0, c;
   return r;
@@ -138,7 +138,7 @@ using Mat3 = Eigen::Matrix3d;
   const double st = std::sin(pitch_rad);
   const double ct = std::cos(pitch_rad);
   Mat3 e;
-  e << 1.0, 0.0, -st,  //
+  e << 1.0, 0.0, -st,    //
       0.0, cp, sp * ct,  //
       0.0, -sp, cp * ct;
   return e;

@@ -1,0 +1,15 @@
+find_package(benchmark REQUIRED)
+# benchmark targets are added by each component
+
+add_executable(bench_estimator estimator_bench.cpp)
+target_link_libraries(bench_estimator PRIVATE gimbal_estimator benchmark::benchmark gimbal_warnings)
+
+add_executable(bench_plant plant_bench.cpp)
+target_link_libraries(bench_plant PRIVATE gimbal_plant benchmark::benchmark gimbal_warnings)
+
+# control: one Stabilizer::step()
+add_executable(bench_control control_bench.cpp)
+target_link_libraries(bench_control PRIVATE benchmark::benchmark gimbal_control gimbal_warnings)
+
+add_executable(bench_closed_loop closed_loop_bench.cpp)
+target_link_libraries(bench_closed_loop PRIVATE gimbal_closed_loop benchmark::benchmark gimbal_warnings)

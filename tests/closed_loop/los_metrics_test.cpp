@@ -1,0 +1,60 @@
+#include "gimbal/closed_loop/los_metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace gimbal::loop {
+namespace {
+
+TEST(LosMetrics, DriftOfARotatedDirectionIsTheRotation) {
+  DriftTracker d;
+  d.start(Eigen::Vector3d::UnitX());
+  // 0.01 rad up (NED: up is -z).
+  const DriftSample s = d.sample(Eigen::Vector3d(std::cos(0.01), 0.0, -std::sin(0.01)));
+  EXPECT_NEAR(s.el_rad, 0.01, 1e-15);
+  EXPECT_NEAR(s.az_rad, 0.0, 1e-15);
+  EXPECT_NEAR(s.total_rad, 0.01, 1e-15);
+  const DriftSample w = d.sample(Eigen::Vector3d(std::cos(3.1), -std::sin(3.1), 0.0));
+  EXPECT_NEAR(w.az_rad, -3.1, 1e-12);  // no wrap-around jump
+}
+
+TEST(LosMetrics, ToneAmplitudeRecoversEachToneOfAMixture) {
+  ToneAmplitude a60(60.0);
+  ToneAmplitude a101(101.0);
+  // 100 s, as in a run: the leakage of a tone of amplitude A at a distance dw is about
+  // A / (dw T) = 3 / (41 * 100) = 7e-4 here.
+  for (int k = 0; k < 200000; ++k) {
+    const double t = k * 5e-4;
+    const double x =
+        3.0 * std::sin(60.0 * t + 0.3) + 0.5 * std::sin(101.0 * t) + 1e-3 * std::sin(258.0 * t);
+    a60.add(t, x);
+    a101.add(t, x);
+  }
+  EXPECT_NEAR(a60.amplitude(), 3.0, 1e-3);
+  EXPECT_NEAR(a101.amplitude(), 0.5, 1.5e-3);
+}
+
+TEST(LosMetrics, HighPassRemovesARampAndPassesA60RadPerSecondTone) {
+  HighPass2 hp(5.0, 2000.0);
+  double last = 0.0;
+  ToneAmplitude tone(60.0);
+  for (int k = 0; k < 40000; ++k) {
+    const double t = k * 5e-4;
+    last = hp.step(0.05 * t + 1e-3 * std::sin(60.0 * t));
+    if (t > 5.0) {
+      tone.add(t, last);
+    }
+  }
+  EXPECT_NEAR(tone.amplitude(), 1e-3, 0.1e-3);  // 9.5 Hz is above the 5 Hz corner
+  EXPECT_LT(std::abs(last), 2e-3);              // the ramp is gone
+}
+
+TEST(LosMetrics, PercentileInterpolates) {
+  EXPECT_DOUBLE_EQ(percentile({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({0.0, 10.0}, 0.95), 9.5);
+}
+
+}  // namespace
+}  // namespace gimbal::loop

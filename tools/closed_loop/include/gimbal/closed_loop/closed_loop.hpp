@@ -1,0 +1,99 @@
+// The paper's closed loop (Fig. 3) in simulation: vehicle and base motion -> gimbal plant ->
+// DTG, encoders, INS models -> eq. (4) roll rate -> EKF (bias estimation) -> PI stabilization
+// with dynamic inversion -> torques -> plant. Deterministic: the seed and the config fix every
+// random number, and time is the simulation's own.
+//
+// Timing of one inner step k (t_k = k / inner_rate):
+//   1. at an estimator tick (k multiple of inner/estimator), propagate the EKF with the raw
+//      increments accumulated over [t_k - T_est, t_k), then fuse the INS messages received
+//      by t_k, each with the encoder angles read at t_k;
+//   2. sample the DTG (true w_m_0_m of the plant at t_k) and the encoders; poll the INS;
+//   3. rebuild p_m (eq. 4) from the latest INS p, q; accumulate the raw increment;
+//   4. stabilizer step with the bias-corrected q_m, r_m (raw ones when bias estimation is off);
+//   5. integrate the plant from t_k to t_k+1 (RK4, plant_substeps steps, torque held).
+// Host-only (tools/): it allocates the output series and reads a wall clock for wall_s.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <expected>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gimbal/scenario/config.hpp"
+
+namespace gimbal::loop {
+
+/// One decimated output record (degrees, deg/h, microradians at the edge, as in the CSV).
+struct SeriesRecord {
+  double t_s = 0.0;
+  double drift_az_deg = 0.0;  ///< inertial sight-line azimuth change (cross-track, * cos el)
+  double drift_el_deg = 0.0;
+  double drift_total_deg = 0.0;
+  double jitter_az_urad = 0.0;  ///< high-passed (5 Hz) drift_az
+  double jitter_el_urad = 0.0;
+  double bias_true_y_deg_h = 0.0;
+  double bias_true_z_deg_h = 0.0;
+  double bias_est_x_deg_h = 0.0;
+  double bias_est_y_deg_h = 0.0;
+  double bias_est_z_deg_h = 0.0;
+  double bias_sigma_y_deg_h = 0.0;
+  double bias_sigma_z_deg_h = 0.0;
+  double att_err_deg = 0.0;  ///< |log(C_hat C_true^T)| of the estimator
+  double nis = 0.0;          ///< last update's normalised innovation squared
+  double psi_m_deg = 0.0;
+  double theta_m_deg = 0.0;
+  double tau_a_N_m = 0.0;
+  double tau_e_N_m = 0.0;
+};
+
+/// The base-disturbance tones whose sight-line amplitude is reported.
+inline constexpr std::array<double, 3> kJitterTones_rad_s = {60.0, 101.0, 258.0};
+
+struct RunSummary {
+  std::uint64_t seed = 0;
+  bool bias_estimation = true;
+  double los_drift_az_deg = 0.0;
+  double los_drift_el_deg = 0.0;
+  double los_drift_total_deg = 0.0;
+  double los_drift_max_deg = 0.0;
+  double bias_error_rms_y_deg_h = 0.0;  ///< over the last 60 s (or the whole run if shorter)
+  double bias_error_rms_z_deg_h = 0.0;
+  double bias_convergence_y_s = 0.0;  ///< first time within 10 deg/h of the truth; +inf: never
+  double bias_convergence_z_s = 0.0;
+  double los_jitter_rms_urad = 0.0;  ///< sqrt(az^2 + el^2) of the high-passed angles
+  double los_jitter_az_rms_urad = 0.0;
+  double los_jitter_el_rms_urad = 0.0;
+  std::array<double, 3> jitter_tone_az_urad{};  ///< amplitude at kJitterTones_rad_s
+  std::array<double, 3> jitter_tone_el_urad{};
+  /// The same tones in the revolving base's own x axis (what the sight would see if it were
+  /// clamped to the base): their ratio to the sight's is the isolation of the loop.
+  std::array<double, 3> base_tone_az_urad{};
+  std::array<double, 3> base_tone_el_urad{};
+  double torque_rms_a_N_m = 0.0;
+  double torque_rms_e_N_m = 0.0;
+  std::uint64_t saturated_steps = 0;
+  std::uint64_t updates_accepted = 0;
+  std::uint64_t updates_rejected = 0;
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+};
+
+struct RunOutput {
+  RunSummary summary;
+  std::vector<SeriesRecord> series;  ///< empty unless asked for
+};
+
+struct RunOptions {
+  bool record_series = false;
+  /// Called now and then with the fraction done (0..1); may be empty.
+  std::function<void(double)> progress;
+};
+
+/// Runs one closed-loop simulation. A non-finite state (plant, estimator, torque) stops the
+/// run with an error naming the time and what diverged.
+[[nodiscard]] std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& config,
+                                                                    const RunOptions& options = {});
+
+}  // namespace gimbal::loop
