@@ -21,6 +21,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(estimator)
 add_subdirectory(control)
+add_subdirectory(hal)
+# Folders filled by the hardware-abstraction work; each is added once it exists.
+foreach(dir drivers platform)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(tools)
 
 if(GIMBAL_BUILD_TESTS)
@@ -29,4 +36,9 @@ if(GIMBAL_BUILD_TESTS)
 endif()
 if(GIMBAL_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+# libFuzzer targets: clang only (cmake -DCMAKE_CXX_COMPILER=clang++ -DGIMBAL_BUILD_FUZZERS=ON).
+option(GIMBAL_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if(GIMBAL_BUILD_FUZZERS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
 endif()
