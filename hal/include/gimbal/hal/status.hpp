@@ -25,14 +25,22 @@ using Status = std::expected<void, Error>;
 
 [[nodiscard]] constexpr const char* to_string(Error e) {
   switch (e) {
-    case Error::kInvalidArgument: return "invalid argument";
-    case Error::kNotConfigured: return "not configured";
-    case Error::kUnavailable: return "device unavailable";
-    case Error::kWouldBlock: return "would block";
-    case Error::kOverflow: return "overflow";
-    case Error::kBusOff: return "bus-off";
-    case Error::kIo: return "i/o error";
-    case Error::kTimeout: return "timeout";
+    case Error::kInvalidArgument:
+      return "invalid argument";
+    case Error::kNotConfigured:
+      return "not configured";
+    case Error::kUnavailable:
+      return "device unavailable";
+    case Error::kWouldBlock:
+      return "would block";
+    case Error::kOverflow:
+      return "overflow";
+    case Error::kBusOff:
+      return "bus-off";
+    case Error::kIo:
+      return "i/o error";
+    case Error::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }

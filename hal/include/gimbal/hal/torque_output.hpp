@@ -59,7 +59,8 @@ class TorqueOutput {
     }
     const TorqueCommand clamped{std::clamp(c.tau_a_N_m, -max_a_, max_a_),
                                 std::clamp(c.tau_e_N_m, -max_e_, max_e_)};
-    counters_.clamped += (clamped.tau_a_N_m != c.tau_a_N_m || clamped.tau_e_N_m != c.tau_e_N_m) ? 1U : 0U;
+    counters_.clamped +=
+        (clamped.tau_a_N_m != c.tau_a_N_m || clamped.tau_e_N_m != c.tau_e_N_m) ? 1U : 0U;
     ++counters_.commands;
     return DoCommand(clamped);
   }
