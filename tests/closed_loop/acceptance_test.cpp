@@ -1,6 +1,12 @@
 // The closed-loop acceptance figures of the paper scenario (issue: results to reach) on a
 // reduced, fixed set of seeds, through the same runner gimbal-sim uses. docs/results.md has
-// the 50-seed figures. Under the sanitizer preset (GIMBAL_TEST_REDUCED=1) fewer, shorter runs.
+// the 50-seed figures.
+//
+// Under the sanitizer preset (GIMBAL_TEST_REDUCED=1, code about ten times slower) the runs
+// are 2 seeds of 30 s: too short for figures defined over 120 s (the bias RMS over the last
+// 60 s would include the convergence), so those tests skip there, saying so, and
+// ShortRunFilterBeatsTheRawLoop checks what a short run can show. The release run checks
+// every figure.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -26,34 +32,61 @@ std::vector<RunSummary> run(bool bias_estimation, double duration_s) {
   return r.value_or(std::vector<RunSummary>{});
 }
 
+// The runs, made once per process on first use (a skipped test makes none; ctest runs each
+// test in its own process).
+struct Runs {
+  std::vector<RunSummary> off;
+  std::vector<RunSummary> on;
+};
+const Runs& runs() {
+  static const Runs r = [] {
+    const double d = reduced() ? 30.0 : 120.0;
+    return Runs{run(false, d), run(true, d)};
+  }();
+  return r;
+}
+
 class PaperScenario : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    const double d = reduced() ? 30.0 : 120.0;
-    off_ = new std::vector<RunSummary>(run(false, d));
-    on_ = new std::vector<RunSummary>(run(true, d));
+  const std::vector<RunSummary>* off_ = nullptr;
+  const std::vector<RunSummary>* on_ = nullptr;
+  void load() {
+    off_ = &runs().off;
+    on_ = &runs().on;
   }
-  static void TearDownTestSuite() {
-    delete off_;
-    delete on_;
-  }
-  static std::vector<RunSummary>* off_;
-  static std::vector<RunSummary>* on_;
 };
-std::vector<RunSummary>* PaperScenario::off_ = nullptr;
-std::vector<RunSummary>* PaperScenario::on_ = nullptr;
+
+#define SKIP_IF_REDUCED()                                                                   \
+  if (reduced()) {                                                                          \
+    GTEST_SKIP() << "figure defined over 120 s; checked by the release run, not the short " \
+                    "sanitizer run";                                                        \
+  }
+
+TEST_F(PaperScenario, ShortRunFilterBeatsTheRawLoop) {
+  load();
+  ASSERT_EQ(off_->size(), on_->size());
+  ASSERT_FALSE(on_->empty());
+  for (std::size_t i = 0; i < on_->size(); ++i) {
+    EXPECT_LT(5.0 * (*on_)[i].los_drift_total_deg, (*off_)[i].los_drift_total_deg);
+    EXPECT_LT((*on_)[i].bias_convergence_y_s, 10.0);
+    EXPECT_LT((*on_)[i].bias_convergence_z_s, 10.0);
+  }
+}
 
 TEST_F(PaperScenario, WithoutTheFilterTheSightDrifts2p5To4p5DegIn120s) {
+  SKIP_IF_REDUCED();
+  load();
   ASSERT_FALSE(off_->empty());
   const SummaryStats st = summarize(*off_);
-  const double scale = reduced() ? 30.0 / 120.0 : 1.0;  // the drift is a ramp
-  EXPECT_GE(st.median.los_drift_az_deg, 2.5 * scale);
-  EXPECT_LE(st.median.los_drift_az_deg, 4.5 * scale);
-  EXPECT_GE(st.median.los_drift_el_deg, 2.5 * scale);
-  EXPECT_LE(st.median.los_drift_el_deg, 4.5 * scale);
+  EXPECT_GE(st.median.los_drift_az_deg, 2.5);
+  EXPECT_LE(st.median.los_drift_az_deg, 4.5);
+  EXPECT_GE(st.median.los_drift_el_deg, 2.5);
+  EXPECT_LE(st.median.los_drift_el_deg, 4.5);
 }
 
 TEST_F(PaperScenario, WithTheFilterTheDriftIsNegligible) {
+  SKIP_IF_REDUCED();
+  load();
   ASSERT_FALSE(on_->empty());
   const SummaryStats st = summarize(*on_);
   EXPECT_LE(st.median.los_drift_total_deg, 0.1);
@@ -65,6 +98,8 @@ TEST_F(PaperScenario, WithTheFilterTheDriftIsNegligible) {
 }
 
 TEST_F(PaperScenario, BiasErrorRmsMeetsTheFigures) {
+  SKIP_IF_REDUCED();
+  load();
   ASSERT_FALSE(on_->empty());
   const SummaryStats st = summarize(*on_);
   EXPECT_LE(st.median.bias_error_rms_y_deg_h, 10.0);
@@ -72,6 +107,8 @@ TEST_F(PaperScenario, BiasErrorRmsMeetsTheFigures) {
 }
 
 TEST_F(PaperScenario, BiasEstimatesComeWithin10DegPerHourInUnder10s) {
+  SKIP_IF_REDUCED();
+  load();
   ASSERT_FALSE(on_->empty());
   const SummaryStats st = summarize(*on_);
   EXPECT_LT(st.median.bias_convergence_y_s, 10.0);
@@ -79,6 +116,8 @@ TEST_F(PaperScenario, BiasEstimatesComeWithin10DegPerHourInUnder10s) {
 }
 
 TEST_F(PaperScenario, JitterIsReportedAndTheLoopIsolatesTheBaseTones) {
+  SKIP_IF_REDUCED();
+  load();
   ASSERT_FALSE(on_->empty());
   const RunSummary& r = on_->front();
   EXPECT_GT(r.los_jitter_rms_urad, 0.0);
