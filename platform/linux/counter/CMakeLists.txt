@@ -1,0 +1,4 @@
+# Hardware quadrature counters through the Linux counter subsystem's sysfs (no extra package).
+add_library(gimbal_platform_counter src/sysfs_counter.cpp)
+target_include_directories(gimbal_platform_counter PUBLIC include)
+target_link_libraries(gimbal_platform_counter PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
