@@ -62,7 +62,11 @@ class TorqueOutput {
     counters_.clamped +=
         (clamped.tau_a_N_m != c.tau_a_N_m || clamped.tau_e_N_m != c.tau_e_N_m) ? 1U : 0U;
     ++counters_.commands;
-    return DoCommand(clamped);
+    Status s = DoCommand(clamped);
+    if (!s) {
+      enabled_ = false;  // a failed write disables the outputs (the contract above)
+    }
+    return s;
   }
 
   [[nodiscard]] bool enabled() const { return enabled_; }

@@ -1,0 +1,4 @@
+# hal::TorqueOutput over the kernel PWM sysfs interface (docs/platform/linux.md).
+add_library(gimbal_platform_pwm src/pwm_torque_output.cpp)
+target_include_directories(gimbal_platform_pwm PUBLIC include)
+target_link_libraries(gimbal_platform_pwm PUBLIC gimbal_hal PRIVATE gimbal_warnings)

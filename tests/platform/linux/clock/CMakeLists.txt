@@ -1,0 +1,1 @@
+gimbal_add_test(linux_clock_tests SOURCES monotonic_clock_test.cpp LIBS gimbal_platform_clock)
