@@ -16,3 +16,5 @@ target_link_libraries(bench_closed_loop PRIVATE gimbal_closed_loop benchmark::be
 
 add_executable(bench_encoder encoder_bench.cpp)
 target_link_libraries(bench_encoder PRIVATE gimbal_driver_encoder benchmark::benchmark gimbal_warnings)
+add_executable(bench_can can_bench.cpp)
+target_link_libraries(bench_can PRIVATE gimbal_driver_can benchmark::benchmark gimbal_warnings)

@@ -1,0 +1,153 @@
+// A simulated classic CAN bus: several nodes on one wire, each node a hal::CanBus.
+//
+// - SimCanWire is the bus: it timestamps frames with the injected clock (the simulation's
+//   clock, advanced only by the simulation loop), holds frames in flight (capacity
+//   kMaxInFlight) and hands them to every other attached node when they are due. Delivery is
+//   lazy: a node's receive() first moves every due frame to the rx queues, so no separate
+//   step is needed (deliver_due() exists for a loop that wants it explicitly).
+// - SimCanNode implements hal::CanBus: send() puts a frame on the wire (kWouldBlock and
+//   tx_dropped when the wire is full, kBusOff while bus-off), receive() pops its rx queue
+//   (capacity set at construction, at most kMaxRxQueue; overflow counted in rx_dropped),
+//   set_filters() as the hal contract says. A node does not receive its own frames.
+// - Faults (tests): a FaultRule applies to the next `count` frames whose identifier matches
+//   (any sender): drop, delay by delay_ns (late), corrupt (XOR one byte), duplicate. Bus-off:
+//   force_bus_off() on a node; recover() restarts it after recovery_ns (0: at once) counted
+//   from the call (the node restarts on its first send() or receive() after that time;
+//   state() reports, it does not restart); while bus-off the node neither sends nor receives.
+// No heap: fixed-capacity arrays.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <expected>
+#include <span>
+
+#include "gimbal/hal/can_bus.hpp"
+#include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/status.hpp"
+
+namespace gimbal::sim::can {
+
+enum class FaultKind : std::uint8_t { kDrop, kDelay, kCorrupt, kDuplicate };
+
+struct FaultRule {
+  FaultKind kind = FaultKind::kDrop;
+  std::uint32_t id = 0;
+  std::uint32_t id_mask = 0;     ///< 0: every identifier
+  std::uint32_t count = 1;       ///< frames this rule applies to
+  std::uint64_t delay_ns = 0;    ///< kDelay
+  std::uint8_t byte_index = 0;   ///< kCorrupt
+  std::uint8_t xor_mask = 0x01;  ///< kCorrupt
+};
+
+struct WireCounters {
+  std::uint64_t frames = 0;  ///< frames put on the wire
+  std::uint64_t dropped = 0;
+  std::uint64_t delayed = 0;
+  std::uint64_t corrupted = 0;
+  std::uint64_t duplicated = 0;
+  std::uint64_t in_flight_full = 0;
+};
+
+class SimCanNode;
+
+class SimCanWire {
+ public:
+  static constexpr std::size_t kMaxNodes = 8;
+  static constexpr std::size_t kMaxInFlight = 256;
+  static constexpr std::size_t kMaxFaultRules = 8;
+
+  explicit SimCanWire(hal::MonotonicClock& clock) : clock_(clock) {}
+  SimCanWire(const SimCanWire&) = delete;
+  SimCanWire& operator=(const SimCanWire&) = delete;
+
+  /// kInvalidArgument when the wire already has kMaxFaultRules rules.
+  [[nodiscard]] hal::Status add_fault(const FaultRule& rule);
+  void clear_faults() { rule_count_ = 0; }
+  /// Moves every frame due by now to the attached nodes' rx queues.
+  void deliver_due();
+  [[nodiscard]] const WireCounters& counters() const { return counters_; }
+  [[nodiscard]] std::size_t in_flight() const { return in_flight_count_; }
+  [[nodiscard]] std::uint64_t now_ns() { return clock_.now_ns(); }
+
+ private:
+  friend class SimCanNode;
+  struct InFlight {
+    hal::CanFrame frame;
+    std::uint64_t due_ns = 0;
+    const SimCanNode* sender = nullptr;
+  };
+
+  bool attach(SimCanNode* node);
+  void detach(SimCanNode* node);
+  /// false when the wire is full.
+  bool transmit(const SimCanNode* sender, const hal::CanFrame& frame);
+  bool push_in_flight(const InFlight& f);
+
+  hal::MonotonicClock& clock_;
+  std::array<SimCanNode*, kMaxNodes> nodes_{};
+  std::array<InFlight, kMaxInFlight> in_flight_{};
+  std::size_t in_flight_count_ = 0;
+  std::array<FaultRule, kMaxFaultRules> rules_{};
+  std::size_t rule_count_ = 0;
+  WireCounters counters_{};
+};
+
+class SimCanNode final : public hal::CanBus {
+ public:
+  static constexpr std::size_t kMaxRxQueue = 128;
+
+  /// rx_capacity is clamped to 1..kMaxRxQueue. The node attaches itself to the wire (at most
+  /// SimCanWire::kMaxNodes; attached() reports whether it got a place).
+  SimCanNode(SimCanWire& wire, std::size_t rx_capacity, std::uint64_t recovery_ns = 0);
+  ~SimCanNode() override;
+  SimCanNode(const SimCanNode&) = delete;
+  SimCanNode& operator=(const SimCanNode&) = delete;
+
+  [[nodiscard]] bool attached() const { return attached_; }
+  /// Test hook: the controller goes bus-off now (counted in bus_off_events).
+  void force_bus_off();
+  [[nodiscard]] std::size_t rx_pending() const { return rx_count_; }
+
+ private:
+  friend class SimCanWire;
+  hal::Status DoSend(const hal::CanFrame& frame) override;
+  std::expected<hal::CanFrame, hal::Error> DoReceive() override;
+  hal::Status DoSetFilters(std::span<const hal::CanFilter> filters) override;
+  [[nodiscard]] hal::BusState DoState() const override;
+  [[nodiscard]] hal::CanCounters DoCounters() const override;
+  hal::Status DoRecover() override;
+
+  /// Called by the wire: applies the filters and queues (or counts the overflow).
+  void deliver(const hal::CanFrame& frame);
+  [[nodiscard]] bool passes_filters(const hal::CanFrame& frame) const;
+  void update_recovery();
+
+  SimCanWire& wire_;
+  bool attached_ = false;
+  std::size_t rx_capacity_;
+  std::array<hal::CanFrame, kMaxRxQueue> rx_{};
+  std::size_t rx_head_ = 0;
+  std::size_t rx_count_ = 0;
+  std::array<hal::CanFilter, hal::CanBus::kMaxFilters> filters_{};
+  std::size_t filter_count_ = 0;
+  hal::BusState state_ = hal::BusState::kErrorActive;
+  std::uint64_t recovery_ns_;
+  bool recovering_ = false;
+  std::uint64_t recover_at_ns_ = 0;
+  hal::CanCounters counters_{};
+};
+
+/// A clock for tests and lock-step simulations: advanced only by its owner.
+class ManualClock final : public hal::MonotonicClock {
+ public:
+  void advance_ns(std::uint64_t dt_ns) { now_ns_ += dt_ns; }
+  void set_ns(std::uint64_t t_ns) { now_ns_ = t_ns > now_ns_ ? t_ns : now_ns_; }
+
+ private:
+  std::uint64_t DoNowNs() override { return now_ns_; }
+  std::uint64_t now_ns_ = 0;
+};
+
+}  // namespace gimbal::sim::can
