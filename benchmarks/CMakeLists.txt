@@ -13,8 +13,9 @@ target_link_libraries(bench_control PRIVATE benchmark::benchmark gimbal_control 
 
 add_executable(bench_closed_loop closed_loop_bench.cpp)
 target_link_libraries(bench_closed_loop PRIVATE gimbal_closed_loop benchmark::benchmark gimbal_warnings)
-
-add_executable(bench_encoder encoder_bench.cpp)
-target_link_libraries(bench_encoder PRIVATE gimbal_driver_encoder benchmark::benchmark gimbal_warnings)
+add_executable(bench_dtg dtg_bench.cpp)
+target_link_libraries(bench_dtg PRIVATE gimbal_driver_dtg benchmark::benchmark gimbal_warnings)
 add_executable(bench_can can_bench.cpp)
 target_link_libraries(bench_can PRIVATE gimbal_driver_can benchmark::benchmark gimbal_warnings)
+add_executable(bench_encoder encoder_bench.cpp)
+target_link_libraries(bench_encoder PRIVATE gimbal_driver_encoder benchmark::benchmark gimbal_warnings)

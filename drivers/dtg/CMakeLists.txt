@@ -1,0 +1,8 @@
+# drivers/dtg: the two-axis DTG's SPI front end (docs/protocols/dtg-spi.md, docs/drivers/dtg.md).
+# Board code: no exceptions, no RTTI, no heap, no OS headers, no clock reads.
+add_library(gimbal_driver_dtg
+  src/dtg_frame.cpp
+  src/dtg_driver.cpp
+)
+target_include_directories(gimbal_driver_dtg PUBLIC include)
+target_link_libraries(gimbal_driver_dtg PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
