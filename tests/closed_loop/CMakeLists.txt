@@ -1,3 +1,6 @@
 gimbal_add_test(closed_loop_tests
   SOURCES acceptance_test.cpp runner_test.cpp los_metrics_test.cpp
   LIBS gimbal_closed_loop)
+gimbal_add_test(driver_loop_tests
+  SOURCES driver_loop_test.cpp
+  LIBS gimbal_closed_loop gimbal_sim_clock gimbal_sim_torque gimbal_sim_ins gimbal_sim_can)
