@@ -53,9 +53,7 @@ void print_figures(const char* mode, const std::vector<RunSummary>& runs) {
   line("wall time per run", s.wall_s, p.wall_s, "s");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "gimbal-sim: the two-axis gimbal, its gyro-bias estimation filter and its "
       "stabilization loop in closed loop on the paper's scenario"};
@@ -207,7 +205,7 @@ int main(int argc, char** argv) {
     std::cerr << "gimbal-sim: cannot write into " << out_dir << "\n";
     return 2;
   }
-  std::cout << "\nsummary: " << summary_path.string() << "\n";
+  std::cout << "\nsummary: " << summary_path.string() << "\n" << std::flush;
   if (!no_plots) {
     const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", GIMBAL_PLOT_SCRIPT, out_dir);
     if (std::system(cmd.c_str()) != 0) {  // NOLINT(cert-env33-c): fixed interpreter and script
@@ -216,4 +214,19 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Nothing below is expected to throw (errors are values); a std::bad_alloc or a library's
+  // exception still ends the run with a message and status 1 instead of std::terminate.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "gimbal-sim: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "gimbal-sim: unknown error\n";
+  }
+  return 1;
 }

@@ -1,5 +1,6 @@
 #include "gimbal/drivers/dtg/dtg_frame.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -30,18 +31,13 @@ std::int32_t as_i32(std::uint32_t v) { return static_cast<std::int32_t>(v); }
 std::int16_t as_i16(std::uint16_t v) { return static_cast<std::int16_t>(v); }
 
 bool all_equal(std::span<const std::uint8_t> bytes, std::uint8_t value) {
-  for (std::uint8_t b : bytes) {
-    if (b != value) {
-      return false;
-    }
-  }
-  return true;
+  return std::ranges::all_of(bytes, [value](std::uint8_t b) { return b == value; });
 }
 
 template <typename Int>
 Int round_saturate(double x) {
-  constexpr double lo = static_cast<double>(std::numeric_limits<Int>::min());
-  constexpr double hi = static_cast<double>(std::numeric_limits<Int>::max());
+  constexpr auto lo = static_cast<double>(std::numeric_limits<Int>::min());
+  constexpr auto hi = static_cast<double>(std::numeric_limits<Int>::max());
   if (std::isnan(x)) {
     return 0;
   }

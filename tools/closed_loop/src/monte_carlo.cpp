@@ -90,6 +90,7 @@ SummaryStats summarize(const std::vector<RunSummary>& runs) {
     for (auto arr : {&RunSummary::jitter_tone_az_urad, &RunSummary::jitter_tone_el_urad,
                      &RunSummary::base_tone_az_urad, &RunSummary::base_tone_el_urad}) {
       std::vector<double> v;
+      v.reserve(runs.size());
       for (const auto& r : runs) {
         v.push_back((r.*arr)[i]);
       }

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <gpiod.h>
-#include <time.h>
 #include <utility>
 
 namespace gimbal::platform::gpiod {

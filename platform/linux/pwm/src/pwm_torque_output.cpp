@@ -38,7 +38,7 @@ std::size_t format_u64(std::uint64_t value, std::array<char, 24>& buf) {
 std::uint64_t duty_ns_for(double tau_N_m, const PwmChannelConfig& ch) {
   const double sign = ch.inverted ? -1.0 : 1.0;
   const double fraction = std::clamp(0.5 + 0.5 * sign * tau_N_m / ch.full_scale_N_m, 0.0, 1.0);
-  const double period = static_cast<double>(ch.period_ns);
+  const auto period = static_cast<double>(ch.period_ns);
   return static_cast<std::uint64_t>(std::llround(fraction * period));
 }
 

@@ -80,7 +80,7 @@ void SimEncoderSource::disk_edges(std::size_t ch, double v0, double v1, std::uin
   const bool up = v1 > v0;
   const double lo = std::min(v0, v1);
   const double hi = std::max(v0, v1);
-  const double dt = static_cast<double>(t1 - t0);
+  const auto dt = static_cast<double>(t1 - t0);
   auto time_at = [&](double b) {
     const double t = static_cast<double>(t0) + (b - v0) / (v1 - v0) * dt;
     return std::clamp(static_cast<std::uint64_t>(std::llround(t)), t0, t1);
