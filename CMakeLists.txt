@@ -16,6 +16,7 @@ option(GIMBAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
+include(cmake/subdirectories.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
