@@ -1,0 +1,5 @@
+# platform/sim/tick: the lock-step hal::TickWaiter (advances the simulated world and the
+# SimClock to each tick's deadline). Host only.
+add_library(gimbal_sim_tick src/sim_tick_waiter.cpp)
+target_include_directories(gimbal_sim_tick PUBLIC include)
+target_link_libraries(gimbal_sim_tick PUBLIC gimbal_hal gimbal_sim_clock PRIVATE gimbal_warnings)

@@ -1,0 +1,15 @@
+# tools/rt-latency: gimbal-rt-latency, the scheduler's wake-up lateness on CLOCK_MONOTONIC
+# against cyclictest in the same run (docs/performance.md). Host Linux only.
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The testable part: latency histograms and the parser of cyclictest's histogram output.
+add_library(gimbal_rt_latency src/latency_histogram.cpp src/cyclictest_output.cpp)
+target_include_directories(gimbal_rt_latency PUBLIC include)
+target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal_warnings)
+
+add_executable(gimbal-rt-latency src/main.cpp)
+target_link_libraries(gimbal-rt-latency PRIVATE gimbal_rt_latency gimbal_fw_scheduler
+  gimbal_platform_clock gimbal_linux_realtime CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  gimbal_warnings)
