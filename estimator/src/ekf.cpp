@@ -74,7 +74,8 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
     return EkfStatus::kNotInitialized;
   }
   if (!inc.dtheta_m_rad.allFinite() || !std::isfinite(inc.dt_s) || inc.dt_s <= 0.0 ||
-      !std::isfinite(inc.theta_m_rad)) {
+      !std::isfinite(inc.theta_m_rad) || !inc.extra_rate_psd_rad2_s.allFinite() ||
+      (inc.extra_rate_psd_rad2_s.array() < 0.0).any()) {
     return EkfStatus::kBadInput;
   }
   const double dt = inc.dt_s;
@@ -111,7 +112,9 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   const Mat3 p_pb = p_.topRightCorner<3, 3>();
   const Mat3 p_bb = p_.bottomRightCorner<3, 3>();
   const Mat3 a_pbb = a * p_bb;
-  const Mat3 q_pp = ct * (dt * q_n_ + q_b_.cwiseProduct(i_g2)).asDiagonal() * ct.transpose();
+  const Mat3 q_pp =
+      ct * (dt * (q_n_ + inc.extra_rate_psd_rad2_s) + q_b_.cwiseProduct(i_g2)).asDiagonal() *
+      ct.transpose();
   const Mat3 q_pb = ct * q_b_.cwiseProduct(i_ge).asDiagonal();
   const Mat3 q_bb = q_b_.cwiseProduct(i_e2).asDiagonal();
   const Mat3 pb_a = p_pb * a.transpose();
@@ -124,7 +127,13 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   return EkfStatus::kOk;
 }
 
-UpdateResult AttitudeBiasEkf::update(const AttitudeMeasurement& z) {
+UpdateResult AttitudeBiasEkf::update(const AttitudeMeasurement& z) { return update_impl(z, true); }
+
+UpdateResult AttitudeBiasEkf::update_attitude_only(const AttitudeMeasurement& z) {
+  return update_impl(z, false);
+}
+
+UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool estimate_bias) {
   UpdateResult r;
   if (!initialized_) {
     return r;
@@ -151,7 +160,12 @@ UpdateResult AttitudeBiasEkf::update(const AttitudeMeasurement& z) {
 
   // K = P H^T S^-1 with H = [I 0].
   const Eigen::Matrix<double, 6, 3> ph = p_.leftCols<3>();
-  const Eigen::Matrix<double, 6, 3> k = llt.solve(ph.transpose()).transpose();
+  Eigen::Matrix<double, 6, 3> k = llt.solve(ph.transpose()).transpose();
+  if (!estimate_bias) {
+    // Schmidt update: the bias rows of the gain are zero, so db = 0 and, with the Joseph form
+    // below, P_bb stays as it was while P_pp and P_pb follow the suboptimal gain.
+    k.bottomRows<3>().setZero();
+  }
   const Vec6 dx = k * r.innovation_rad;
 
   // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T.

@@ -4,3 +4,6 @@ gimbal_add_test(closed_loop_tests
 gimbal_add_test(driver_loop_tests
   SOURCES driver_loop_test.cpp
   LIBS gimbal_closed_loop gimbal_sim_clock gimbal_sim_torque gimbal_sim_ins gimbal_sim_can)
+gimbal_add_test(latency_compensation_tests
+  SOURCES latency_compensation_test.cpp
+  LIBS gimbal_closed_loop)

@@ -10,7 +10,7 @@ add_library(gimbal_closed_loop
 )
 target_include_directories(gimbal_closed_loop PUBLIC include)
 target_link_libraries(gimbal_closed_loop
-  PUBLIC gimbal_scenario gimbal_plant gimbal_control gimbal_estimator nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC gimbal_scenario gimbal_plant gimbal_control gimbal_estimator gimbal_fw_estimation nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE gimbal_warnings)
 # The run through platform/sim and the real drivers (driver_loop.hpp).
 target_link_libraries(gimbal_closed_loop

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <optional>
+#include <vector>
 
 #include "gimbal/closed_loop/joint_rate_filter.hpp"
 #include "gimbal/closed_loop/loop_steps.hpp"
@@ -11,12 +12,24 @@
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf.hpp"
+#include "gimbal/firmware/estimation/fusion_estimator.hpp"
 #include "gimbal/plant/integrator.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
 #include "gimbal/scenario/sensors/encoder_model.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
 
 namespace gimbal::loop {
+
+static_assert(sim::kMaxFusionHistorySteps == fw::kMaxHistorySteps,
+              "the config's fusion.history_steps range must be the firmware's");
+
+namespace {
+
+/// Simulation seconds to the estimator's ns time base (the same mapping for the step times
+/// and the INS validity times, so that a message valid at a tick is valid at that step).
+std::uint64_t to_ns(double t_s) { return static_cast<std::uint64_t>(std::llround(t_s * 1e9)); }
+
+}  // namespace
 
 std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& config,
                                                       const RunOptions& options) {
@@ -43,10 +56,15 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
       ctl::StabilizerStatus::kOk) {
     return std::unexpected("controller: configuration refused (rate, gains, limits or model)");
   }
-  est::AttitudeBiasEkf ekf;
-  if (ekf.configure(config.estimator) != est::EkfStatus::kOk) {
+  fw::FusionConfig fusion_config;
+  fusion_config.latency_compensation = config.fusion.latency_compensation;
+  fusion_config.history_steps = config.fusion.history_steps;
+  fusion_config.step_period_ns = to_ns(T * steps_per_est);
+  fw::FusionEstimator fusion;
+  if (!fusion.configure(config.estimator, fusion_config)) {
     return std::unexpected("estimator: configuration refused");
   }
+  const est::AttitudeBiasEkf& ekf = fusion.ekf();
   JointRateFilter joint_rates(kJointRateCutoff_hz, 1.0 / T);
 
   plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
@@ -65,7 +83,10 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   double last_nis = 0.0;
 
   std::optional<sim::InsSample> latest_ins;
-  std::optional<sim::InsSample> pending_ins;
+  // Messages received since the last estimator tick, fused (in arrival order) after its
+  // propagation; more than one only when the INS is faster than the estimator.
+  std::vector<sim::InsSample> pending_ins;
+  pending_ins.reserve(8);
   est::Vec3 increment = est::Vec3::Zero();
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
 
@@ -81,32 +102,36 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     bool aligned_now = false;
     if (auto msg = ins.poll(t, motion)) {
       latest_ins = *msg;
-      if (!ekf.initialized()) {
-        if (ekf.initialize({msg->roll_rad, msg->pitch_rad, msg->yaw_rad, enc}) !=
+      if (!fusion.aligned()) {
+        if (fusion.align(to_ns(t), {msg->roll_rad, msg->pitch_rad, msg->yaw_rad}, enc) !=
             est::EkfStatus::kOk) {
           return std::unexpected(diverged(t, "the first attitude measurement"));
         }
         increment.setZero();
         aligned_now = true;
       } else {
-        pending_ins = *msg;
+        pending_ins.push_back(*msg);
       }
     }
 
-    // 2. Estimator tick: propagate over [t_k - T_est, t_k), then fuse what arrived by t_k.
-    if (k > 0 && k % static_cast<std::uint64_t>(steps_per_est) == 0 && ekf.initialized() &&
+    // 2. Estimator tick: propagate over [t_k - T_est, t_k), then fuse what arrived by t_k,
+    //    each message at its validity time (fusion.latency_compensation) or at t_k.
+    if (k > 0 && k % static_cast<std::uint64_t>(steps_per_est) == 0 && fusion.aligned() &&
         !aligned_now) {
-      if (ekf.propagate({increment, T * steps_per_est, enc.theta_m_rad}) != est::EkfStatus::kOk) {
+      if (fusion.propagate(to_ns(t), {increment, T * steps_per_est, enc.theta_m_rad}, enc) !=
+          est::EkfStatus::kOk) {
         return std::unexpected(diverged(t, "the estimator's rate increment"));
       }
       increment.setZero();
-      if (pending_ins) {
-        const est::UpdateResult r =
-            ekf.update({pending_ins->roll_rad, pending_ins->pitch_rad, pending_ins->yaw_rad, enc});
-        (r.accepted ? s.updates_accepted : s.updates_rejected) += 1;
-        last_nis = r.nis;
-        pending_ins.reset();
+      for (const sim::InsSample& m : pending_ins) {
+        const fw::FuseOutcome r =
+            fusion.fuse(to_ns(m.validity_time_s), {m.roll_rad, m.pitch_rad, m.yaw_rad});
+        if (r.verdict == fw::FuseVerdict::kFused || r.verdict == fw::FuseVerdict::kGated) {
+          (r.verdict == fw::FuseVerdict::kFused ? s.updates_accepted : s.updates_rejected) += 1;
+          last_nis = r.update.nis;
+        }
       }
+      pending_ins.clear();
       if (!ekf.C_n_m().allFinite() || !ekf.covariance().allFinite()) {
         return std::unexpected(diverged(t, "the estimator state"));
       }

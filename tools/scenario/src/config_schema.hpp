@@ -207,6 +207,11 @@ void visit_config(V& v, Cfg& c) {
   });
   v.section("plant", [&] { visit_plant(v, c.plant); });
   v.section("estimator", [&] { visit_estimator(v, c.estimator); });
+  v.section("fusion", [&] {
+    v.boolean("latency_compensation", c.fusion.latency_compensation);
+    v.integer("history_steps", c.fusion.history_steps, std::int64_t{1},
+              std::int64_t{kMaxFusionHistorySteps});
+  });
   v.section("controller", [&] { visit_controller(v, c.controller); });
 }
 

@@ -215,6 +215,19 @@ void check_cross_field(Validator& v, const SimConfig& c) {
           "below 90 deg (got " +
               format_double(peak) + ")");
   }
+  // The history must reach back to a message's validity time: the latency plus the wait for
+  // the next estimator tick (one period).
+  if (c.fusion.latency_compensation && s.estimator_rate_hz > 0.0 &&
+      c.sensors.ins.latency_s >= 0.0) {
+    const double needed_steps =
+        std::ceil(c.sensors.ins.latency_s * s.estimator_rate_hz - 1e-9) + 1.0;
+    if (static_cast<double>(c.fusion.history_steps) < needed_steps) {
+      v.add("fusion.history_steps",
+            "the history must cover sensors.ins.latency_s plus one estimator period: at least " +
+                bound(needed_steps) + " steps at scenario.estimator_rate_hz (got " +
+                std::to_string(c.fusion.history_steps) + ")");
+    }
+  }
   check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
   check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
   // Derived copies (apply_derived).

@@ -30,6 +30,10 @@ struct RateIncrement {
   Vec3 dtheta_m_rad = Vec3::Zero();  ///< int w_m_0_m dt: x from eq. (4) with the raw r_m, y,z DTG
   double dt_s = 0.0;
   double theta_m_rad = 0.0;  ///< elevation over the period (for T)
+  /// White rate noise over this period on top of the configured one, PSD per raw axis
+  /// (rad^2/s). Zero normally; the firmware sets x while eq. (4) has no INS p, q (an INS
+  /// silence), so the covariance grows with the roll error it cannot see.
+  Vec3 extra_rate_psd_rad2_s = Vec3::Zero();
 };
 
 struct UpdateResult {
@@ -51,6 +55,12 @@ class AttitudeBiasEkf {
   [[nodiscard]] EkfStatus propagate(const RateIncrement& inc);
   /// Measurement update (22)-(26), Joseph form, then the error-state reset.
   [[nodiscard]] UpdateResult update(const AttitudeMeasurement& z);
+  /// The same update with the bias rows of the gain set to zero (a Schmidt, "consider" update):
+  /// the attitude is corrected exactly as update() would correct it, the bias estimate and the
+  /// bias covariance are left untouched, and the Joseph form keeps P the covariance of this
+  /// suboptimal gain. The innovation gate applies as in update(). Used for the first fusion
+  /// after an INS gap (docs/firmware/estimation.md).
+  [[nodiscard]] UpdateResult update_attitude_only(const AttitudeMeasurement& z);
   /// Forget the bias estimate (operator "bias reset"): b_hat = 0, bias covariance = prior.
   void reset_bias();
 
@@ -76,6 +86,8 @@ class AttitudeBiasEkf {
   Vec3 w_ie_n_rad_s_ = Vec3::Zero();
   Vec3 q_n_ = Vec3::Zero();  ///< white rate noise PSD per axis
   Vec3 q_b_ = Vec3::Zero();  ///< bias driving noise PSD per axis
+  [[nodiscard]] UpdateResult update_impl(const AttitudeMeasurement& z, bool estimate_bias);
+
   bool configured_ = false;
   bool initialized_ = false;
 };

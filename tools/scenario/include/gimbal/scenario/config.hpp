@@ -15,6 +15,7 @@
 // copies disagree.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <expected>
 #include <filesystem>
@@ -57,13 +58,31 @@ struct SensorsConfig {
   bool operator==(const SensorsConfig&) const = default;
 };
 
+/// The largest history the firmware's FusionEstimator holds (gimbal::fw::kMaxHistorySteps;
+/// closed_loop.cpp checks that the two agree).
+inline constexpr std::uint32_t kMaxFusionHistorySteps = 64;
+
+/// How the estimator fuses the INS (docs/firmware/estimation.md): at each message's validity
+/// time from a history of history_steps estimator steps, or (off) at the last step on arrival,
+/// as the paper does.
+struct FusionSettings {
+  bool latency_compensation = true;
+  std::uint32_t history_steps = 32;  ///< 1 .. kMaxFusionHistorySteps
+  bool operator==(const FusionSettings&) const = default;
+};
+
 struct SimConfig {
   ScenarioConfig scenario;
   SensorsConfig sensors;
+  FusionSettings fusion;
   ctl::GimbalParams plant;
   est::EkfConfig estimator;
   ctl::StabilizerConfig controller;
 };
+
+/// Top-level TOML sections that belong to the gimbal-fw process (tools/fw_config) and that
+/// this loader leaves alone, so one file configures both programs.
+inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "realtime", "board"};
 
 /// The paper's values (derived fields applied).
 [[nodiscard]] SimConfig default_config();

@@ -1,0 +1,9 @@
+# The estimation task's fusion layer: INS latency compensation on a delayed horizon and the
+# INS-gap rule around the attitude and bias EKF (docs/firmware/estimation.md).
+add_library(gimbal_fw_estimation
+  src/fusion_estimator.cpp
+)
+target_include_directories(gimbal_fw_estimation PUBLIC include)
+target_link_libraries(gimbal_fw_estimation
+  PUBLIC gimbal_estimator
+  PRIVATE gimbal_core_flags gimbal_warnings)
