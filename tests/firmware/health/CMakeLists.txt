@@ -1,0 +1,3 @@
+gimbal_add_test(fw_health_tests
+  SOURCES health_ins_test.cpp health_sensors_test.cpp health_est_can_test.cpp
+  LIBS gimbal_fw_health)
