@@ -1,4 +1,3 @@
-add_subdirectory(plant)
-add_subdirectory(scenario)
-add_subdirectory(closed_loop)
-add_subdirectory(gimbal-sim)
+# Host-only tools; each subfolder with a CMakeLists.txt is added (plant, scenario, closed_loop,
+# lockstep, gimbal-sim, ...).
+gimbal_add_subdirectories()

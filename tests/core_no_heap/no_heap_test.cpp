@@ -8,64 +8,21 @@
 #include <cstdlib>
 #include <new>
 
+#include "alloc_counter.hpp"
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void count() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t n);                 // NOLINT(bugprone-reserved-identifier)
-void* __real_calloc(std::size_t n, std::size_t s);  // NOLINT(bugprone-reserved-identifier)
-void* __real_realloc(void* p, std::size_t n);       // NOLINT(bugprone-reserved-identifier)
-void* __wrap_malloc(std::size_t n) {                // NOLINT(bugprone-reserved-identifier)
-  count();
-  return __real_malloc(n);
-}
-void* __wrap_calloc(std::size_t n, std::size_t s) {  // NOLINT(bugprone-reserved-identifier)
-  count();
-  return __real_calloc(n, s);
-}
-void* __wrap_realloc(void* p, std::size_t n) {  // NOLINT(bugprone-reserved-identifier)
-  count();
-  return __real_realloc(p, n);
-}
-}
-
-// The replacement pair allocates with malloc and frees with free; GCC's mismatch warning does
-// not see that new here is malloc.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace gimbal {
 namespace {
 
 TEST(CoreNoHeap, CountingSeesAnAllocation) {
   // The instrument works: a heap allocation inside the window is counted.
-  g_allocations = 0;
-  g_counting = true;
+  gimbal::testing::start_counting_allocations();
   void* volatile p = std::malloc(16);  // volatile: GCC may elide an unused malloc/free pair
-  g_counting = false;
+  const long n = gimbal::testing::stop_counting_allocations();
   std::free(p);
-  EXPECT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ(n, 1);
 }
 
 TEST(CoreNoHeap, EstimatorAndStabilizerCyclesAllocateNothing) {
@@ -79,8 +36,7 @@ TEST(CoreNoHeap, EstimatorAndStabilizerCyclesAllocateNothing) {
       stab.configure(ctl::StabilizerConfig{}, ctl::linearize_at_paper_point(ctl::GimbalParams{})),
       ctl::StabilizerStatus::kOk);
 
-  g_allocations = 0;
-  g_counting = true;
+  gimbal::testing::start_counting_allocations();
   double sink = 0.0;
   for (int k = 0; k < 10000; ++k) {
     const est::Vec3 inc(1e-5 * (k % 7), -2e-6, 3e-6);
@@ -95,8 +51,7 @@ TEST(CoreNoHeap, EstimatorAndStabilizerCyclesAllocateNothing) {
     const ctl::StabilizerOutput u = stab.step(in);
     sink += r.nis + u.tau_a_N_m;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(gimbal::testing::stop_counting_allocations(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 

@@ -39,25 +39,8 @@ constexpr std::size_t kMaxFramesPerDrain = 64;
 constexpr std::size_t kCanRxQueue = 64;
 
 std::optional<dtg::Odr> odr_for(std::uint64_t period_ns) {
-  for (dtg::Odr o : {dtg::Odr::k500Hz, dtg::Odr::k1000Hz, dtg::Odr::k2000Hz, dtg::Odr::k4000Hz}) {
-    if (dtg::odr_period_ns(o) == period_ns) {
-      return o;
-    }
-  }
-  return std::nullopt;
-}
-
-/// The widest anti-alias filter the device accepts at this ODR (bandwidth <= ODR / 4).
-dtg::Filter filter_for(dtg::Odr odr) {
-  const std::uint64_t odr_hz = 1'000'000'000ULL / dtg::odr_period_ns(odr);
-  dtg::Filter best = dtg::Filter::k125Hz;
-  for (dtg::Filter f :
-       {dtg::Filter::k125Hz, dtg::Filter::k250Hz, dtg::Filter::k500Hz, dtg::Filter::k1000Hz}) {
-    if (4ULL * dtg::filter_bandwidth_hz(f) <= odr_hz) {
-      best = f;
-    }
-  }
-  return best;
+  dtg::Odr o{};
+  return dtg::odr_for_period_ns(period_ns, o) ? std::optional<dtg::Odr>(o) : std::nullopt;
 }
 
 double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
@@ -189,7 +172,7 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
   // Firmware side: drivers, estimator, controller.
   dtg::DtgDriverConfig dtg_cfg;
   dtg_cfg.odr = *odr;
-  dtg_cfg.filter = filter_for(*odr);
+  dtg_cfg.filter = dtg::widest_filter_for(*odr);
   dtg::DtgDriver dtg_drv(dtg_dev, dtg_cfg);
   enc::EncoderDriver enc_drv(enc_src, enc_cfg);
   can::GimbalReceiver can_rx;

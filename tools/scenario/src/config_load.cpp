@@ -58,8 +58,14 @@ class Loader {
 
   [[nodiscard]] std::vector<std::string>& errors() { return errors_; }
 
-  /// Reports the unknown keys of the root table.
-  void finish() { check_unknown(frames_.back()); }
+  /// Reports the unknown keys of the root table. The sections of the gimbal-fw process
+  /// (kHostSections) are left to its own loader (tools/fw_config).
+  void finish() {
+    for (const std::string_view s : kHostSections) {
+      frames_.back().used.push_back(s);
+    }
+    check_unknown(frames_.back());
+  }
 
   template <class F>
   void section(std::string_view key, F&& fn) {

@@ -45,6 +45,9 @@ class TorqueOutput {
   [[nodiscard]] Status enable(bool on) {
     Status s = DoEnable(on);
     enabled_ = on && s.has_value();
+    if (!enabled_) {
+      last_ = {};
+    }
     return s;
   }
 
@@ -54,6 +57,7 @@ class TorqueOutput {
     }
     if (!std::isfinite(c.tau_a_N_m) || !std::isfinite(c.tau_e_N_m)) {
       ++counters_.rejected;
+      last_ = {};
       (void)DoCommand({});
       return std::unexpected(Error::kInvalidArgument);
     }
@@ -65,11 +69,17 @@ class TorqueOutput {
     Status s = DoCommand(clamped);
     if (!s) {
       enabled_ = false;  // a failed write disables the outputs (the contract above)
+      last_ = {};
+    } else {
+      last_ = clamped;
     }
     return s;
   }
 
   [[nodiscard]] bool enabled() const { return enabled_; }
+  /// The torque last written (after the limits); zero while disabled or after a failed or
+  /// rejected command.
+  [[nodiscard]] const TorqueCommand& commanded() const { return last_; }
   [[nodiscard]] const TorqueCounters& counters() const { return counters_; }
 
  private:
@@ -79,6 +89,7 @@ class TorqueOutput {
   double max_a_ = 0.0;
   double max_e_ = 0.0;
   bool enabled_ = false;
+  TorqueCommand last_{};
   TorqueCounters counters_{};
 };
 

@@ -58,6 +58,27 @@ enum class Filter : std::uint8_t { k125Hz = 0, k250Hz = 1, k500Hz = 2, k1000Hz =
 [[nodiscard]] constexpr std::uint32_t filter_bandwidth_hz(Filter f) {
   return 125U << static_cast<unsigned>(f);
 }
+/// The output data rate whose period is period_ns, if any (writes it to out).
+[[nodiscard]] constexpr bool odr_for_period_ns(std::uint64_t period_ns, Odr& out) {
+  for (Odr o : {Odr::k500Hz, Odr::k1000Hz, Odr::k2000Hz, Odr::k4000Hz}) {
+    if (odr_period_ns(o) == period_ns) {
+      out = o;
+      return true;
+    }
+  }
+  return false;
+}
+/// The widest anti-alias filter the device accepts at an ODR (bandwidth <= ODR / 4).
+[[nodiscard]] constexpr Filter widest_filter_for(Odr odr) {
+  const std::uint64_t odr_hz = 1'000'000'000ULL / odr_period_ns(odr);
+  Filter best = Filter::k125Hz;
+  for (Filter f : {Filter::k125Hz, Filter::k250Hz, Filter::k500Hz, Filter::k1000Hz}) {
+    if (4ULL * filter_bandwidth_hz(f) <= odr_hz) {
+      best = f;
+    }
+  }
+  return best;
+}
 
 /// Status word bits. Bits 12..15 always read kStatusMarker.
 namespace status {

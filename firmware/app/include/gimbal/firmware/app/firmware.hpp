@@ -1,0 +1,248 @@
+// The firmware application: the drivers, the estimator, guidance and the stabilizer wired into
+// four fixed-rate tasks on one scheduler (docs/firmware/app.md).
+//
+//   inner     (2 kHz)  CAN drain (bounded) -> commands, INS samples; DTG read; encoders;
+//                      eq. (4); bias correction; guidance; PI with dynamic inversion; torque out;
+//                      fast health (DTG, encoders, saturation); mode step
+//   estimator (200 Hz) align / propagate the increments / fuse each INS sample at its
+//                      validity time; the estimator-input frames (GMB_Est*)
+//   telemetry (50 Hz)  GMB_Tlm* frames: attitude, biases and sigmas, joints, mode, health,
+//                      timing
+//   health    (10 Hz)  INS silence and validity, CAN errors and bus-off, overruns; reactions
+//                      (SAFE, coast, realign, bus recovery)
+// In one tick the tasks run in that order, so the estimator sees the increment through this
+// tick's DTG sample, and telemetry the estimate of this tick.
+//
+// Portable: every device comes in through a hal interface, time from the injected clock, no
+// heap (drivers are built in place at start()), no exceptions.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <expected>
+#include <optional>
+
+#include "gimbal/control/joint_rate_filter.hpp"
+#include "gimbal/control/stabilizer.hpp"
+#include "gimbal/drivers/can/codec.hpp"
+#include "gimbal/drivers/can/ins_sample.hpp"
+#include "gimbal/drivers/can/receiver.hpp"
+#include "gimbal/drivers/dtg/dtg_driver.hpp"
+#include "gimbal/drivers/encoder/encoder_driver.hpp"
+#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/guidance/guidance.hpp"
+#include "gimbal/firmware/health/health_monitor.hpp"
+#include "gimbal/firmware/modes/mode_machine.hpp"
+#include "gimbal/firmware/scheduler/scheduler.hpp"
+#include "gimbal/hal/can_bus.hpp"
+#include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/gpio_edges.hpp"
+#include "gimbal/hal/spi_device.hpp"
+#include "gimbal/hal/torque_output.hpp"
+
+namespace gimbal::fw {
+
+struct FirmwareDevices {
+  hal::SpiDevice& dtg_spi;
+  hal::GpioEdgeSource& encoder_edges;
+  hal::CanBus& can;
+  hal::TorqueOutput& torque;
+  hal::MonotonicClock& clock;
+};
+
+enum class StartError : std::uint8_t {
+  kBadConfig,     ///< validate() refused it (see problem())
+  kEncoderInit,   ///< the encoder driver refused its config or could not read the lines
+  kStabilizer,    ///< the controller refused its config or the model
+  kEstimator,     ///< the EKF or the fusion refused its config
+  kGuidance,      ///< guidance refused its config
+  kHealth,        ///< the health monitor refused its config
+  kScheduler,     ///< the scheduler refused the rates
+  kTorqueLimits,  ///< the amplifiers refused the limits
+  kCanFilters,    ///< the CAN bus refused the receive filters
+};
+[[nodiscard]] const char* to_string(StartError e);
+
+/// What the inner loop read and commanded on its last tick.
+struct InnerState {
+  est::JointAngles encoders{};  ///< unwrapped, continuous angles
+  bool encoders_valid = false;
+  ctl::JointRateEstimate joint_rates{};
+  double psi_t_rate_rad_s = 0.0;
+  est::Vec3 raw_w_m_0_m_rad_s = est::Vec3::Zero();   ///< [p_m eq. 4, q_m, r_m] before correction
+  est::Vec3 loop_w_m_0_m_rad_s = est::Vec3::Zero();  ///< what the PI used
+  RateSetpoint setpoint{};
+  hal::TorqueCommand torque{};  ///< applied (after the amplifier's limits)
+  bool saturated_a = false;
+  bool saturated_e = false;
+  bool dtg_valid = false;
+  std::uint32_t dtg_consecutive_invalid = 0;
+  std::uint32_t encoder_consecutive_invalid = 0;
+};
+
+struct FirmwareCounters {
+  std::uint64_t inner_runs = 0;
+  std::uint64_t estimator_runs = 0;
+  std::uint64_t telemetry_runs = 0;
+  std::uint64_t health_runs = 0;
+  std::uint64_t can_frames_read = 0;
+  std::uint64_t can_budget_exhausted = 0;  ///< ticks that read their whole budget
+  std::uint64_t ins_samples = 0;           ///< complete INS samples assembled
+  std::uint64_t ins_unusable = 0;          ///< samples whose validity bits forbid fusion
+  std::uint64_t ins_queue_overflows = 0;   ///< samples dropped before the estimator saw them
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected = 0;  ///< by the mode machine or at the CAN checks
+  std::uint64_t aligns = 0;
+  std::uint64_t bias_resets = 0;
+  std::uint64_t driver_restarts = 0;
+  std::uint64_t can_recoveries = 0;
+  std::uint64_t tx_frames = 0;
+  std::uint64_t tx_failures = 0;  ///< frames the bus refused (queue full, bus-off)
+  std::uint64_t torque_failures = 0;
+  std::uint64_t dtg_held_ticks = 0;      ///< DTG reads without a valid sample (rate held)
+  std::uint64_t encoder_held_ticks = 0;  ///< encoder reads not valid (angles held)
+  std::uint64_t stabilizer_bad_input = 0;
+};
+
+class Firmware {
+ public:
+  explicit Firmware(const FirmwareDevices& devices);
+  Firmware(const Firmware&) = delete;
+  Firmware& operator=(const Firmware&) = delete;
+
+  /// Builds the drivers, configures every part and registers the tasks; the scheduler's
+  /// grid starts at the clock's now + one period. min_period_ns: the platform waiter's.
+  [[nodiscard]] std::expected<void, StartError> start(const FirmwareConfig& config,
+                                                      std::uint64_t min_period_ns);
+  [[nodiscard]] const ConfigProblem& problem() const { return problem_; }
+
+  [[nodiscard]] Scheduler& scheduler() { return scheduler_; }
+  [[nodiscard]] const Scheduler& scheduler() const { return scheduler_; }
+
+  // The tasks (the scheduler calls them; public for tests).
+  void inner_task(const TickInfo& tick);
+  void estimator_task(const TickInfo& tick);
+  void telemetry_task(const TickInfo& tick);
+  void health_task(const TickInfo& tick);
+
+  [[nodiscard]] Mode mode() const { return modes_.mode(); }
+  [[nodiscard]] const ModeMachine& modes() const { return modes_; }
+  [[nodiscard]] const HealthMonitor& health() const { return health_; }
+  [[nodiscard]] const FusionEstimator& estimator() const { return estimator_; }
+  [[nodiscard]] const Guidance& guidance() const { return guidance_; }
+  [[nodiscard]] const InnerState& inner() const { return inner_; }
+  [[nodiscard]] const FirmwareCounters& counters() const { return counters_; }
+  [[nodiscard]] const drivers::can::GimbalReceiver& receiver() const { return receiver_; }
+  [[nodiscard]] const drivers::dtg::DtgDriver* dtg() const { return dtg_ ? &*dtg_ : nullptr; }
+  [[nodiscard]] const drivers::encoder::EncoderDriver* encoders() const {
+    return encoders_ ? &*encoders_ : nullptr;
+  }
+  [[nodiscard]] drivers::can::CmdResult last_command_result() const { return last_cmd_result_; }
+  [[nodiscard]] const FirmwareConfig& config() const { return config_; }
+  [[nodiscard]] double last_nis() const { return last_nis_; }
+  [[nodiscard]] bool aligned() const { return estimator_.aligned() && !align_requested_; }
+
+  /// Task indices in the scheduler (registration order).
+  static constexpr std::size_t kInnerTask = 0;
+  static constexpr std::size_t kEstimatorTask = 1;
+  static constexpr std::size_t kTelemetryTask = 2;
+  static constexpr std::size_t kHealthTask = 3;
+
+ private:
+  template <void (Firmware::*Method)(const TickInfo&)>
+  class MemberTask final : public Task {
+   public:
+    explicit MemberTask(Firmware& fw) : fw_(fw) {}
+    void run(const TickInfo& tick) override { (fw_.*Method)(tick); }
+
+   private:
+    Firmware& fw_;
+  };
+
+  static constexpr std::size_t kInsQueue = 8;
+
+  void read_can(std::uint64_t now_ns);
+  void handle_commands(std::uint64_t now_ns);
+  void read_dtg(const TickInfo& tick, std::uint64_t now_ns);
+  void read_encoders(std::uint64_t now_ns);
+  void run_loop(std::uint64_t now_ns);
+  void apply_mode_outputs(std::uint64_t now_ns);
+  [[nodiscard]] ModeConditions mode_conditions() const;
+  [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
+  [[nodiscard]] bool ins_fresh(std::uint64_t now_ns) const;
+  void publish_estimator_inputs(std::uint64_t step_ns, bool fused, std::uint64_t validity_ns,
+                                std::uint64_t rx_ns);
+  template <class Msg>
+  void send(const Msg& m);
+  void restart_drivers(std::uint64_t now_ns);
+
+  FirmwareDevices dev_;
+  FirmwareConfig config_{};
+  ConfigProblem problem_{};
+  bool started_ = false;
+  std::uint64_t start_ns_ = 0;
+  std::uint64_t inner_period_ns_ = 0;
+  std::uint64_t estimator_period_ns_ = 0;
+  std::uint32_t dtg_divider_ = 1;
+
+  std::optional<drivers::dtg::DtgDriver> dtg_;
+  std::optional<drivers::encoder::EncoderDriver> encoders_;
+  drivers::can::GimbalReceiver receiver_;
+  drivers::can::InsSampleAssembler assembler_;
+  drivers::can::GimbalTransmitter transmitter_;
+  FusionEstimator estimator_;
+  ctl::Stabilizer stabilizer_;
+  std::optional<ctl::JointRateFilter> joint_rate_filter_;
+  std::optional<ctl::JointRateFilter> turret_rate_filter_;
+  Guidance guidance_;
+  ModeMachine modes_;
+  HealthMonitor health_;
+  Scheduler scheduler_;
+  MemberTask<&Firmware::inner_task> inner_runner_{*this};
+  MemberTask<&Firmware::estimator_task> estimator_runner_{*this};
+  MemberTask<&Firmware::telemetry_task> telemetry_runner_{*this};
+  MemberTask<&Firmware::health_task> health_runner_{*this};
+
+  // Inner-loop state.
+  InnerState inner_{};
+  std::array<double, 3> last_wrapped_{};  ///< encoder readings in [-pi, pi), for unwrapping
+  bool have_encoders_ = false;
+  bool drivers_up_ = false;  ///< the drivers have been ready since the last (re)start
+  double held_q_rad_s_ = 0.0;
+  double held_r_rad_s_ = 0.0;
+  est::Vec3 increment_rad_ = est::Vec3::Zero();  ///< int raw w dt since the last estimator step
+  std::uint32_t step_ticks_ = 0;                 ///< inner ticks since the last estimator step
+  std::uint32_t step_ticks_no_ins_rates_ = 0;    ///< of which eq. (4) had no INS p, q
+  double dtg_dtheta_q_rad_ = 0.0;                ///< DTG increments since the last step
+  double dtg_dtheta_r_rad_ = 0.0;
+
+  // INS.
+  drivers::can::InsSample latest_ins_{};
+  bool have_ins_ = false;
+  std::uint64_t ins_last_rx_ns_ = 0;
+  std::array<drivers::can::InsSample, kInsQueue> ins_queue_{};
+  std::size_t ins_queue_size_ = 0;
+  std::uint64_t ins_rejects_seen_ = 0;
+
+  // Estimator.
+  bool align_requested_ = true;
+  std::uint32_t estimator_step_ = 0;
+  std::uint64_t last_step_ns_ = 0;
+  bool last_fused_ = false;
+  double last_nis_ = 0.0;
+
+  // Commands.
+  std::uint32_t cmd_mode_updates_ = 0;
+  std::uint32_t cmd_cage_updates_ = 0;
+  std::uint32_t cmd_can_rejects_seen_ = 0;
+  std::uint32_t cmd_can_range_seen_ = 0;
+  drivers::can::CmdResult last_cmd_result_ = drivers::can::CmdResult::kNone;
+
+  // Health inputs.
+  std::uint64_t can_recover_last_ns_ = 0;
+
+  FirmwareCounters counters_{};
+};
+
+}  // namespace gimbal::fw

@@ -1,0 +1,79 @@
+// Everything the firmware needs to start: the task rates, the overrun policy, the firmware's
+// model of the gimbal, the estimator, fusion, guidance, health and driver settings
+// (docs/firmware/app.md). Plain values with defaults that run the paper's scenario; the host
+// builds it from TOML (tools/fw_config), the board from its config file, a bare-metal image
+// from constants. validate() refuses an impossible config with the field and the reason.
+#pragma once
+
+#include <cstdint>
+#include <expected>
+
+#include "gimbal/control/gimbal_params.hpp"
+#include "gimbal/control/stabilizer.hpp"
+#include "gimbal/drivers/can/receiver.hpp"
+#include "gimbal/drivers/dtg/dtg_driver.hpp"
+#include "gimbal/drivers/encoder/encoder_config.hpp"
+#include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/guidance/guidance.hpp"
+#include "gimbal/firmware/health/health_monitor.hpp"
+#include "gimbal/firmware/scheduler/scheduler.hpp"
+
+namespace gimbal::fw {
+
+/// Task rates. The inner rate is the scheduler's tick; every other rate must divide it.
+struct TaskRates {
+  std::uint32_t inner_hz = 2000;     ///< DTG read, bias correction, guidance, PI, torque out
+  std::uint32_t estimator_hz = 200;  ///< propagation, INS fusion, estimator-input frames
+  std::uint32_t telemetry_hz = 50;   ///< GMB_Tlm* frames
+  std::uint32_t health_hz = 10;      ///< slow health checks and their reactions
+};
+
+struct FirmwareConfig {
+  TaskRates rates;
+  OverrunPolicy overrun_policy = OverrunPolicy::kSkip;
+  std::uint32_t fatal_consecutive_overruns = 10;  ///< 0: never fatal
+
+  ctl::GimbalParams model;           ///< the firmware's model of the gimbal (eq. 29-31)
+  ctl::StabilizerConfig controller;  ///< rate_hz is set from rates.inner_hz
+  est::EkfConfig estimator;          ///< rate_hz is set from rates.estimator_hz
+  FusionConfig fusion;               ///< step_period_ns is set from rates.estimator_hz
+  GuidanceConfig guidance;
+  HealthConfig health;
+
+  drivers::dtg::DtgDriverConfig dtg;  ///< its ODR must divide the inner rate
+  drivers::encoder::EncoderDriverConfig encoders;
+  drivers::can::RxConfig can_rx;
+
+  /// While eq. (4) has no INS p, q (an INS silence), the roll rate of m misses the vehicle's
+  /// part: the estimator is told so as white rate noise of this PSD on its x axis (rad^2/s;
+  /// 1e-3 is a 0.1 rad/s roll-rate error with a 0.1 s correlation time), so that its roll
+  /// covariance grows and the first INS sample after the silence passes the gate.
+  double ins_outage_roll_rate_psd_rad2_s = 1e-3;
+  double joint_rate_cutoff_hz = 20.0;         ///< encoder joint-rate low-pass (eq. 30's A' x)
+  std::uint32_t can_rx_budget_per_tick = 16;  ///< frames read per inner tick at most
+  bool publish_estimator_inputs = true;       ///< GMB_Est* frames at the estimator rate
+  /// false: the estimator runs and reports, but the inner loop does not subtract its bias
+  /// (the paper's Fig. 4 run).
+  bool bias_correction = true;
+};
+
+/// The first problem found: the config field and what is wrong with it (static strings).
+struct ConfigProblem {
+  const char* field = "";
+  const char* message = "";
+};
+
+/// Copies the rates into the sub-configs that carry them (controller.rate_hz,
+/// estimator.rate_hz, fusion.step_period_ns).
+void apply_derived(FirmwareConfig& config);
+
+/// Checks the rates against each other and against min_period_ns (the shortest period the
+/// platform's clock keeps), then every sub-config. Call after apply_derived().
+[[nodiscard]] std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
+                                                          std::uint64_t min_period_ns);
+
+/// Inner ticks per DTG output sample (the DTG is read every that many ticks).
+[[nodiscard]] std::uint32_t dtg_poll_divider(const FirmwareConfig& config);
+
+}  // namespace gimbal::fw

@@ -1,0 +1,96 @@
+#include "gimbal/firmware/app/firmware_config.hpp"
+
+#include <cmath>
+
+namespace gimbal::fw {
+
+namespace {
+
+constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
+
+std::unexpected<ConfigProblem> problem(const char* field, const char* message) {
+  return std::unexpected(ConfigProblem{field, message});
+}
+
+bool divides(std::uint32_t slow_hz, std::uint32_t fast_hz) {
+  return slow_hz > 0 && slow_hz <= fast_hz && fast_hz % slow_hz == 0;
+}
+
+}  // namespace
+
+void apply_derived(FirmwareConfig& config) {
+  config.controller.rate_hz = static_cast<double>(config.rates.inner_hz);
+  config.estimator.rate_hz = static_cast<double>(config.rates.estimator_hz);
+  if (config.rates.estimator_hz > 0) {
+    config.fusion.step_period_ns = kNsPerS / config.rates.estimator_hz;
+  }
+  config.guidance.latitude_rad = config.estimator.latitude_rad;
+}
+
+std::uint32_t dtg_poll_divider(const FirmwareConfig& config) {
+  const std::uint64_t odr_hz = kNsPerS / drivers::dtg::odr_period_ns(config.dtg.odr);
+  return odr_hz == 0 ? 1U : static_cast<std::uint32_t>(config.rates.inner_hz / odr_hz);
+}
+
+std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
+                                            std::uint64_t min_period_ns) {
+  const TaskRates& r = config.rates;
+  if (r.inner_hz == 0) {
+    return problem("rates.inner_hz", "must be > 0");
+  }
+  if (kNsPerS % r.inner_hz != 0) {
+    return problem("rates.inner_hz", "the inner period must be a whole number of nanoseconds");
+  }
+  const std::uint64_t period_ns = kNsPerS / r.inner_hz;
+  if (period_ns < min_period_ns) {
+    return problem("rates.inner_hz", "above what the platform's clock can keep");
+  }
+  if (!divides(r.estimator_hz, r.inner_hz)) {
+    return problem("rates.estimator_hz", "must be > 0 and divide the inner rate");
+  }
+  if (!divides(r.telemetry_hz, r.inner_hz)) {
+    return problem("rates.telemetry_hz", "must be > 0 and divide the inner rate");
+  }
+  if (!divides(r.health_hz, r.inner_hz)) {
+    return problem("rates.health_hz", "must be > 0 and divide the inner rate");
+  }
+  if (config.rates.estimator_hz > 0 && config.fusion.step_period_ns != kNsPerS / r.estimator_hz) {
+    return problem("fusion.step_period_ns", "not the estimator period (call apply_derived)");
+  }
+  if (config.controller.rate_hz != static_cast<double>(r.inner_hz) ||
+      config.estimator.rate_hz != static_cast<double>(r.estimator_hz)) {
+    return problem("rates", "controller or estimator rate differs (call apply_derived)");
+  }
+  if (!drivers::dtg::DtgDriver::valid_config(config.dtg)) {
+    return problem("dtg", "DTG driver settings out of range (docs/drivers/dtg.md)");
+  }
+  const std::uint64_t odr_period_ns = drivers::dtg::odr_period_ns(config.dtg.odr);
+  if (odr_period_ns < period_ns || odr_period_ns % period_ns != 0) {
+    return problem("dtg.odr", "the DTG output rate must divide the inner rate");
+  }
+  for (const drivers::encoder::EncoderConfig& e : config.encoders.encoders) {
+    if (!drivers::encoder::validate(e)) {
+      return problem("encoders", "encoder settings out of range (docs/drivers/encoder.md)");
+    }
+  }
+  if (config.can_rx.max_delta_counter < 1 || config.can_rx.max_delta_counter > 14) {
+    return problem("can_rx.max_delta_counter", "must be in 1..14");
+  }
+  if (config.can_rx_budget_per_tick == 0 || config.can_rx_budget_per_tick > 256) {
+    return problem("can_rx_budget_per_tick", "must be in 1..256");
+  }
+  if (!std::isfinite(config.joint_rate_cutoff_hz) || config.joint_rate_cutoff_hz <= 0.0 ||
+      config.joint_rate_cutoff_hz >= 0.5 * static_cast<double>(r.inner_hz)) {
+    return problem("joint_rate_cutoff_hz", "must be in (0, inner rate / 2)");
+  }
+  if (!std::isfinite(config.ins_outage_roll_rate_psd_rad2_s) ||
+      config.ins_outage_roll_rate_psd_rad2_s < 0.0) {
+    return problem("ins_outage_roll_rate_psd_rad2_s", "must be finite and >= 0");
+  }
+  if (config.fatal_consecutive_overruns > 1'000'000) {
+    return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
+  }
+  return {};
+}
+
+}  // namespace gimbal::fw

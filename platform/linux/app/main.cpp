@@ -1,0 +1,349 @@
+// gimbal-fw: the firmware as a Linux process (docs/firmware/app.md, "gimbal-fw").
+//
+//   --platform sim    the simulated DTG, encoders, amplifiers and plant in this process
+//                     (tools/lockstep SimBoard), in real time on CLOCK_MONOTONIC; the INS and
+//                     the host on the CAN interface given by --can (e.g. vcan0: gimbal-sim
+//                     --can vcan0 sends the scenario's INS), or, without --can, on a simulated
+//                     wire in process with the scenario's INS model
+//   --platform linux  the board's devices from the config's [board] section; a device that is
+//                     missing stops the start with its name
+//
+// Both run the same firmware/app on the same scheduler, with the real-time set-up of
+// [realtime] (a warning, not a failure, where the process lacks the rights). The run ends
+// after --duration seconds or on SIGINT/SIGTERM, and prints (and with --stats-json writes) the
+// loop timing, the estimator's state and the health counters.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <fmt/format.h>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gimbal/closed_loop/truth_figures.hpp"
+#include "gimbal/firmware/app/firmware.hpp"
+#include "gimbal/fw_config/host_config.hpp"
+#include "gimbal/lockstep/firmware_loop.hpp"
+#include "gimbal/lockstep/sim_board.hpp"
+#include "gimbal/platform/linux/gpiod_edge_source.hpp"
+#include "gimbal/platform/linux/monotonic_clock.hpp"
+#include "gimbal/platform/linux/pwm_torque_output.hpp"
+#include "gimbal/platform/linux/realtime.hpp"
+#include "gimbal/platform/linux/socketcan_bus.hpp"
+#include "gimbal/platform/linux/spidev_device.hpp"
+#include "gimbal/platform/linux/tick_waiter.hpp"
+
+namespace {
+
+using namespace gimbal;  // NOLINT(google-build-using-namespace): a main file
+namespace lx = platform::linux_os;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int /*sig*/) { g_stop.store(true); }
+
+struct Options {
+  std::string config_path;
+  std::string platform = "sim";
+  std::string can;
+  double duration_s = 0.0;
+  double start_at_unix_s = 0.0;
+  bool print_config = false;
+  bool quiet = false;
+  std::string stats_json;
+};
+
+/// CLOCK_MONOTONIC time of a CLOCK_REALTIME instant (both read now).
+std::uint64_t monotonic_of_unix(double unix_s) {
+  timespec rt{};
+  timespec mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  const double rt_now = static_cast<double>(rt.tv_sec) + 1e-9 * static_cast<double>(rt.tv_nsec);
+  const double mono_now =
+      static_cast<double>(mono.tv_sec) * 1e9 + static_cast<double>(mono.tv_nsec);
+  return static_cast<std::uint64_t>(std::llround(mono_now + (unix_s - rt_now) * 1e9));
+}
+
+double us(double ns) { return ns * 1e-3; }
+
+nlohmann::json timing_json(const fw::TimingStats& t) {
+  return {{"count", t.count},
+          {"min_us", us(static_cast<double>(t.count > 0 ? t.min_ns : 0))},
+          {"mean_us", us(t.mean_ns())},
+          {"p50_us", us(static_cast<double>(t.percentile_ns(50.0)))},
+          {"p99_us", us(static_cast<double>(t.percentile_ns(99.0)))},
+          {"max_us", us(static_cast<double>(t.max_ns))}};
+}
+
+/// What the process reports at the end (and the optional truth of the sim platform).
+nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep::SimBoard* board) {
+  const fw::Scheduler& s = f.scheduler();
+  const est::AttitudeBiasEkf& ekf = f.estimator().ekf();
+  const fw::FirmwareCounters& c = f.counters();
+  const fw::HealthCounters& h = f.health().counters();
+  nlohmann::json j;
+  j["ticks"] = ticks;
+  j["mode"] = fw::to_string(f.mode());
+  j["aligned"] = f.aligned();
+  j["last_transition"] = fw::to_string(f.modes().last_reason());
+  const char* fatal = f.health().reactions().fatal_reason;
+  j["fatal_reason"] = fatal != nullptr ? fatal : "";
+  j["timing"] = {{"lateness", timing_json(s.lateness())},
+                 {"inner_exec", timing_json(s.task_exec(fw::Firmware::kInnerTask))},
+                 {"estimator_exec", timing_json(s.task_exec(fw::Firmware::kEstimatorTask))},
+                 {"telemetry_exec", timing_json(s.task_exec(fw::Firmware::kTelemetryTask))},
+                 {"health_exec", timing_json(s.task_exec(fw::Firmware::kHealthTask))},
+                 {"overruns", s.counters().overruns},
+                 {"skipped_ticks", s.counters().skipped_ticks}};
+  const est::Vec3 b = ekf.bias_rad_s() / est::units::kDegPerHour;
+  const est::Vec3 bs = ekf.bias_sigma_rad_s() / est::units::kDegPerHour;
+  j["estimator"] = {
+      {"bias_deg_h", {b.x(), b.y(), b.z()}},         {"bias_sigma_deg_h", {bs.x(), bs.y(), bs.z()}},
+      {"fused", f.estimator().counters().fused},     {"gated", f.estimator().counters().gated},
+      {"too_old", f.estimator().counters().too_old}, {"aligns", c.aligns}};
+  j["can"] = {{"frames_read", c.can_frames_read},
+              {"tx_frames", c.tx_frames},
+              {"tx_failures", c.tx_failures},
+              {"ins_samples", c.ins_samples},
+              {"rx_rejected", f.receiver().counters().rejected()}};
+  j["health"] = {{"ins_silent_events", h.ins_silent_events},
+                 {"dtg_fault_events", h.dtg_fault_events},
+                 {"encoder_fault_events", h.encoder_fault_events},
+                 {"overrun_events", h.overrun_events},
+                 {"bus_off_events", h.bus_off_events},
+                 {"divergence_events", h.divergence_events}};
+  if (board != nullptr) {
+    const Eigen::Vector2d bt = board->dtg_bias_rad_s() / est::units::kDegPerHour;
+    j["truth"] = {{"dtg_bias_deg_h", {bt.x(), bt.y()}},
+                  {"bias_error_deg_h", {b.y() - bt.x(), b.z() - bt.y()}},
+                  {"scenario_time_s", board->scenario_time_s()}};
+  }
+  return j;
+}
+
+void print_report(const nlohmann::json& j) {
+  const auto& t = j["timing"];
+  auto line = [](const char* name, const nlohmann::json& x) {
+    std::printf("  %-15s mean %8.2f us  p99 %8.2f us  max %8.2f us\n", name,
+                x["mean_us"].get<double>(), x["p99_us"].get<double>(), x["max_us"].get<double>());
+  };
+  std::printf("gimbal-fw: %llu ticks, mode %s (%s), aligned %s\n",
+              j["ticks"].get<unsigned long long>(), j["mode"].get<std::string>().c_str(),
+              j["last_transition"].get<std::string>().c_str(),
+              j["aligned"].get<bool>() ? "yes" : "no");
+  if (!j["fatal_reason"].get<std::string>().empty()) {
+    std::printf("  fatal: %s\n", j["fatal_reason"].get<std::string>().c_str());
+  }
+  line("wake lateness", t["lateness"]);
+  line("inner task", t["inner_exec"]);
+  line("estimator task", t["estimator_exec"]);
+  std::printf("  overruns %llu, skipped ticks %llu\n", t["overruns"].get<unsigned long long>(),
+              t["skipped_ticks"].get<unsigned long long>());
+  const auto& e = j["estimator"];
+  std::printf("  bias estimate [deg/h] x %.2f y %.2f z %.2f (sigma y %.2f z %.2f); fused %llu\n",
+              e["bias_deg_h"][0].get<double>(), e["bias_deg_h"][1].get<double>(),
+              e["bias_deg_h"][2].get<double>(), e["bias_sigma_deg_h"][1].get<double>(),
+              e["bias_sigma_deg_h"][2].get<double>(), e["fused"].get<unsigned long long>());
+  if (j.contains("truth")) {
+    std::printf("  true DTG bias [deg/h] y %.2f z %.2f: error y %.2f z %.2f\n",
+                j["truth"]["dtg_bias_deg_h"][0].get<double>(),
+                j["truth"]["dtg_bias_deg_h"][1].get<double>(),
+                j["truth"]["bias_error_deg_h"][0].get<double>(),
+                j["truth"]["bias_error_deg_h"][1].get<double>());
+  }
+}
+
+/// Ticks the firmware until the duration or a signal; true when it ran to the end.
+template <class AfterTick>
+int run_loop(fw::Firmware& f, hal::TickWaiter& waiter, hal::MonotonicClock& clock,
+             std::uint64_t max_ticks, std::uint64_t& ticks, AfterTick&& after_tick) {
+  while (!g_stop.load() && (max_ticks == 0 || ticks < max_ticks)) {
+    auto r = f.scheduler().run_once(waiter, clock);
+    if (!r) {
+      std::fprintf(stderr, "gimbal-fw: scheduler: %s\n", fw::to_string(r.error()));
+      return 1;
+    }
+    ++ticks;
+    after_tick();
+  }
+  return 0;
+}
+
+int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks,
+           const lockstep::SimBoard* board) {
+  const nlohmann::json j = report(f, ticks, board);
+  if (!o.quiet) {
+    print_report(j);
+  }
+  if (!o.stats_json.empty()) {
+    std::ofstream out(o.stats_json);
+    out << j.dump(2) << "\n";
+    if (!out) {
+      std::fprintf(stderr, "gimbal-fw: cannot write %s\n", o.stats_json.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+std::uint64_t ticks_for(const Options& o, const fw::FirmwareConfig& c) {
+  return o.duration_s > 0.0
+             ? static_cast<std::uint64_t>(std::llround(o.duration_s * c.rates.inner_hz))
+             : 0;
+}
+
+int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t min_period_ns) {
+  if (auto ok = f.start(c, min_period_ns); !ok) {
+    const fw::ConfigProblem& p = f.problem();
+    std::fprintf(stderr, "gimbal-fw: start refused: %s%s%s%s%s\n", fw::to_string(ok.error()),
+                 *p.field != '\0' ? " (" : "", p.field, *p.field != '\0' ? ": " : "",
+                 *p.field != '\0' ? (std::string(p.message) + ")").c_str() : "");
+    return 1;
+  }
+  return 0;
+}
+
+int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
+  const bool external = !o.can.empty();
+  auto made = lockstep::SimBoard::create(
+      hc.sim, external ? lockstep::SimBoard::Can::kExternal : lockstep::SimBoard::Can::kSimulated);
+  if (!made) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", made.error().c_str());
+    return 1;
+  }
+  lockstep::SimBoard& board = **made;
+  lx::LinuxMonotonicClock clock;
+  lx::LinuxTickWaiter linux_waiter;
+  std::optional<lx::SocketCanBus> bus;
+  if (external) {
+    bus.emplace(lx::SocketCanConfig{.interface = o.can});
+    if (!bus->open()) {
+      std::fprintf(stderr, "gimbal-fw: %s\n", bus->error_message().c_str());
+      return 1;
+    }
+  }
+  board.begin_at(clock.now_ns());
+  if (external) {
+    // The INS comes from elsewhere: the world runs from the agreed epoch (default: now).
+    const std::uint64_t epoch =
+        o.start_at_unix_s > 0.0 ? monotonic_of_unix(o.start_at_unix_s) : clock.now_ns();
+    board.start_scenario(epoch);
+  }
+  lockstep::RealTimeWorldWaiter waiter(linux_waiter, board);
+  fw::Firmware f({.dtg_spi = board.dtg_spi(),
+                  .encoder_edges = board.encoder_edges(),
+                  .can = external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(),
+                  .torque = board.torque(),
+                  .clock = clock});
+  fw::FirmwareConfig fc = lockstep::firmware_config_for(hc.sim, board);
+  hostcfg::apply_firmware_settings(hc.firmware, fc);
+  if (start_firmware(f, fc, waiter.min_period_ns()) != 0) {
+    return 1;
+  }
+  if (!o.quiet) {
+    std::printf("gimbal-fw: platform sim, CAN %s, inner %u Hz, estimator %u Hz\n",
+                external ? o.can.c_str() : "simulated in process", fc.rates.inner_hz,
+                fc.rates.estimator_hz);
+  }
+  std::uint64_t ticks = 0;
+  const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] {
+    if (!board.started() && board.torque().enabled()) {
+      board.start_scenario(board.clock().time_ns());
+    }
+  });
+  const int rc2 = finish(o, f, ticks, &board);
+  return rc != 0 ? rc : rc2;
+}
+
+int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
+  const hostcfg::BoardConfig& b = hc.board;
+  lx::SocketCanBus bus(lx::SocketCanConfig{.interface = o.can.empty() ? b.can_interface : o.can});
+  if (!bus.open()) {
+    std::fprintf(stderr, "gimbal-fw: CAN: %s\n", bus.error_message().c_str());
+    return 1;
+  }
+  lx::SpidevDevice spi(b.spi_device);
+  if (!spi.open()) {
+    std::fprintf(stderr, "gimbal-fw: SPI: %s\n", spi.error_message().c_str());
+    return 1;
+  }
+  platform::gpiod::GpiodEdgeSource gpio({.lines = b.encoder_lines, .consumer = "gimbal-fw"});
+  if (!gpio.open()) {
+    std::fprintf(stderr, "gimbal-fw: GPIO: %s\n", gpio.message().c_str());
+    return 1;
+  }
+  lx::PwmTorqueOutput pwm(b.pwm);
+  if (!pwm.open()) {
+    std::fprintf(stderr, "gimbal-fw: PWM: %s\n", pwm.error_message().c_str());
+    return 1;
+  }
+  lx::LinuxMonotonicClock clock;
+  lx::LinuxTickWaiter waiter;
+  fw::Firmware f(
+      {.dtg_spi = spi, .encoder_edges = gpio, .can = bus, .torque = pwm, .clock = clock});
+  const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
+  if (start_firmware(f, fc, waiter.min_period_ns()) != 0) {
+    return 1;
+  }
+  std::uint64_t ticks = 0;
+  const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [] {});
+  (void)pwm.enable(false);
+  const int rc2 = finish(o, f, ticks, nullptr);
+  return rc != 0 ? rc : rc2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"gimbal-fw: the gimbal stabilization firmware as a Linux process"};
+  app.add_option("--config", o.config_path,
+                 "TOML config (scenario, [firmware], [realtime], [board])")
+      ->check(CLI::ExistingFile);
+  app.add_option("--platform", o.platform, "sim: simulated devices and plant; linux: the board")
+      ->check(CLI::IsMember({"sim", "linux"}));
+  app.add_option("--can", o.can,
+                 "CAN interface (sim: the INS and host bus; linux: overrides [board])");
+  app.add_option("--duration", o.duration_s, "seconds to run (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--start-at", o.start_at_unix_s,
+                 "sim with --can: the scenario's t = 0 as a Unix time (as given to gimbal-sim)");
+  app.add_flag("--print-config", o.print_config, "print the effective config and exit");
+  app.add_flag("--quiet", o.quiet, "no report on stdout");
+  app.add_option("--stats-json", o.stats_json, "write the end-of-run report as JSON");
+  CLI11_PARSE(app, argc, argv);
+
+  std::expected<hostcfg::HostConfig, std::string> hc =
+      o.config_path.empty() ? hostcfg::default_host_config()
+                            : hostcfg::load_host_config_file(o.config_path);
+  if (!hc) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", hc.error().c_str());
+    return 2;
+  }
+  if (o.print_config) {
+    std::printf("%s\n%s", sim::to_toml(hc->sim).c_str(),
+                hostcfg::host_sections_to_toml(*hc).c_str());
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  auto rt = lx::apply_realtime(hc->realtime);
+  if (!rt) {
+    std::fprintf(stderr, "gimbal-fw: realtime: %s\n", rt.error().message.c_str());
+    return 2;
+  }
+  for (const std::string& w : rt->warnings) {
+    std::fprintf(stderr, "gimbal-fw: warning: %s\n", w.c_str());
+  }
+  if (!o.quiet) {
+    std::printf("gimbal-fw: real-time set-up: %s\n", rt->summary().c_str());
+  }
+  return o.platform == "sim" ? run_sim(o, *hc) : run_linux(o, *hc);
+}

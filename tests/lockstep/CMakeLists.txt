@@ -1,0 +1,3 @@
+gimbal_add_test(lockstep_tests
+  SOURCES firmware_loop_test.cpp
+  LIBS gimbal_lockstep)

@@ -1,0 +1,78 @@
+// The gimbal-fw config file (docs/config.md, "gimbal-fw"): one TOML document that holds the
+// scenario and model sections of gimbal-sim (SimConfig: [scenario], [sensors], [plant],
+// [estimator], [controller], [fusion]) and three sections of the firmware process:
+//
+//   [firmware]   task rates beyond the inner and estimator ones, overrun policy, CAN budget,
+//                health thresholds ([firmware.health]) and guidance gains ([firmware.guidance])
+//   [realtime]   SCHED_FIFO priority, mlockall, stack prefault, CPU affinity
+//   [board]      the devices of --platform linux: CAN interface, spidev, GPIO lines of the
+//                encoders, PWM channels of the amplifiers
+//
+// Every key is optional (defaults: the paper's scenario, the reference board's map); unknown
+// keys, wrong types and values out of range are refused with the key and the line.
+// Host/board Linux code (toml++, exceptions allowed).
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/platform/linux/gpiod_edge_source.hpp"
+#include "gimbal/platform/linux/pwm_torque_output.hpp"
+#include "gimbal/platform/linux/realtime.hpp"
+#include "gimbal/scenario/config.hpp"
+
+namespace gimbal::hostcfg {
+
+/// What [firmware] sets on top of the firmware config derived from the scenario.
+struct FirmwareSettings {
+  std::uint32_t telemetry_hz = 50;
+  std::uint32_t health_hz = 10;
+  fw::OverrunPolicy overrun_policy = fw::OverrunPolicy::kSkip;
+  std::uint32_t fatal_consecutive_overruns = 10;
+  std::uint32_t can_rx_budget_per_tick = 16;
+  bool publish_estimator_inputs = true;
+  fw::HealthConfig health{};
+  fw::GuidanceConfig guidance{};
+};
+
+/// --platform linux devices (the reference board's map by default; docs/board.md).
+struct BoardConfig {
+  std::string can_interface = "can0";
+  std::string spi_device = "/dev/spidev0.0";
+  std::uint32_t spi_clock_hz = 4'000'000;
+  /// Nine lines: A, B, index of the base, azimuth and elevation encoders, in that order.
+  std::vector<platform::gpiod::GpiodLineConfig> encoder_lines;
+  std::uint32_t encoder_lines_per_rev = 10000;
+  bool encoder_has_index = true;
+  std::array<int, 3> encoder_direction = {1, 1, 1};
+  std::array<double, 3> encoder_offset_rad = {0.0, 0.0, 0.0};
+  platform::linux_os::PwmTorqueConfig pwm{};
+};
+
+struct HostConfig {
+  sim::SimConfig sim;
+  FirmwareSettings firmware;
+  BoardConfig board;
+  platform::linux_os::RealtimeConfig realtime;
+};
+
+[[nodiscard]] HostConfig default_host_config();
+[[nodiscard]] std::expected<HostConfig, std::string> load_host_config_string(
+    std::string_view toml_text, std::string_view source_name = "<string>");
+[[nodiscard]] std::expected<HostConfig, std::string> load_host_config_file(
+    const std::filesystem::path& path);
+/// The three host sections as TOML (the SimConfig part is sim::to_toml()).
+[[nodiscard]] std::string host_sections_to_toml(const HostConfig& c);
+
+/// The firmware's config for --platform linux: rates and models from the scenario sections,
+/// drivers from [board], the rest from [firmware].
+[[nodiscard]] fw::FirmwareConfig firmware_config_for_board(const HostConfig& c);
+/// Applies [firmware] to a firmware config (after the platform filled the drivers).
+void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f);
+
+}  // namespace gimbal::hostcfg

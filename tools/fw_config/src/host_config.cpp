@@ -1,0 +1,465 @@
+#include "gimbal/fw_config/host_config.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace gimbal::hostcfg {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Reads the keys of one table, remembering which were used, so that the rest is refused.
+class Section {
+ public:
+  Section(const toml::table* t, std::string path, std::string source, std::string& error)
+      : t_(t), path_(std::move(path)), source_(std::move(source)), error_(error) {}
+
+  [[nodiscard]] bool present() const { return t_ != nullptr; }
+
+  template <class Int>
+  void integer(std::string_view key, Int& out, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto* i = n->as_integer();
+    if (i == nullptr) {
+      fail(*n, key, "must be an integer");
+    } else if (i->get() < lo || i->get() > hi) {
+      fail(*n, key, fmt::format("must be in [{}, {}]", lo, hi));
+    } else {
+      out = static_cast<Int>(i->get());
+    }
+  }
+  void number(std::string_view key, double& out, double unit, double lo, double hi) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    std::optional<double> v;
+    if (const auto* f = n->as_floating_point()) {
+      v = f->get();
+    } else if (const auto* i = n->as_integer()) {
+      v = static_cast<double>(i->get());
+    }
+    if (!v || !std::isfinite(*v)) {
+      fail(*n, key, "must be a finite number");
+    } else if (*v < lo || *v > hi) {
+      fail(*n, key, fmt::format("must be in [{}, {}]", lo, hi));
+    } else {
+      out = *v * unit;
+    }
+  }
+  void boolean(std::string_view key, bool& out) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    if (const auto* b = n->as_boolean()) {
+      out = b->get();
+    } else {
+      fail(*n, key, "must be true or false");
+    }
+  }
+  void string(std::string_view key, std::string& out) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    if (const auto* s = n->as_string(); s != nullptr && !s->get().empty()) {
+      out = s->get();
+    } else {
+      fail(*n, key, "must be a non-empty string");
+    }
+  }
+  template <class Int>
+  void int_array(std::string_view key, std::vector<Int>& out, std::size_t min_n, std::size_t max_n,
+                 std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto* a = n->as_array();
+    if (a == nullptr || a->size() < min_n || a->size() > max_n) {
+      fail(*n, key, fmt::format("must be an array of {} to {} integers", min_n, max_n));
+      return;
+    }
+    std::vector<Int> v;
+    for (const toml::node& e : *a) {
+      const auto* i = e.as_integer();
+      if (i == nullptr || i->get() < lo || i->get() > hi) {
+        fail(e, key, fmt::format("elements must be integers in [{}, {}]", lo, hi));
+        return;
+      }
+      v.push_back(static_cast<Int>(i->get()));
+    }
+    out = std::move(v);
+  }
+  void numbers3(std::string_view key, std::array<double, 3>& out, double unit, double lo,
+                double hi) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto* a = n->as_array();
+    if (a == nullptr || a->size() != 3) {
+      fail(*n, key, "must be an array of 3 numbers");
+      return;
+    }
+    std::array<double, 3> v{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const toml::node* np = a->get(i);
+      if (np == nullptr) {
+        return;
+      }
+      const toml::node& e = *np;
+      std::optional<double> x;
+      if (const auto* f = e.as_floating_point()) {
+        x = f->get();
+      } else if (const auto* k = e.as_integer()) {
+        x = static_cast<double>(k->get());
+      }
+      if (!x || !std::isfinite(*x) || *x < lo || *x > hi) {
+        fail(e, key, fmt::format("elements must be numbers in [{}, {}]", lo, hi));
+        return;
+      }
+      v[i] = *x * unit;
+    }
+    out = v;
+  }
+  /// A sub-table (nullptr when absent; an error when not a table).
+  const toml::table* table(std::string_view key) {
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return nullptr;
+    }
+    if (const auto* t = n->as_table()) {
+      return t;
+    }
+    fail(*n, key, "must be a table");
+    return nullptr;
+  }
+  [[nodiscard]] std::string child(std::string_view key) const {
+    return path_ + "." + std::string(key);
+  }
+  void finish() {
+    if (t_ == nullptr) {
+      return;
+    }
+    for (auto&& [k, v] : *t_) {
+      bool known = false;
+      for (const std::string& u : used_) {
+        known = known || u == k.str();
+      }
+      if (!known) {
+        fail(v, k.str(), "unknown key");
+      }
+    }
+  }
+
+ private:
+  const toml::node* take(std::string_view key) {
+    if (t_ == nullptr) {
+      return nullptr;
+    }
+    used_.emplace_back(key);
+    return t_->get(key);
+  }
+  void fail(const toml::node& n, std::string_view key, const std::string& why) {
+    if (error_.empty()) {
+      error_ = fmt::format("{}:{}: {}.{}: {}", source_, n.source().begin.line, path_, key, why);
+    }
+  }
+
+  const toml::table* t_;
+  std::string path_;
+  std::string source_;
+  std::string& error_;
+  std::vector<std::string> used_;
+};
+
+void read_firmware(Section& s, FirmwareSettings& f, const std::string& source, std::string& err) {
+  s.integer("telemetry_hz", f.telemetry_hz, 1, 10000);
+  s.integer("health_hz", f.health_hz, 1, 10000);
+  std::string policy;
+  s.string("overrun_policy", policy);
+  if (!policy.empty()) {
+    if (policy == "skip") {
+      f.overrun_policy = fw::OverrunPolicy::kSkip;
+    } else if (policy == "catch_up") {
+      f.overrun_policy = fw::OverrunPolicy::kCatchUp;
+    } else if (err.empty()) {
+      err = fmt::format("{}: firmware.overrun_policy: must be \"skip\" or \"catch_up\"", source);
+    }
+  }
+  s.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
+  s.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
+  s.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
+
+  Section h(s.table("health"), s.child("health"), source, err);
+  double ins_timeout_ms = static_cast<double>(f.health.ins_timeout_ns) * 1e-6;
+  h.number("ins_timeout_ms", ins_timeout_ms, 1.0, 1.0, 10'000.0);
+  f.health.ins_timeout_ns = static_cast<std::uint64_t>(std::llround(ins_timeout_ms * 1e6));
+  h.integer("dtg_fatal_consecutive", f.health.dtg_fatal_consecutive, 1, 100'000);
+  h.integer("encoder_fatal_consecutive", f.health.encoder_fatal_consecutive, 1, 100'000);
+  h.number("divergence_nis", f.health.divergence_nis, 1.0, 1.0, 1e6);
+  h.integer("divergence_consecutive", f.health.divergence_consecutive, 1, 100'000);
+  double sigma_deg = f.health.max_attitude_sigma_rad / kDeg;
+  h.number("max_attitude_sigma_deg", sigma_deg, 1.0, 1e-6, 180.0);
+  f.health.max_attitude_sigma_rad = sigma_deg * kDeg;
+  h.finish();
+
+  Section g(s.table("guidance"), s.child("guidance"), source, err);
+  double v = f.guidance.slew_max_rate_rad_s / kDeg;
+  g.number("slew_max_rate_deg_s", v, 1.0, 1e-3, 360.0);
+  f.guidance.slew_max_rate_rad_s = v * kDeg;
+  v = f.guidance.slew_max_accel_rad_s2 / kDeg;
+  g.number("slew_max_accel_deg_s2", v, 1.0, 1e-3, 36000.0);
+  f.guidance.slew_max_accel_rad_s2 = v * kDeg;
+  g.number("cage_gain_1_s", f.guidance.cage_gain_1_s, 1.0, 1e-3, 100.0);
+  v = f.guidance.cage_max_rate_rad_s / kDeg;
+  g.number("cage_max_rate_deg_s", v, 1.0, 1e-3, 360.0);
+  f.guidance.cage_max_rate_rad_s = v * kDeg;
+  g.number("hold_gain_1_s", f.guidance.hold_gain_1_s, 1.0, 1e-4, 10.0);
+  v = f.guidance.hold_max_rate_rad_s / kDeg;
+  g.number("hold_max_rate_deg_s", v, 1.0, 1e-4, 10.0);
+  f.guidance.hold_max_rate_rad_s = v * kDeg;
+  g.finish();
+}
+
+void read_realtime(Section& s, platform::linux_os::RealtimeConfig& r) {
+  s.integer("priority", r.fifo_priority, 0, 99);
+  s.boolean("lock_memory", r.lock_memory);
+  std::size_t kib = r.prefault_stack_bytes / 1024;
+  s.integer("prefault_stack_kib", kib, 0, 65536);
+  r.prefault_stack_bytes = kib * 1024;
+  s.int_array("cpus", r.cpus, 0, 1024, 0, 4095);
+}
+
+void read_board(Section& s, BoardConfig& b) {
+  s.string("can_interface", b.can_interface);
+  s.string("spi_device", b.spi_device);
+  s.integer("spi_clock_hz", b.spi_clock_hz, 1'000'000, 8'000'000);
+  std::string chip = b.encoder_lines.empty() ? "gpiochip0" : b.encoder_lines.front().chip;
+  s.string("encoder_chip", chip);
+  std::vector<unsigned> offsets;
+  for (const auto& l : b.encoder_lines) {
+    offsets.push_back(l.offset);
+  }
+  s.int_array("encoder_offsets", offsets, 9, 9, 0, 1023);
+  b.encoder_lines.clear();
+  for (unsigned o : offsets) {
+    b.encoder_lines.push_back({chip, o});
+  }
+  s.integer("encoder_lines_per_rev", b.encoder_lines_per_rev, 1, 1 << 29);
+  s.boolean("encoder_has_index", b.encoder_has_index);
+  std::vector<int> dir(b.encoder_direction.begin(), b.encoder_direction.end());
+  s.int_array("encoder_direction", dir, 3, 3, -1, 1);
+  for (std::size_t i = 0; i < 3; ++i) {
+    b.encoder_direction[i] = dir[i];
+  }
+  s.numbers3("encoder_offset_deg", b.encoder_offset_rad, kDeg, -360.0, 360.0);
+  s.string("pwm_sysfs_root", b.pwm.sysfs_root);
+  s.integer("pwm_az_chip", b.pwm.azimuth.chip, 0, 1023);
+  s.integer("pwm_az_channel", b.pwm.azimuth.channel, 0, 1023);
+  s.integer("pwm_el_chip", b.pwm.elevation.chip, 0, 1023);
+  s.integer("pwm_el_channel", b.pwm.elevation.channel, 0, 1023);
+  std::uint64_t period = b.pwm.azimuth.period_ns;
+  s.integer("pwm_period_ns", period, 1000, 100'000'000);
+  b.pwm.azimuth.period_ns = b.pwm.elevation.period_ns = period;
+  s.number("pwm_az_full_scale_N_m", b.pwm.azimuth.full_scale_N_m, 1.0, 1e-3, 1e3);
+  s.number("pwm_el_full_scale_N_m", b.pwm.elevation.full_scale_N_m, 1.0, 1e-3, 1e3);
+  s.boolean("pwm_az_inverted", b.pwm.azimuth.inverted);
+  s.boolean("pwm_el_inverted", b.pwm.elevation.inverted);
+}
+
+}  // namespace
+
+HostConfig default_host_config() {
+  HostConfig c;
+  c.sim = sim::default_config();
+  for (unsigned o = 0; o < 9; ++o) {
+    c.board.encoder_lines.push_back({"gpiochip0", o});
+  }
+  c.board.pwm.azimuth = {.chip = 0,
+                         .channel = 0,
+                         .period_ns = 50'000,
+                         .full_scale_N_m = c.sim.controller.tau_max_a_N_m,
+                         .inverted = false};
+  c.board.pwm.elevation = {.chip = 0,
+                           .channel = 1,
+                           .period_ns = 50'000,
+                           .full_scale_N_m = c.sim.controller.tau_max_e_N_m,
+                           .inverted = false};
+  return c;
+}
+
+std::expected<HostConfig, std::string> load_host_config_string(std::string_view toml_text,
+                                                               std::string_view source_name) {
+  auto sim_cfg = sim::load_config_string(toml_text, source_name);
+  if (!sim_cfg) {
+    return std::unexpected(sim_cfg.error());
+  }
+  HostConfig c = default_host_config();
+  c.sim = *sim_cfg;
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    return std::unexpected(fmt::format("{}: TOML syntax error at line {}: {}", source_name,
+                                       e.source().begin.line, e.description()));
+  }
+  std::string err;
+  const std::string src(source_name);
+  auto sub = [&](std::string_view key) -> const toml::table* {
+    const toml::node* n = root.get(key);
+    if (n == nullptr) {
+      return nullptr;
+    }
+    if (const auto* t = n->as_table()) {
+      return t;
+    }
+    err = fmt::format("{}:{}: {} must be a table", src, n->source().begin.line, key);
+    return nullptr;
+  };
+  Section fw_s(sub("firmware"), "firmware", src, err);
+  read_firmware(fw_s, c.firmware, src, err);
+  fw_s.finish();
+  Section rt_s(sub("realtime"), "realtime", src, err);
+  read_realtime(rt_s, c.realtime);
+  rt_s.finish();
+  Section b_s(sub("board"), "board", src, err);
+  read_board(b_s, c.board);
+  b_s.finish();
+  if (!err.empty()) {
+    return std::unexpected(err);
+  }
+  if (auto ok = platform::linux_os::check_realtime_config(c.realtime); !ok) {
+    return std::unexpected(fmt::format("{}: realtime: {}", src, ok.error().message));
+  }
+  return c;
+}
+
+std::expected<HostConfig, std::string> load_host_config_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::unexpected(path.string() + ": cannot open the file");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_host_config_string(text.str(), path.string());
+}
+
+void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
+  f.rates.telemetry_hz = s.telemetry_hz;
+  f.rates.health_hz = s.health_hz;
+  f.overrun_policy = s.overrun_policy;
+  f.fatal_consecutive_overruns = s.fatal_consecutive_overruns;
+  f.can_rx_budget_per_tick = s.can_rx_budget_per_tick;
+  f.publish_estimator_inputs = s.publish_estimator_inputs;
+  f.health = s.health;
+  const double latitude = f.guidance.latitude_rad;
+  f.guidance = s.guidance;
+  f.guidance.latitude_rad = latitude;
+  fw::apply_derived(f);
+}
+
+fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
+  fw::FirmwareConfig f;
+  const sim::SimConfig& sc = c.sim;
+  f.rates.inner_hz = static_cast<std::uint32_t>(std::llround(sc.scenario.inner_rate_hz));
+  f.rates.estimator_hz = static_cast<std::uint32_t>(std::llround(sc.scenario.estimator_rate_hz));
+  f.model = sc.plant;
+  f.controller = sc.controller;
+  f.estimator = sc.estimator;
+  f.fusion.latency_compensation = sc.fusion.latency_compensation;
+  f.fusion.history_steps = sc.fusion.history_steps;
+  f.dtg.spi_clock_hz = c.board.spi_clock_hz;
+  for (std::uint32_t odr_hz : {500U, 1000U, 2000U, 4000U}) {
+    if (f.rates.inner_hz % odr_hz == 0) {
+      f.dtg.odr = odr_hz == 500    ? drivers::dtg::Odr::k500Hz
+                  : odr_hz == 1000 ? drivers::dtg::Odr::k1000Hz
+                  : odr_hz == 2000 ? drivers::dtg::Odr::k2000Hz
+                                   : drivers::dtg::Odr::k4000Hz;
+    }
+  }
+  for (std::size_t i = 0; i < drivers::encoder::kEncoderCount; ++i) {
+    drivers::encoder::EncoderConfig& e = f.encoders.encoders[i];
+    e.line_a = static_cast<std::uint8_t>(3 * i);
+    e.line_b = static_cast<std::uint8_t>(3 * i + 1);
+    e.line_index = static_cast<std::uint8_t>(3 * i + 2);
+    e.has_index = c.board.encoder_has_index;
+    e.lines_per_rev = c.board.encoder_lines_per_rev;
+    e.direction = static_cast<std::int8_t>(c.board.encoder_direction[i]);
+    e.offset_rad = c.board.encoder_offset_rad[i];
+  }
+  apply_firmware_settings(c.firmware, f);
+  return f;
+}
+
+std::string host_sections_to_toml(const HostConfig& c) {
+  const FirmwareSettings& f = c.firmware;
+  std::string s;
+  s += "[firmware]\n";
+  s += fmt::format("telemetry_hz = {}\nhealth_hz = {}\n", f.telemetry_hz, f.health_hz);
+  s += fmt::format("overrun_policy = \"{}\"\n",
+                   f.overrun_policy == fw::OverrunPolicy::kSkip ? "skip" : "catch_up");
+  s += fmt::format("fatal_consecutive_overruns = {}\ncan_rx_budget_per_tick = {}\n",
+                   f.fatal_consecutive_overruns, f.can_rx_budget_per_tick);
+  s += fmt::format("publish_estimator_inputs = {}\n", f.publish_estimator_inputs);
+  s += "\n[firmware.health]\n";
+  s += fmt::format("ins_timeout_ms = {}\n", static_cast<double>(f.health.ins_timeout_ns) * 1e-6);
+  s += fmt::format("dtg_fatal_consecutive = {}\nencoder_fatal_consecutive = {}\n",
+                   f.health.dtg_fatal_consecutive, f.health.encoder_fatal_consecutive);
+  s += fmt::format("divergence_nis = {}\ndivergence_consecutive = {}\n", f.health.divergence_nis,
+                   f.health.divergence_consecutive);
+  s += fmt::format("max_attitude_sigma_deg = {}\n", f.health.max_attitude_sigma_rad / kDeg);
+  s += "\n[firmware.guidance]\n";
+  s += fmt::format("slew_max_rate_deg_s = {}\nslew_max_accel_deg_s2 = {}\n",
+                   f.guidance.slew_max_rate_rad_s / kDeg, f.guidance.slew_max_accel_rad_s2 / kDeg);
+  s += fmt::format("cage_gain_1_s = {}\ncage_max_rate_deg_s = {}\n", f.guidance.cage_gain_1_s,
+                   f.guidance.cage_max_rate_rad_s / kDeg);
+  s += fmt::format("hold_gain_1_s = {}\nhold_max_rate_deg_s = {}\n", f.guidance.hold_gain_1_s,
+                   f.guidance.hold_max_rate_rad_s / kDeg);
+  const platform::linux_os::RealtimeConfig& r = c.realtime;
+  s += "\n[realtime]\n";
+  s += fmt::format("priority = {}\nlock_memory = {}\nprefault_stack_kib = {}\n", r.fifo_priority,
+                   r.lock_memory, r.prefault_stack_bytes / 1024);
+  s += fmt::format("cpus = [{}]\n", fmt::join(r.cpus, ", "));
+  const BoardConfig& b = c.board;
+  s += "\n[board]\n";
+  s += fmt::format("can_interface = \"{}\"\nspi_device = \"{}\"\nspi_clock_hz = {}\n",
+                   b.can_interface, b.spi_device, b.spi_clock_hz);
+  std::vector<unsigned> offsets;
+  for (const auto& l : b.encoder_lines) {
+    offsets.push_back(l.offset);
+  }
+  s += fmt::format("encoder_chip = \"{}\"\nencoder_offsets = [{}]\n",
+                   b.encoder_lines.empty() ? "gpiochip0" : b.encoder_lines.front().chip,
+                   fmt::join(offsets, ", "));
+  s += fmt::format("encoder_lines_per_rev = {}\nencoder_has_index = {}\n", b.encoder_lines_per_rev,
+                   b.encoder_has_index);
+  s += fmt::format("encoder_direction = [{}]\n", fmt::join(b.encoder_direction, ", "));
+  s += fmt::format("encoder_offset_deg = [{}, {}, {}]\n", b.encoder_offset_rad[0] / kDeg,
+                   b.encoder_offset_rad[1] / kDeg, b.encoder_offset_rad[2] / kDeg);
+  s += fmt::format("pwm_sysfs_root = \"{}\"\n", b.pwm.sysfs_root);
+  s += fmt::format("pwm_az_chip = {}\npwm_az_channel = {}\npwm_el_chip = {}\npwm_el_channel = {}\n",
+                   b.pwm.azimuth.chip, b.pwm.azimuth.channel, b.pwm.elevation.chip,
+                   b.pwm.elevation.channel);
+  s += fmt::format("pwm_period_ns = {}\n", b.pwm.azimuth.period_ns);
+  s += fmt::format("pwm_az_full_scale_N_m = {}\npwm_el_full_scale_N_m = {}\n",
+                   b.pwm.azimuth.full_scale_N_m, b.pwm.elevation.full_scale_N_m);
+  s += fmt::format("pwm_az_inverted = {}\npwm_el_inverted = {}\n", b.pwm.azimuth.inverted,
+                   b.pwm.elevation.inverted);
+  return s;
+}
+
+}  // namespace gimbal::hostcfg

@@ -1,0 +1,67 @@
+// The paper's closed loop through the firmware itself (issue 4, deliverable 8): firmware/app's
+// Firmware on its Scheduler, in lock-step with a SimBoard (the plant, the byte-level devices,
+// the INS on a simulated CAN wire), faster than real time and deterministic for a seed.
+//
+//   SimTickWaiter.wait_until(t_k) -> SimBoard.advance_to(t_k) -> the firmware's due tasks at t_k
+//   -> the truth figures at t_k (the same TruthFigures as the other two runners)
+//
+// The firmware boots (BOOT: the DTG's start-up, the encoders) with the world held; the tick at
+// which it first enables the amplifiers (ALIGN) is scenario t = 0; the first INS message then
+// aligns the estimator and the firmware enters STABILIZE. The run fails when the firmware does
+// not enable the amplifiers within kMaxBootTicks, or when the plant or the estimate diverges.
+// Host-only.
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gimbal/closed_loop/closed_loop.hpp"
+#include "gimbal/firmware/app/firmware.hpp"
+#include "gimbal/lockstep/sim_board.hpp"
+#include "gimbal/scenario/config.hpp"
+
+namespace gimbal::lockstep {
+
+inline constexpr std::uint64_t kMaxBootTicks = 4000;
+
+/// The firmware's config for a scenario: rates, model, controller, estimator and fusion from
+/// the SimConfig, driver settings from the board, the rest at the firmware's defaults.
+[[nodiscard]] fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config,
+                                                     const SimBoard& board);
+
+/// Faults at scenario times (each applies before the first tick at or after its time).
+struct FirmwareFaultPlan {
+  std::vector<double> dtg_crc_error_s;   ///< one DTG frame with a corrupted CRC each
+  std::vector<double> ins_frame_drop_s;  ///< the next INS_Attitude1 frame is lost
+  struct Silence {
+    double from_s = 0.0;
+    double to_s = 0.0;
+  };
+  std::vector<Silence> ins_silences;  ///< the INS sends nothing in [from, to)
+};
+
+/// Called after every scenario tick (t_s, the firmware, the board): tests send commands on
+/// board.host_can() and look at the firmware's state here.
+using TickHook = std::function<void(double, const fw::Firmware&, SimBoard&)>;
+
+struct FirmwareRunOutput {
+  loop::RunOutput run;  ///< the same figures and series as run_closed_loop
+  fw::FirmwareCounters counters;
+  fw::HealthCounters health;
+  fw::FusionCounters fusion;
+  fw::SchedulerCounters scheduler;
+  drivers::can::RxCounters can_rx;
+  fw::Mode final_mode = fw::Mode::kBoot;
+  std::uint64_t boot_ticks = 0;  ///< ticks before scenario t = 0
+  std::uint64_t ins_samples_sent = 0;
+  double aligned_at_s = -1.0;  ///< scenario time of the first STABILIZE, -1 if never
+};
+
+[[nodiscard]] std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
+    const sim::SimConfig& config, const loop::RunOptions& options = {},
+    const FirmwareFaultPlan& faults = {}, const TickHook& hook = {});
+
+}  // namespace gimbal::lockstep

@@ -1,0 +1,182 @@
+#include "gimbal/lockstep/firmware_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "gimbal/closed_loop/loop_steps.hpp"
+#include "gimbal/closed_loop/truth_figures.hpp"
+#include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/platform/sim/sim_tick_waiter.hpp"
+
+namespace gimbal::lockstep {
+
+namespace {
+
+/// Sorted times consumed in order: how many are due at t.
+struct Due {
+  std::vector<double> times;
+  std::size_t next = 0;
+  explicit Due(std::vector<double> t) : times(std::move(t)) {
+    std::sort(times.begin(), times.end());
+  }
+  int count(double t_s) {
+    int n = 0;
+    while (next < times.size() && times[next] <= t_s + 1e-12) {
+      ++next;
+      ++n;
+    }
+    return n;
+  }
+};
+
+bool silent_at(const FirmwareFaultPlan& plan, double t_s) {
+  return std::any_of(plan.ins_silences.begin(), plan.ins_silences.end(),
+                     [t_s](const FirmwareFaultPlan::Silence& s) {
+                       return t_s >= s.from_s - 1e-12 && t_s < s.to_s - 1e-12;
+                     });
+}
+
+}  // namespace
+
+fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBoard& board) {
+  fw::FirmwareConfig f;
+  f.rates.inner_hz = static_cast<std::uint32_t>(std::llround(config.scenario.inner_rate_hz));
+  f.rates.estimator_hz =
+      static_cast<std::uint32_t>(std::llround(config.scenario.estimator_rate_hz));
+  f.model = config.plant;
+  f.controller = config.controller;
+  f.estimator = config.estimator;
+  f.fusion.latency_compensation = config.fusion.latency_compensation;
+  f.fusion.history_steps = config.fusion.history_steps;
+  f.dtg = board.dtg_driver_config();
+  f.encoders = board.encoder_driver_config();
+  f.bias_correction = config.scenario.bias_estimation;
+  fw::apply_derived(f);
+  return f;
+}
+
+std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
+    const sim::SimConfig& config, const loop::RunOptions& options, const FirmwareFaultPlan& faults,
+    const TickHook& hook) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto made = SimBoard::create(config);
+  if (!made) {
+    return std::unexpected(made.error());
+  }
+  SimBoard& board = **made;
+  const sim::ScenarioConfig& sc = config.scenario;
+  const double T = sim::inner_period_s(sc);
+  const auto total_steps = static_cast<std::uint64_t>(std::llround(sc.duration_s / T));
+
+  platform::sim::SimTickWaiter waiter(board.clock(), &board);
+  fw::Firmware firmware({.dtg_spi = board.dtg_spi(),
+                         .encoder_edges = board.encoder_edges(),
+                         .can = board.gimbal_can(),
+                         .torque = board.torque(),
+                         .clock = board.clock()});
+  const fw::FirmwareConfig fw_config = firmware_config_for(config, board);
+  if (auto ok = firmware.start(fw_config, waiter.min_period_ns()); !ok) {
+    const fw::ConfigProblem& p = firmware.problem();
+    return std::unexpected(
+        fmt::format("firmware start: {} ({}: {})", fw::to_string(ok.error()), p.field, p.message));
+  }
+
+  FirmwareRunOutput result;
+  loop::RunOutput& out = result.run;
+  loop::RunSummary& s = out.summary;
+  s.seed = sc.seed;
+  s.bias_estimation = sc.bias_estimation;
+  if (options.record_series) {
+    out.series.reserve(total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2);
+  }
+  loop::TruthFigures figures(sc);
+  Due crc_faults(faults.dtg_crc_error_s);
+  Due drop_faults(faults.ins_frame_drop_s);
+  const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
+
+  std::uint64_t k = 0;
+  for (;;) {
+    auto tick = firmware.scheduler().run_once(waiter, board.clock());
+    if (!tick) {
+      return std::unexpected(fmt::format("scheduler: {}", fw::to_string(tick.error())));
+    }
+    if (!board.started()) {
+      if (!board.torque().enabled()) {
+        if (++result.boot_ticks > kMaxBootTicks) {
+          const char* why = firmware.health().reactions().fatal_reason;
+          return std::unexpected(fmt::format(
+              "the firmware did not enable the amplifiers within {} ticks (mode {}, {}; fatal: "
+              "{})",
+              kMaxBootTicks, fw::to_string(firmware.mode()),
+              fw::to_string(firmware.modes().last_reason()), why != nullptr ? why : "none"));
+        }
+        continue;
+      }
+      board.start_scenario(board.clock().time_ns());
+    }
+    const double t = static_cast<double>(k) * T;
+    if (!board.plant_finite()) {
+      return std::unexpected(loop::diverged(t, "the plant state"));
+    }
+    const est::AttitudeBiasEkf& ekf = firmware.estimator().ekf();
+    if (!ekf.C_n_m().allFinite() || !ekf.covariance().allFinite()) {
+      return std::unexpected(loop::diverged(t, "the estimator state"));
+    }
+    if (result.aligned_at_s < 0.0 && firmware.mode() == fw::Mode::kStabilize) {
+      result.aligned_at_s = t;
+    }
+
+    // Truth figures at t_k.
+    const Eigen::Matrix3d c_0_n = board.C_0_n();
+    const Eigen::Vector2d b_true = board.dtg_bias_rad_s();
+    const loop::TruthAt truth{t, c_0_n, board.motion_sample(), board.joints_true(), b_true};
+    figures.observe(truth, ekf);
+    const hal::TorqueCommand applied = board.torque().applied();
+    const fw::InnerState& in = firmware.inner();
+    figures.add_torque(applied.tau_a_N_m, applied.tau_e_N_m, in.saturated_a || in.saturated_e);
+    if (options.record_series && k % static_cast<std::uint64_t>(sc.output_decimation) == 0) {
+      out.series.push_back(figures.record(truth, ekf, board.state(), applied.tau_a_N_m,
+                                          applied.tau_e_N_m, firmware.last_nis()));
+    }
+    if (hook) {
+      hook(t, firmware, board);
+    }
+    if (k == total_steps) {
+      break;
+    }
+    ++k;
+
+    // Faults due before the next tick.
+    const double t_next = static_cast<double>(k) * T;
+    for (int i = crc_faults.count(t_next); i > 0; --i) {
+      board.dtg_spi().inject(platform::sim::SimDtgInjection::kCorruptCrc, 1);
+    }
+    for (int i = drop_faults.count(t_next); i > 0; --i) {
+      if (!board.drop_frames(drivers::can::InsAttitude1::kId, 1)) {
+        return std::unexpected("CAN wire: too many fault rules");
+      }
+    }
+    board.set_ins_silent(silent_at(faults, t_next));
+    if (options.progress && k % progress_every == 0) {
+      options.progress(static_cast<double>(k) / static_cast<double>(total_steps));
+    }
+  }
+
+  figures.finish(s, total_steps, T);
+  const fw::FusionCounters& fc = firmware.estimator().counters();
+  s.updates_accepted = fc.fused;
+  s.updates_rejected = fc.gated;
+  result.counters = firmware.counters();
+  result.health = firmware.health().counters();
+  result.fusion = fc;
+  result.scheduler = firmware.scheduler().counters();
+  result.can_rx = firmware.receiver().counters();
+  result.final_mode = firmware.mode();
+  result.ins_samples_sent = board.ins_samples_sent();
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace gimbal::lockstep
