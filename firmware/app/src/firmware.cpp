@@ -140,6 +140,9 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   drivers_up_ = false;
   held_q_rad_s_ = held_r_rad_s_ = 0.0;
   increment_rad_.setZero();
+  step_dt_s_ = step_missed_var_rad2_ = 0.0;
+  step_ticks_ = step_ticks_no_ins_rates_ = 0;
+  have_inner_index_ = false;
   dtg_dtheta_q_rad_ = dtg_dtheta_r_rad_ = 0.0;
   have_ins_ = false;
   ins_queue_size_ = 0;
@@ -165,7 +168,19 @@ void Firmware::inner_task(const TickInfo& tick) {
   read_dtg(tick, now_ns);
   read_encoders(now_ns);
   drivers_up_ = drivers_up_ || mode_conditions().drivers_ready;
-  run_loop(now_ns);
+  // The time this tick stands for: one period, or more when the scheduler skipped missed
+  // deadlines (its tick index stays on the time grid), so that the increments integrate the
+  // held rates over the time that really passed.
+  const std::uint64_t periods =
+      have_inner_index_ && tick.index > last_inner_index_ ? tick.index - last_inner_index_ : 1U;
+  last_inner_index_ = tick.index;
+  have_inner_index_ = true;
+  if (periods > 1U) {
+    const double tau_s = static_cast<double>((periods - 1U) * inner_period_ns_) * kSPerNs;
+    const double err_rad = config_.missed_tick_accel_rad_s2 * tau_s * tau_s;
+    step_missed_var_rad2_ += err_rad * err_rad;
+  }
+  run_loop(now_ns, static_cast<double>(periods * inner_period_ns_) * kSPerNs);
 
   health_.on_inner({.now_ns = now_ns,
                     .dtg_valid = inner_.dtg_valid,
@@ -300,8 +315,7 @@ bool Firmware::ins_fresh(std::uint64_t now_ns) const {
          now_ns - ins_last_rx_ns_ <= config_.health.ins_timeout_ns;
 }
 
-void Firmware::run_loop(std::uint64_t now_ns) {
-  const double T = static_cast<double>(inner_period_ns_) * kSPerNs;
+void Firmware::run_loop(std::uint64_t now_ns, double dt_s) {
   const est::JointAngles& e = inner_.encoders;
 
   // Eq. (4): the roll rate of m from the INS p, q (while fresh and valid), the encoders and r_m.
@@ -311,11 +325,12 @@ void Firmware::run_loop(std::uint64_t now_ns) {
   const double p_m = est::roll_rate_from_kinematics(p_ins, q_ins, held_r_rad_s_, e);
   const est::Vec3 raw(p_m, held_q_rad_s_, held_r_rad_s_);
   inner_.raw_w_m_0_m_rad_s = raw;
-  increment_rad_ += raw * T;
+  increment_rad_ += raw * dt_s;
+  step_dt_s_ += dt_s;
   ++step_ticks_;
   step_ticks_no_ins_rates_ += ins_rates ? 0U : 1U;
-  dtg_dtheta_q_rad_ += held_q_rad_s_ * T;
-  dtg_dtheta_r_rad_ += held_r_rad_s_ * T;
+  dtg_dtheta_q_rad_ += held_q_rad_s_ * dt_s;
+  dtg_dtheta_r_rad_ += held_r_rad_s_ * dt_s;
 
   const ModeOutputs out = modes_.outputs();
   const est::AttitudeBiasEkf& ekf = estimator_.ekf();
@@ -340,7 +355,7 @@ void Firmware::run_loop(std::uint64_t now_ns) {
   GuidanceInput gi;
   gi.mode = guidance_mode(modes_.mode(), out.hold_active);
   gi.earth_fixed = out.earth_fixed;
-  gi.dt_s = T;
+  gi.dt_s = dt_s;
   gi.time_s = static_cast<double>(now_ns - start_ns_) * kSPerNs;
   gi.attitude_valid = aligned;
   gi.C_n_m_hat = ekf.C_n_m();
@@ -425,13 +440,14 @@ void Firmware::restart_drivers(std::uint64_t now_ns) {
 // Estimator task.
 
 void Firmware::estimator_task(const TickInfo& tick) {
-  (void)tick;
   if (!started_) {
     return;
   }
   ++counters_.estimator_runs;
-  const std::uint64_t now_ns = dev_.clock.now_ns();
-  const double dt_s = static_cast<double>(now_ns - last_step_ns_) * kSPerNs;
+  // The step stands for the samples of this tick: its deadline (the clock's now in lock-step;
+  // on the board, the DTG sample that paced the tick).
+  const std::uint64_t now_ns = tick.deadline_ns;
+  const double dt_s = step_dt_s_;  // what the inner ticks integrated since the last step
   const bool coast = health_.reactions().estimator_coast;
   bool fused = false;
   std::uint64_t fused_validity_ns = 0;
@@ -457,6 +473,9 @@ void Firmware::estimator_task(const TickInfo& tick) {
       inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s *
                                       static_cast<double>(step_ticks_no_ins_rates_) /
                                       static_cast<double>(step_ticks_);
+    }
+    if (step_missed_var_rad2_ > 0.0 && dt_s > 0.0) {
+      inc.extra_rate_psd_rad2_s.array() += step_missed_var_rad2_ / dt_s;  // variance = psd dt
     }
     if (estimator_.propagate(now_ns, inc, inner_.encoders) != est::EkfStatus::kOk) {
       align_requested_ = true;  // a non-finite increment: start again from the INS
@@ -485,6 +504,8 @@ void Firmware::estimator_task(const TickInfo& tick) {
     ins_queue_size_ = 0;
   }
   increment_rad_.setZero();
+  step_dt_s_ = 0.0;
+  step_missed_var_rad2_ = 0.0;
   step_ticks_ = 0;
   step_ticks_no_ins_rates_ = 0;
   if (config_.publish_estimator_inputs) {

@@ -87,6 +87,9 @@ std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
       config.ins_outage_roll_rate_psd_rad2_s < 0.0) {
     return problem("ins_outage_roll_rate_psd_rad2_s", "must be finite and >= 0");
   }
+  if (!std::isfinite(config.missed_tick_accel_rad_s2) || config.missed_tick_accel_rad_s2 < 0.0) {
+    return problem("missed_tick_accel_rad_s2", "must be finite and >= 0");
+  }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
   }

@@ -57,19 +57,8 @@ struct Options {
   bool print_config = false;
   bool quiet = false;
   std::string stats_json;
+  double check_bias_error_deg_h = 0.0;  ///< sim: fail when the final bias error exceeds it
 };
-
-/// CLOCK_MONOTONIC time of a CLOCK_REALTIME instant (both read now).
-std::uint64_t monotonic_of_unix(double unix_s) {
-  timespec rt{};
-  timespec mono{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  const double rt_now = static_cast<double>(rt.tv_sec) + 1e-9 * static_cast<double>(rt.tv_nsec);
-  const double mono_now =
-      static_cast<double>(mono.tv_sec) * 1e9 + static_cast<double>(mono.tv_nsec);
-  return static_cast<std::uint64_t>(std::llround(mono_now + (unix_s - rt_now) * 1e9));
-}
 
 double us(double ns) { return ns * 1e-3; }
 
@@ -108,11 +97,12 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep
       {"bias_deg_h", {b.x(), b.y(), b.z()}},         {"bias_sigma_deg_h", {bs.x(), bs.y(), bs.z()}},
       {"fused", f.estimator().counters().fused},     {"gated", f.estimator().counters().gated},
       {"too_old", f.estimator().counters().too_old}, {"aligns", c.aligns}};
-  j["can"] = {{"frames_read", c.can_frames_read},
-              {"tx_frames", c.tx_frames},
-              {"tx_failures", c.tx_failures},
-              {"ins_samples", c.ins_samples},
-              {"rx_rejected", f.receiver().counters().rejected()}};
+  const drivers::can::RxCounters& rx = f.receiver().counters();
+  j["can"] = {{"frames_read", c.can_frames_read}, {"tx_frames", c.tx_frames},
+              {"tx_failures", c.tx_failures},     {"ins_samples", c.ins_samples},
+              {"rx_rejected", rx.rejected()},     {"rx_stale", rx.stale},
+              {"rx_future", rx.future},           {"rx_counter_jumps", rx.counter_jump},
+              {"rx_frames_lost", rx.frames_lost}, {"ins_unusable", c.ins_unusable}};
   j["health"] = {{"ins_silent_events", h.ins_silent_events},
                  {"dtg_fault_events", h.dtg_fault_events},
                  {"encoder_fault_events", h.encoder_fault_events},
@@ -147,10 +137,30 @@ void print_report(const nlohmann::json& j) {
   std::printf("  overruns %llu, skipped ticks %llu\n", t["overruns"].get<unsigned long long>(),
               t["skipped_ticks"].get<unsigned long long>());
   const auto& e = j["estimator"];
-  std::printf("  bias estimate [deg/h] x %.2f y %.2f z %.2f (sigma y %.2f z %.2f); fused %llu\n",
+  std::printf("  bias estimate [deg/h] x %.2f y %.2f z %.2f (sigma y %.2f z %.2f)\n",
               e["bias_deg_h"][0].get<double>(), e["bias_deg_h"][1].get<double>(),
               e["bias_deg_h"][2].get<double>(), e["bias_sigma_deg_h"][1].get<double>(),
-              e["bias_sigma_deg_h"][2].get<double>(), e["fused"].get<unsigned long long>());
+              e["bias_sigma_deg_h"][2].get<double>());
+  std::printf("  INS fused %llu, gated %llu, too old %llu; alignments %llu; INS samples %llu\n",
+              e["fused"].get<unsigned long long>(), e["gated"].get<unsigned long long>(),
+              e["too_old"].get<unsigned long long>(), e["aligns"].get<unsigned long long>(),
+              j["can"]["ins_samples"].get<unsigned long long>());
+  const auto& cj = j["can"];
+  std::printf(
+      "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "
+      "lost %.0f\n",
+      cj["frames_read"].get<double>(), cj["rx_rejected"].get<double>(),
+      cj["rx_stale"].get<double>(), cj["rx_future"].get<double>(),
+      cj["rx_counter_jumps"].get<double>(), cj["rx_frames_lost"].get<double>());
+  const auto& h = j["health"];
+  std::printf(
+      "  health events: INS silent %llu, DTG %llu, encoders %llu, overrun %llu, "
+      "divergence %llu\n",
+      h["ins_silent_events"].get<unsigned long long>(),
+      h["dtg_fault_events"].get<unsigned long long>(),
+      h["encoder_fault_events"].get<unsigned long long>(),
+      h["overrun_events"].get<unsigned long long>(),
+      h["divergence_events"].get<unsigned long long>());
   if (j.contains("truth")) {
     std::printf("  true DTG bias [deg/h] y %.2f z %.2f: error y %.2f z %.2f\n",
                 j["truth"]["dtg_bias_deg_h"][0].get<double>(),
@@ -233,7 +243,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
   if (external) {
     // The INS comes from elsewhere: the world runs from the agreed epoch (default: now).
     const std::uint64_t epoch =
-        o.start_at_unix_s > 0.0 ? monotonic_of_unix(o.start_at_unix_s) : clock.now_ns();
+        o.start_at_unix_s > 0.0 ? lx::monotonic_ns_of_unix_s(o.start_at_unix_s) : clock.now_ns();
     board.start_scenario(epoch);
   }
   lockstep::RealTimeWorldWaiter waiter(linux_waiter, board);
@@ -259,7 +269,20 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     }
   });
   const int rc2 = finish(o, f, ticks, &board);
-  return rc != 0 ? rc : rc2;
+  if (rc != 0 || rc2 != 0) {
+    return rc != 0 ? rc : rc2;
+  }
+  if (o.check_bias_error_deg_h > 0.0) {
+    const est::Vec3 b = f.estimator().ekf().bias_rad_s() / est::units::kDegPerHour;
+    const Eigen::Vector2d bt = board.dtg_bias_rad_s() / est::units::kDegPerHour;
+    const double err = std::max(std::abs(b.y() - bt.x()), std::abs(b.z() - bt.y()));
+    const bool ok =
+        f.mode() == fw::Mode::kStabilize && f.aligned() && err <= o.check_bias_error_deg_h;
+    std::printf("gimbal-fw: check: mode %s, bias error %.2f deg/h (limit %.2f): %s\n",
+                fw::to_string(f.mode()), err, o.check_bias_error_deg_h, ok ? "PASS" : "FAIL");
+    return ok ? 0 : 3;
+  }
+  return 0;
 }
 
 int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
@@ -318,6 +341,10 @@ int main(int argc, char** argv) {
   app.add_flag("--print-config", o.print_config, "print the effective config and exit");
   app.add_flag("--quiet", o.quiet, "no report on stdout");
   app.add_option("--stats-json", o.stats_json, "write the end-of-run report as JSON");
+  app.add_option("--check-bias-error-deg-h", o.check_bias_error_deg_h,
+                 "sim: exit 3 unless the run ends aligned in STABILIZE with the DTG bias "
+                 "estimate within this of the truth")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   std::expected<hostcfg::HostConfig, std::string> hc =

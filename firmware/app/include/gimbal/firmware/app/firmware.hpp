@@ -166,7 +166,7 @@ class Firmware {
   void handle_commands(std::uint64_t now_ns);
   void read_dtg(const TickInfo& tick, std::uint64_t now_ns);
   void read_encoders(std::uint64_t now_ns);
-  void run_loop(std::uint64_t now_ns);
+  void run_loop(std::uint64_t now_ns, double dt_s);
   void apply_mode_outputs(std::uint64_t now_ns);
   [[nodiscard]] ModeConditions mode_conditions() const;
   [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
@@ -212,9 +212,13 @@ class Firmware {
   double held_q_rad_s_ = 0.0;
   double held_r_rad_s_ = 0.0;
   est::Vec3 increment_rad_ = est::Vec3::Zero();  ///< int raw w dt since the last estimator step
-  std::uint32_t step_ticks_ = 0;                 ///< inner ticks since the last estimator step
-  std::uint32_t step_ticks_no_ins_rates_ = 0;    ///< of which eq. (4) had no INS p, q
-  double dtg_dtheta_q_rad_ = 0.0;                ///< DTG increments since the last step
+  std::uint64_t last_inner_index_ = 0;
+  bool have_inner_index_ = false;
+  double step_dt_s_ = 0.0;                     ///< the time the increment covers
+  double step_missed_var_rad2_ = 0.0;          ///< attitude variance of the stalls in this step
+  std::uint32_t step_ticks_ = 0;               ///< inner ticks since the last estimator step
+  std::uint32_t step_ticks_no_ins_rates_ = 0;  ///< of which eq. (4) had no INS p, q
+  double dtg_dtheta_q_rad_ = 0.0;              ///< DTG increments since the last step
   double dtg_dtheta_r_rad_ = 0.0;
 
   // INS.

@@ -50,6 +50,12 @@ struct FirmwareConfig {
   /// 1e-3 is a 0.1 rad/s roll-rate error with a 0.1 s correlation time), so that its roll
   /// covariance grows and the first INS sample after the silence passes the gate.
   double ins_outage_roll_rate_psd_rad2_s = 1e-3;
+  /// When the scheduler skipped deadlines (an overrun), the inner loop held the last rates over
+  /// the missed time tau: their error grows like this angular acceleration times tau, the
+  /// attitude error like accel * tau^2. The estimator is told so (that variance per stall,
+  /// on all three axes), so that a long stall does not make the next fusions fail the gate
+  /// and ask for a re-alignment; the usual one-tick overruns add next to nothing.
+  double missed_tick_accel_rad_s2 = 1.0;
   double joint_rate_cutoff_hz = 20.0;         ///< encoder joint-rate low-pass (eq. 30's A' x)
   std::uint32_t can_rx_budget_per_tick = 16;  ///< frames read per inner tick at most
   bool publish_estimator_inputs = true;       ///< GMB_Est* frames at the estimator rate

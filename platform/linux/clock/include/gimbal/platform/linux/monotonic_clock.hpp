@@ -16,4 +16,8 @@ class LinuxMonotonicClock final : public hal::MonotonicClock {
 /// CLOCK_MONOTONIC now, in nanoseconds (the same reading LinuxMonotonicClock returns).
 [[nodiscard]] std::uint64_t monotonic_ns();
 
+/// The CLOCK_MONOTONIC time of a CLOCK_REALTIME instant given as Unix seconds (both clocks read
+/// now): how two processes agree on a start time (gimbal-fw and gimbal-sim --start-at).
+[[nodiscard]] std::uint64_t monotonic_ns_of_unix_s(double unix_s);
+
 }  // namespace gimbal::platform::linux_os
