@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "can_companion.hpp"
 #include "gimbal/closed_loop/monte_carlo.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/scenario/config.hpp"
@@ -67,6 +68,7 @@ int run(int argc, char** argv) {
   bool no_plots = false;
   bool print_config = false;
   bool quiet = false;
+  gimbal::companion::CompanionOptions can_opts;
   app.add_option("--config", config_path, "TOML config overlaid on the built-in paper scenario")
       ->check(CLI::ExistingFile);
   app.add_option("--duration", duration_s, "simulated time in seconds (overrides the config)")
@@ -82,6 +84,14 @@ int run(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "do not run the plot script");
   app.add_flag("--print-config", print_config, "print the effective config as TOML and exit");
   app.add_flag("--quiet", quiet, "no progress line");
+  app.add_option("--can", can_opts.interface,
+                 "real-time companion of gimbal-fw: send the scenario's INS on this CAN "
+                 "interface and read the telemetry back");
+  app.add_option("--start-at", can_opts.start_at_unix_s,
+                 "with --can: scenario t = 0 as a Unix time (give gimbal-fw the same)");
+  app.add_flag("--check", can_opts.check,
+               "with --can: fail unless the telemetry shows the biases converged and the timing");
+  app.add_option("--telemetry-json", can_opts.json_path, "with --can: write what was received");
   CLI11_PARSE(app, argc, argv);
 
   auto loaded =
@@ -106,6 +116,11 @@ int run(int argc, char** argv) {
   if (print_config) {
     std::cout << gimbal::sim::to_toml(config);
     return 0;
+  }
+  if (!can_opts.interface.empty()) {
+    can_opts.duration_s = config.scenario.duration_s;
+    can_opts.quiet = quiet;
+    return gimbal::companion::run_can_companion(config, can_opts);
   }
 
   std::error_code ec;

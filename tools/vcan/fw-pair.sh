@@ -1,0 +1,27 @@
+#!/bin/sh
+# gimbal-fw (--platform sim) and gimbal-sim (--can) on one CAN interface, in real time: the
+# INS of the scenario from gimbal-sim, the plant, the DTG, the encoders and the firmware in
+# gimbal-fw. gimbal-sim checks from the telemetry that the bias estimates converged and that
+# the loop timing is reported; gimbal-fw, which has the truth, that the estimate is within
+# 30 deg/h of the true DTG bias (docs/firmware/app.md). POSIX sh (runs in the busybox guest).
+# Usage: fw-pair.sh <gimbal-fw> <gimbal-sim> <iface> <seconds> <out-dir> [gimbal-fw config]
+set -u
+fw=$1 sim=$2 iface=$3 secs=$4 out=$5 cfg=${6:-}
+mkdir -p "$out"
+start=$(($(date +%s) + 3))
+cfg_args=""
+[ -n "$cfg" ] && cfg_args="--config $cfg"
+# shellcheck disable=SC2086  # cfg_args is empty or two words
+"$fw" --platform sim --can "$iface" --start-at "$start" --duration $((secs + 5)) $cfg_args \
+  --stats-json "$out/fw.json" --check-bias-error-deg-h 30 >"$out/fw.log" 2>&1 &
+fw_pid=$!
+# shellcheck disable=SC2086
+"$sim" --can "$iface" --start-at "$start" --duration "$secs" --check $cfg_args \
+  --telemetry-json "$out/telemetry.json" >"$out/sim.log" 2>&1
+sim_rc=$?
+wait "$fw_pid"
+fw_rc=$?
+echo "fw-pair: gimbal-fw exit $fw_rc, gimbal-sim --check exit $sim_rc"
+echo "--- gimbal-fw"; cat "$out/fw.log"
+echo "--- gimbal-sim"; cat "$out/sim.log"; cat "$out/telemetry.json" 2>/dev/null | head -40
+[ "$fw_rc" = 0 ] && [ "$sim_rc" = 0 ]
