@@ -1,0 +1,1 @@
+gimbal_add_test(fw_config_tests SOURCES host_config_test.cpp LIBS gimbal_fw_config)
