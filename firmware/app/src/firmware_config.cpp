@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "gimbal/estimator/frames.hpp"
+
 namespace gimbal::fw {
 
 namespace {
@@ -25,6 +27,10 @@ void apply_derived(FirmwareConfig& config) {
     config.fusion.step_period_ns = kNsPerS / config.rates.estimator_hz;
   }
   config.guidance.latitude_rad = config.estimator.latitude_rad;
+  // Guidance's earth rate (earth-fixed feed-forward, the inertial HOLD reference) follows the
+  // estimator's switch, so the two never disagree about the frame the loop holds.
+  config.guidance.earth_rate_rad_s =
+      config.estimator.earth_rate_enabled ? est::kEarthRate_rad_s : 0.0;
 }
 
 std::uint32_t dtg_poll_divider(const FirmwareConfig& config) {

@@ -17,9 +17,23 @@ namespace psim = platform::sim;
 
 constexpr std::size_t kCanRxQueue = 256;
 
-std::optional<dtg::Odr> odr_for(std::uint64_t period_ns) {
-  dtg::Odr o{};
-  return dtg::odr_for_period_ns(period_ns, o) ? std::optional<dtg::Odr>(o) : std::nullopt;
+/// The highest DTG output data rate whose sample period is a whole multiple of the inner
+/// period (the firmware reads the DTG every period / inner-period ticks), if any.
+std::optional<dtg::Odr> odr_for(std::uint64_t inner_period_ns) {
+  if (inner_period_ns == 0) {
+    return std::nullopt;
+  }
+  for (dtg::Odr o : {dtg::Odr::k4000Hz, dtg::Odr::k2000Hz, dtg::Odr::k1000Hz, dtg::Odr::k500Hz}) {
+    const std::uint64_t p = dtg::odr_period_ns(o);
+    if (p >= inner_period_ns && p % inner_period_ns == 0) {
+      return o;
+    }
+  }
+  return std::nullopt;
+}
+
+std::uint64_t inner_period_ns(const sim::ScenarioConfig& s) {
+  return static_cast<std::uint64_t>(std::llround(sim::inner_period_s(s) * 1e9));
 }
 
 psim::SimDtgConfig dtg_device_config(const sim::SimConfig& c, dtg::Odr odr) {
@@ -39,12 +53,12 @@ std::expected<std::unique_ptr<SimBoard>, std::string> SimBoard::create(const sim
     return std::unexpected(ok.error());
   }
   const double T = sim::inner_period_s(config.scenario);
-  const auto T_ns = static_cast<std::uint64_t>(std::llround(T * 1e9));
+  const std::uint64_t T_ns = inner_period_ns(config.scenario);
   const std::optional<dtg::Odr> odr = odr_for(T_ns);
-  if (!odr) {
+  if (!odr || std::abs(static_cast<double>(T_ns) * 1e-9 - T) > 1e-15) {
     return std::unexpected(fmt::format(
-        "simulated board: inner rate {} Hz is not a DTG output data rate (500, 1000, 2000, 4000 "
-        "Hz)",
+        "simulated board: inner rate {} Hz: no DTG output data rate (500, 1000, 2000, 4000 Hz) "
+        "has a period that is a whole multiple of the inner period",
         config.scenario.inner_rate_hz));
   }
   std::unique_ptr<SimBoard> b(new SimBoard(config));
@@ -98,9 +112,8 @@ SimBoard::SimBoard(const sim::SimConfig& config)
       w0_(w_prev_),
       angles0_{joints_.psi_t_rad, joints_.psi_m_rad, joints_.theta_m_rad},
       enc_setup_(encoder_setup(angles0_)),
-      dtg_(dtg_device_config(config, odr_for(static_cast<std::uint64_t>(std::llround(
-                                                 sim::inner_period_s(config.scenario) * 1e9)))
-                                         .value_or(dtg::Odr::k2000Hz))),
+      dtg_(dtg_device_config(
+          config, odr_for(inner_period_ns(config.scenario)).value_or(dtg::Odr::k2000Hz))),
       encoders_(enc_setup_.source),
       ins_(config.sensors.ins, config.scenario.seed) {
   encoders_.reset(clock_.time_ns(), angles0_);

@@ -66,9 +66,11 @@ struct ChainRates {
   return (std::cos(a) * p_rad_s + std::sin(a) * q_rad_s) / c - r_m_rad_s * std::tan(j.theta_m_rad);
 }
 
+/// The earth's rotation rate (WGS-84).
+inline constexpr double kEarthRate_rad_s = 7.292115e-5;
+
 /// Earth rate in the navigation frame (NED) at a geodetic latitude.
 [[nodiscard]] inline Vec3 earth_rate_n(double latitude_rad) {
-  constexpr double kEarthRate_rad_s = 7.292115e-5;
   return kEarthRate_rad_s * Vec3(std::cos(latitude_rad), 0.0, -std::sin(latitude_rad));
 }
 

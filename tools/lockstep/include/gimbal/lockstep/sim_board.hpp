@@ -2,7 +2,8 @@
 // It owns the plant (tools/plant), the vehicle motion and the byte-level simulated devices of
 // platform/sim, and offers them through the hal interfaces the firmware takes:
 //
-//   dtg_spi()        SimDtgDevice  (hal::SpiDevice), fed with the plant's w_m_0_m
+//   dtg_spi()        SimDtgDevice  (hal::SpiDevice), fed with the plant's w_m_0_m, sampling
+//                    at the highest ODR whose period is a whole multiple of the inner period
 //   encoder_edges()  SimEncoderSource (hal::GpioEdgeSource), edges from the joint angles
 //   torque()         SimTorqueOutput (hal::TorqueOutput), the plant's joint torques
 //   gimbal_can()     a node on a simulated CAN wire that also carries the INS (SimInsNode)
@@ -53,7 +54,10 @@ namespace gimbal::lockstep {
 inline constexpr std::uint32_t kEncoderLines = 10000;  ///< per simulated encoder disk
 
 /// A tick waiter for real time on a simulated board: waits on the platform's waiter, then
-/// moves the world to the deadline (so the devices read the world of the tick's time).
+/// moves the world to the tick's deadline. The DTG samples are thus on the tick grid, as on a
+/// board whose inner loop is paced by the DTG's output data rate; the firmware stamps its
+/// estimator steps with the deadline (the time its samples stand for), on the same clock as
+/// the CAN receive times.
 class RealTimeWorldWaiter final : public hal::TickWaiter {
  public:
   RealTimeWorldWaiter(hal::TickWaiter& real, platform::sim::SimWorld& world)
@@ -77,7 +81,10 @@ class SimBoard final : public platform::sim::SimWorld {
  public:
   enum class Can : std::uint8_t { kSimulated, kExternal };
 
-  /// Refuses an inner rate that is not a DTG output rate, and an invalid config.
+  /// The DTG samples at the highest output data rate (4000, 2000, 1000, 500 Hz) whose period
+  /// is a whole multiple of the inner period (8 kHz inner: 4 kHz, read every 2nd tick; 2 kHz:
+  /// 2 kHz); the board advances it by the inner step. Refuses an inner rate that no output
+  /// rate's period is a whole multiple of (e.g. 3 kHz, or below 500 Hz), and an invalid config.
   [[nodiscard]] static std::expected<std::unique_ptr<SimBoard>, std::string> create(
       const sim::SimConfig& config, Can can = Can::kSimulated);
 
