@@ -1,12 +1,4 @@
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
-# pkg-config does not mark include directories as system ones: do it here so that toml++'s
-# headers are not compiled with the project's warnings-as-errors.
-get_target_property(_toml_includes PkgConfig::TOMLPLUSPLUS INTERFACE_INCLUDE_DIRECTORIES)
-if(_toml_includes)
-  set_target_properties(PkgConfig::TOMLPLUSPLUS PROPERTIES
-    INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_toml_includes}")
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/tomlplusplus.cmake)
 
 add_library(gimbal_scenario
   src/config.cpp
