@@ -60,6 +60,28 @@ TEST(TorqueOutputContract, AFailedWriteDisablesTheOutputs) {
   EXPECT_EQ(t.command({1.0, 0.5}).error(), Error::kNotConfigured);
 }
 
+TEST(TorqueOutputContract, CommandedIsTheClampedTorqueWrittenAndZeroOtherwise) {
+  FakeTorque t;
+  ASSERT_TRUE(t.set_limits(2.0, 1.0));
+  EXPECT_EQ(t.commanded().tau_a_N_m, 0.0);
+  ASSERT_TRUE(t.enable(true));
+  ASSERT_TRUE(t.command({5.0, -0.5}));
+  EXPECT_EQ(t.commanded().tau_a_N_m, 2.0);
+  EXPECT_EQ(t.commanded().tau_e_N_m, -0.5);
+  EXPECT_FALSE(t.command({std::nan(""), 0.5}));  // rejected: zero
+  EXPECT_EQ(t.commanded().tau_a_N_m, 0.0);
+  ASSERT_TRUE(t.command({1.0, 0.25}));
+  t.fail_next = true;
+  EXPECT_FALSE(t.command({1.5, 0.5}));  // failed write: disabled, zero
+  EXPECT_EQ(t.commanded().tau_a_N_m, 0.0);
+  t.fail_next = false;
+  ASSERT_TRUE(t.enable(true));
+  ASSERT_TRUE(t.command({1.0, 0.25}));
+  ASSERT_TRUE(t.enable(false));  // disabled: zero
+  EXPECT_EQ(t.commanded().tau_a_N_m, 0.0);
+  EXPECT_EQ(t.commanded().tau_e_N_m, 0.0);
+}
+
 TEST(TorqueOutputContract, LimitsMustBeFiniteAndPositive) {
   FakeTorque t;
   EXPECT_FALSE(t.set_limits(0.0, 1.0));

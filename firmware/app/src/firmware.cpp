@@ -255,8 +255,8 @@ void Firmware::handle_commands(std::uint64_t now_ns) {
 }
 
 void Firmware::read_dtg(const TickInfo& tick, std::uint64_t now_ns) {
-  if (tick.index % dtg_divider_ != 0) {
-    return;  // between two DTG samples: the last rate holds
+  if (!dtg_ || tick.index % dtg_divider_ != 0) {
+    return;  // between two DTG samples: the last rate holds (no driver before start())
   }
   const dtg::DtgSample s = dtg_->poll(now_ns);
   inner_.dtg_valid = s.valid;
@@ -275,6 +275,9 @@ void Firmware::read_dtg(const TickInfo& tick, std::uint64_t now_ns) {
 }
 
 void Firmware::read_encoders(std::uint64_t now_ns) {
+  if (!encoders_ || !joint_rate_filter_ || !turret_rate_filter_) {
+    return;  // built by start()
+  }
   bool valid = false;
   if (encoders_->poll(now_ns)) {
     const enc::EncoderReading& rt = encoders_->reading(enc::Joint::kBase);
@@ -631,6 +634,9 @@ void Firmware::health_task(const TickInfo& tick) {
   ins_rejected += receiver_.counters_of<can::InsRates1>().rejected();
   ins_rejected += receiver_.counters_of<can::InsRates2>().rejected();
   ins_rejects_seen_ = ins_rejected;
+  if (!dtg_ || !encoders_) {
+    return;  // built by start()
+  }
   const dtg::DtgHealth& dh = dtg_->health();
   const std::uint64_t dtg_faults =
       static_cast<std::uint64_t>(dh.bus_errors) + dh.all_zero_frames + dh.all_one_frames +

@@ -164,7 +164,8 @@ FuseOutcome FusionEstimator::fuse(std::uint64_t validity_ns, const InsAttitude& 
   out.delay_ns = validity_ns <= last_step_ns_ ? last_step_ns_ - validity_ns : 0;
   if (!finite(ins)) {
     out.verdict = FuseVerdict::kBadInput;
-  } else if (!config_.latency_compensation) {
+  } else if (!config_.latency_compensation || validity_ns == last_step_ns_) {
+    // The paper's way, or a measurement at the last step: no replay (the same bits).
     out = fuse_at_last_step(validity_ns, ins, enc_last_);
   } else if (validity_ns > last_step_ns_) {
     if (validity_ns - last_step_ns_ > config_.step_period_ns || n_pending_ == kMaxPending) {
@@ -175,8 +176,6 @@ FuseOutcome FusionEstimator::fuse(std::uint64_t validity_ns, const InsAttitude& 
     }
   } else if (validity_ns < horizon_ns()) {
     out.verdict = FuseVerdict::kTooOld;
-  } else if (validity_ns == last_step_ns_) {
-    out = fuse_at_last_step(validity_ns, ins, enc_last_);
   } else {
     out = fuse_in_history(validity_ns, ins);
   }
