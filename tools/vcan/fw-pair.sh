@@ -12,7 +12,7 @@ start=$(($(date +%s) + 3))
 cfg_args=""
 [ -n "$cfg" ] && cfg_args="--config $cfg"
 # shellcheck disable=SC2086  # cfg_args is empty or two words
-"$fw" --platform sim --can "$iface" --start-at "$start" --duration $((secs + 5)) $cfg_args \
+"$fw" --platform sim --can "$iface" --start-at "$start" --duration $((secs + 5)) $cfg_args --trace-ins ${GIMBAL_TRACE_INS:-0} \
   --stats-json "$out/fw.json" --check-bias-error-deg-h 30 >"$out/fw.log" 2>&1 &
 fw_pid=$!
 # shellcheck disable=SC2086

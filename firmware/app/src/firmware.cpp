@@ -1,5 +1,6 @@
 #include "gimbal/firmware/app/firmware.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -177,7 +178,8 @@ void Firmware::inner_task(const TickInfo& tick) {
   have_inner_index_ = true;
   if (periods > 1U) {
     const double tau_s = static_cast<double>((periods - 1U) * inner_period_ns_) * kSPerNs;
-    const double err_rad = config_.missed_tick_accel_rad_s2 * tau_s * tau_s;
+    const double err_rad = std::min(config_.missed_tick_accel_rad_s2 * tau_s * tau_s,
+                                    config_.missed_tick_max_error_rad);
     step_missed_var_rad2_ += err_rad * err_rad;
   }
   run_loop(now_ns, static_cast<double>(periods * inner_period_ns_) * kSPerNs);

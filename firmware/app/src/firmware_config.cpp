@@ -96,6 +96,9 @@ std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
   if (!std::isfinite(config.missed_tick_accel_rad_s2) || config.missed_tick_accel_rad_s2 < 0.0) {
     return problem("missed_tick_accel_rad_s2", "must be finite and >= 0");
   }
+  if (!std::isfinite(config.missed_tick_max_error_rad) || config.missed_tick_max_error_rad < 0.0) {
+    return problem("missed_tick_max_error_rad", "must be finite and >= 0");
+  }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
   }

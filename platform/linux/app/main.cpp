@@ -58,6 +58,7 @@ struct Options {
   bool quiet = false;
   std::string stats_json;
   double check_bias_error_deg_h = 0.0;  ///< sim: fail when the final bias error exceeds it
+  unsigned trace_ins = 0;               ///< sim: print the first N INS samples against the truth
 };
 
 double us(double ns) { return ns * 1e-3; }
@@ -263,9 +264,25 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
                 fc.rates.estimator_hz);
   }
   std::uint64_t ticks = 0;
+  std::uint64_t traced = 0;
   const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] {
     if (!board.started() && board.torque().enabled()) {
       board.start_scenario(board.clock().time_ns());
+    }
+    if (traced < o.trace_ins && f.counters().ins_samples > traced) {
+      traced = f.counters().ins_samples;
+      const drivers::can::InsSample& s = f.latest_ins();
+      const double epoch = static_cast<double>(board.epoch_ns());
+      const double tv = (static_cast<double>(s.validity_time_us) * 1e3 - epoch) * 1e-9;
+      const double tr = (static_cast<double>(s.rx_time_us) * 1e3 - epoch) * 1e-9;
+      const sim::MotionSample m = board.motion().sample(tv);
+      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      std::printf("ins %llu: valid t %.6f s, rx %+.3f ms, board %+.3f ms; roll %.4f (truth %.4f) "
+                  "pitch %.4f (%.4f) heading %.4f (%.4f) deg\n",
+                  static_cast<unsigned long long>(traced), tv, (tr - tv) * 1e3,
+                  (board.scenario_time_s() - tv) * 1e3, s.roll_rad * kDeg, m.roll.angle_rad * kDeg,
+                  s.pitch_rad * kDeg, m.pitch.angle_rad * kDeg, s.heading_rad * kDeg,
+                  m.yaw.angle_rad * kDeg);
     }
   });
   const int rc2 = finish(o, f, ticks, &board);
@@ -345,6 +362,8 @@ int main(int argc, char** argv) {
                  "sim: exit 3 unless the run ends aligned in STABILIZE with the DTG bias "
                  "estimate within this of the truth")
       ->check(CLI::PositiveNumber);
+  app.add_option("--trace-ins", o.trace_ins,
+                 "sim: print the first N INS samples against the simulated truth");
   CLI11_PARSE(app, argc, argv);
 
   std::expected<hostcfg::HostConfig, std::string> hc =

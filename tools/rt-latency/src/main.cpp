@@ -46,6 +46,9 @@ struct Options {
   std::size_t hist_us = 10'000;
   unsigned rounds = 1;
   std::string cyclictest = "cyclictest";
+  /// >= 0: cyclictest runs at the same time as the scheduler, pinned to this CPU, so that a
+  /// stall of the whole (virtual) machine hits both measurements alike.
+  int concurrent_cpu = -1;
   std::string json_path;
 };
 
@@ -116,14 +119,22 @@ std::vector<std::string> cyclictest_args(const Options& o, std::uint64_t loops) 
   if (o.mlock) {
     a.emplace_back("-m");
   }
-  if (o.cpu >= 0) {
-    a.push_back(fmt::format("-a{}", o.cpu));
+  const int cpu = o.concurrent_cpu >= 0 ? o.concurrent_cpu : o.cpu;
+  if (cpu >= 0) {
+    a.push_back(fmt::format("-a{}", cpu));
   }
   return a;
 }
 
-/// Runs cyclictest (no shell) and returns its standard output.
-std::expected<std::string, std::string> run_captured(const std::vector<std::string>& args) {
+/// A child started with its standard output on a pipe.
+struct Spawned {
+  pid_t pid = 0;
+  int fd = -1;
+  std::string program;
+};
+
+/// Starts cyclictest (no shell) with its standard output captured.
+std::expected<Spawned, std::string> start_captured(const std::vector<std::string>& args) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) {
     return std::unexpected(fmt::format("pipe: {}", std::strerror(errno)));
@@ -144,22 +155,27 @@ std::expected<std::string, std::string> run_captured(const std::vector<std::stri
     close(fds[0]);
     return std::unexpected(fmt::format("cannot start {}: {}", args[0], std::strerror(rc)));
   }
+  return Spawned{pid, fds[0], args[0]};
+}
+
+/// Reads the child's standard output to the end and waits for it.
+std::expected<std::string, std::string> finish_captured(const Spawned& child) {
   std::string out;
   char buf[65536];
   for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof(buf));
+    const ssize_t n = read(child.fd, buf, sizeof(buf));
     if (n > 0) {
       out.append(buf, static_cast<std::size_t>(n));
     } else if (n == 0 || errno != EINTR) {
       break;
     }
   }
-  close(fds[0]);
+  close(child.fd);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return std::unexpected(fmt::format("{} failed (status {})", args[0], status));
+    return std::unexpected(fmt::format("{} failed (status {})", child.program, status));
   }
   return out;
 }
@@ -222,6 +238,8 @@ int main(int argc, char** argv) {
   app.add_option("--rounds", o.rounds, "alternate scheduler and cyclictest this many times")
       ->check(CLI::Range(1, 1000));
   app.add_option("--cyclictest", o.cyclictest, "cyclictest program");
+  app.add_option("--concurrent-cpu", o.concurrent_cpu,
+                 "run cyclictest at the same time as the scheduler, pinned to this CPU");
   app.add_option("--json", o.json_path, "write the figures to this file");
   CLI11_PARSE(app, argc, argv);
 
@@ -252,6 +270,16 @@ int main(int argc, char** argv) {
   std::string cyc_command;
   for (unsigned r = 0; r < o.rounds; ++r) {
     const std::uint64_t loops = o.loops / o.rounds + (r < o.loops % o.rounds ? 1 : 0);
+    const auto args = cyclictest_args(o, loops);
+    cyc_command = fmt::format("{}", fmt::join(args, " "));
+    std::expected<Spawned, std::string> concurrent;
+    if (o.concurrent_cpu >= 0) {
+      concurrent = start_captured(args);
+      if (!concurrent) {
+        fmt::print(stderr, "gimbal-rt-latency: {}\n", concurrent.error());
+        return 1;
+      }
+    }
     auto s = run_scheduler(o, loops);
     if (!s) {
       fmt::print(stderr, "gimbal-rt-latency: {}\n", s.error());
@@ -267,9 +295,14 @@ int main(int argc, char** argv) {
       max_index = s->max_index;
     }
 
-    const auto args = cyclictest_args(o, loops);
-    cyc_command = fmt::format("{}", fmt::join(args, " "));
-    auto text = run_captured(args);
+    if (o.concurrent_cpu < 0) {
+      concurrent = start_captured(args);  // alternating: cyclictest after the scheduler
+      if (!concurrent) {
+        fmt::print(stderr, "gimbal-rt-latency: {}\n", concurrent.error());
+        return 1;
+      }
+    }
+    auto text = finish_captured(*concurrent);
     if (!text) {
       fmt::print(stderr, "gimbal-rt-latency: {}\n", text.error());
       return 1;

@@ -141,6 +141,8 @@ class Firmware {
   [[nodiscard]] drivers::can::CmdResult last_command_result() const { return last_cmd_result_; }
   [[nodiscard]] const FirmwareConfig& config() const { return config_; }
   [[nodiscard]] double last_nis() const { return last_nis_; }
+  /// The last complete INS sample (valid once counters().ins_samples > 0).
+  [[nodiscard]] const drivers::can::InsSample& latest_ins() const { return latest_ins_; }
   [[nodiscard]] bool aligned() const { return estimator_.aligned() && !align_requested_; }
 
   /// Task indices in the scheduler (registration order).
