@@ -277,12 +277,13 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
       const double tr = (static_cast<double>(s.rx_time_us) * 1e3 - epoch) * 1e-9;
       const sim::MotionSample m = board.motion().sample(tv);
       constexpr double kDeg = 180.0 / 3.14159265358979323846;
-      std::printf("ins %llu: valid t %.6f s, rx %+.3f ms, board %+.3f ms; roll %.4f (truth %.4f) "
-                  "pitch %.4f (%.4f) heading %.4f (%.4f) deg\n",
-                  static_cast<unsigned long long>(traced), tv, (tr - tv) * 1e3,
-                  (board.scenario_time_s() - tv) * 1e3, s.roll_rad * kDeg, m.roll.angle_rad * kDeg,
-                  s.pitch_rad * kDeg, m.pitch.angle_rad * kDeg, s.heading_rad * kDeg,
-                  m.yaw.angle_rad * kDeg);
+      std::printf(
+          "ins %llu: valid t %.6f s, rx %+.3f ms, board %+.3f ms; roll %.4f (truth %.4f) "
+          "pitch %.4f (%.4f) heading %.4f (%.4f) deg\n",
+          static_cast<unsigned long long>(traced), tv, (tr - tv) * 1e3,
+          (board.scenario_time_s() - tv) * 1e3, s.roll_rad * kDeg, m.roll.angle_rad * kDeg,
+          s.pitch_rad * kDeg, m.pitch.angle_rad * kDeg, s.heading_rad * kDeg,
+          m.yaw.angle_rad * kDeg);
     }
   });
   const int rc2 = finish(o, f, ticks, &board);
