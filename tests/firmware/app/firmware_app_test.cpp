@@ -111,6 +111,25 @@ TEST(FirmwareModes, SlewCommandIsFollowedAndStillStabilized) {
   EXPECT_EQ(f.firmware->last_command_result(), can::CmdResult::kAccepted);
 }
 
+TEST(FirmwareModes, BiasResetCommandForgetsTheBiasOnItsRisingEdge) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  f.run_ticks(10 * kTicksPerS);
+  ASSERT_GT(f.firmware->estimator().ekf().bias_rad_s().tail<2>().norm(),
+            50.0 * est::units::kDegPerHour);
+  can::CmdMode cmd;
+  cmd.bias_reset = true;
+  f.send_from_host(cmd);
+  f.run_ticks(3);
+  EXPECT_EQ(f.firmware->counters().bias_resets, 1U);
+  EXPECT_LT(f.firmware->estimator().ekf().bias_rad_s().tail<2>().norm(),
+            10.0 * est::units::kDegPerHour);  // forgotten, then a few fusions of relearning
+  f.send_from_host(cmd);                      // the level held: no second reset
+  f.run_ticks(3);
+  EXPECT_EQ(f.firmware->counters().bias_resets, 1U);
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+}
+
 // ---- bad commands -----------------------------------------------------------------------
 
 TEST(FirmwareCommands, BadCrcIsRejectedCountedAnsweredAndNotActedOn) {
