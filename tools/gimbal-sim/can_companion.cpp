@@ -1,9 +1,7 @@
 #include "can_companion.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
+#include "gimbal/platform/linux/tick_waiter.hpp"
 #include "gimbal/platform/sim/sim_ins_node.hpp"
 #include "gimbal/scenario/motion.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
@@ -26,14 +25,6 @@ namespace can = drivers::can;
 namespace lx = platform::linux_os;
 
 constexpr double kDegH = est::units::kDegPerHour;
-
-void sleep_until_ns(std::uint64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000ULL);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000ULL);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 /// One telemetry sample per second, for the convergence history.
 struct TelemetryPoint {
@@ -66,6 +57,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
         o.interface.c_str(), o.duration_s, static_cast<double>(epoch_ns) * 1e-9);
   }
 
+  lx::LinuxTickWaiter waiter;
   std::vector<TelemetryPoint> history;
   double next_point_s = 1.0;
   for (;;) {
@@ -73,7 +65,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
     if (t_s > o.duration_s) {
       break;
     }
-    sleep_until_ns(epoch_ns + static_cast<std::uint64_t>(std::llround(t_s * 1e9)));
+    (void)waiter.wait_until(epoch_ns + static_cast<std::uint64_t>(std::llround(t_s * 1e9)));
     if (auto msg = ins.poll(t_s, motion)) {
       (void)node.send(*msg);  // a refusal (queue full, bus-off) is counted by the node
     }
@@ -89,7 +81,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
       }
     }
   }
-  sleep_until_ns(lx::monotonic_ns() + 100'000'000ULL);  // the last telemetry frames
+  (void)waiter.wait_until(lx::monotonic_ns() + 100'000'000ULL);  // the last telemetry frames
   (void)can::drain(bus, rx, 4096);
 
   const auto& st = rx.latest<can::TlmStatus>();

@@ -150,7 +150,6 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   align_requested_ = true;
   counters_ = FirmwareCounters{};
   start_ns_ = now_ns;
-  last_step_ns_ = now_ns;
   started_ = true;
   return {};
 }
@@ -164,7 +163,7 @@ void Firmware::inner_task(const TickInfo& tick) {
   }
   ++counters_.inner_runs;
   const std::uint64_t now_ns = dev_.clock.now_ns();
-  read_can(now_ns);
+  read_can();
   handle_commands(now_ns);
   read_dtg(tick, now_ns);
   read_encoders(now_ns);
@@ -195,7 +194,7 @@ void Firmware::inner_task(const TickInfo& tick) {
   apply_mode_outputs(now_ns);
 }
 
-void Firmware::read_can(std::uint64_t now_ns) {
+void Firmware::read_can() {
   const std::size_t n = can::drain(dev_.can, receiver_, config_.can_rx_budget_per_tick);
   counters_.can_frames_read += n;
   if (n == config_.can_rx_budget_per_tick) {
@@ -220,7 +219,6 @@ void Firmware::read_can(std::uint64_t now_ns) {
       ++counters_.ins_queue_overflows;
     }
   }
-  (void)now_ns;
 }
 
 void Firmware::handle_commands(std::uint64_t now_ns) {
@@ -514,10 +512,9 @@ void Firmware::estimator_task(const TickInfo& tick) {
   step_ticks_ = 0;
   step_ticks_no_ins_rates_ = 0;
   if (config_.publish_estimator_inputs) {
-    publish_estimator_inputs(now_ns, fused, fused_validity_ns, fused_rx_ns);
+    publish_estimator_inputs(now_ns, dt_s, fused, fused_validity_ns, fused_rx_ns);
   }
   dtg_dtheta_q_rad_ = dtg_dtheta_r_rad_ = 0.0;
-  last_step_ns_ = now_ns;
   ++estimator_step_;
 }
 
@@ -530,7 +527,7 @@ void Firmware::send(const Msg& m) {
   }
 }
 
-void Firmware::publish_estimator_inputs(std::uint64_t step_ns, bool fused,
+void Firmware::publish_estimator_inputs(std::uint64_t step_ns, double step_dt_s, bool fused,
                                         std::uint64_t validity_ns, std::uint64_t rx_ns) {
   const std::uint32_t step = estimator_step_ % 16U;
   send(can::EstDtg{
@@ -541,7 +538,7 @@ void Firmware::publish_estimator_inputs(std::uint64_t step_ns, bool fused,
                         .theta_m_rad = inner_.encoders.theta_m_rad});
   send(can::EstTime{.step = step,
                     .step_time_us = static_cast<std::uint32_t>((step_ns / 1000U) & 0xFFFFFFFFU),
-                    .step_dt_us = static_cast<std::uint32_t>((step_ns - last_step_ns_) / 1000U)});
+                    .step_dt_us = static_cast<std::uint32_t>(std::llround(step_dt_s * 1e6))});
   const double latency_s =
       rx_ns >= validity_ns ? static_cast<double>(rx_ns - validity_ns) * kSPerNs : 0.0;
   send(can::EstIns{

@@ -276,7 +276,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
       const double tv = (static_cast<double>(s.validity_time_us) * 1e3 - epoch) * 1e-9;
       const double tr = (static_cast<double>(s.rx_time_us) * 1e3 - epoch) * 1e-9;
       const sim::MotionSample m = board.motion().sample(tv);
-      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      constexpr double kDeg = 1.0 / est::units::kDeg;  // rad -> deg
       std::printf(
           "ins %llu: valid t %.6f s, rx %+.3f ms, board %+.3f ms; roll %.4f (truth %.4f) "
           "pitch %.4f (%.4f) heading %.4f (%.4f) deg\n",

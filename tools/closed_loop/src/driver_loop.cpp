@@ -54,23 +54,6 @@ struct Unwrapper {
   }
 };
 
-/// Sorted times consumed in order: how many are due at t.
-struct Schedule {
-  std::vector<double> times;
-  std::size_t next = 0;
-  explicit Schedule(std::vector<double> t) : times(std::move(t)) {
-    std::sort(times.begin(), times.end());
-  }
-  int due(double t_s) {
-    int n = 0;
-    while (next < times.size() && times[next] <= t_s + 1e-12) {
-      ++next;
-      ++n;
-    }
-    return n;
-  }
-};
-
 std::uint64_t channel_faults(const enc::ChannelCounters& c) {
   return c.illegal_no_change + c.illegal_both_lines + c.glitches + c.index_rejected +
          c.index_mismatches + c.storms + c.faults;
@@ -239,8 +222,8 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
   double held_q = 0.0;
   double held_r = 0.0;
   Eigen::Vector3d w_prev = w0;
-  Schedule crc_faults(faults.dtg_crc_error_s);
-  Schedule drop_faults(faults.ins_frame_drop_s);
+  DueTimes crc_faults(faults.dtg_crc_error_s);
+  DueTimes drop_faults(faults.ins_frame_drop_s);
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
 
   for (std::uint64_t k = 0; k <= total_steps; ++k) {
@@ -252,10 +235,10 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
 
     // Devices: physics up to t_k, faults, the INS on the bus.
     clock.set_ns(clock_at(k));
-    for (int i = crc_faults.due(t); i > 0; --i) {
+    for (int i = crc_faults.count(t); i > 0; --i) {
       dtg_dev.inject(psim::SimDtgInjection::kCorruptCrc, 1);
     }
-    for (int i = drop_faults.due(t); i > 0; --i) {
+    for (int i = drop_faults.count(t); i > 0; --i) {
       if (!wire.add_fault({.kind = sim::can::FaultKind::kDrop,
                            .id = can::InsAttitude1::kId,
                            .id_mask = 0x7FF,

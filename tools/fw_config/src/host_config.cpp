@@ -383,13 +383,11 @@ fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
   f.fusion.latency_compensation = sc.fusion.latency_compensation;
   f.fusion.history_steps = sc.fusion.history_steps;
   f.dtg.spi_clock_hz = c.board.spi_clock_hz;
-  for (std::uint32_t odr_hz : {500U, 1000U, 2000U, 4000U}) {
-    if (f.rates.inner_hz % odr_hz == 0) {
-      f.dtg.odr = odr_hz == 500    ? drivers::dtg::Odr::k500Hz
-                  : odr_hz == 1000 ? drivers::dtg::Odr::k1000Hz
-                  : odr_hz == 2000 ? drivers::dtg::Odr::k2000Hz
-                                   : drivers::dtg::Odr::k4000Hz;
-    }
+  // The highest DTG rate the inner loop reads every sample of (validate() refuses a rate no
+  // DTG rate fits).
+  if (f.rates.inner_hz > 0) {
+    (void)drivers::dtg::highest_odr_for_inner_period_ns(1'000'000'000ULL / f.rates.inner_hz,
+                                                        f.dtg.odr);
   }
   for (std::size_t i = 0; i < drivers::encoder::kEncoderCount; ++i) {
     drivers::encoder::EncoderConfig& e = f.encoders.encoders[i];

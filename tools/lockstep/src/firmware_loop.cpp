@@ -14,23 +14,6 @@ namespace gimbal::lockstep {
 
 namespace {
 
-/// Sorted times consumed in order: how many are due at t.
-struct Due {
-  std::vector<double> times;
-  std::size_t next = 0;
-  explicit Due(std::vector<double> t) : times(std::move(t)) {
-    std::sort(times.begin(), times.end());
-  }
-  int count(double t_s) {
-    int n = 0;
-    while (next < times.size() && times[next] <= t_s + 1e-12) {
-      ++next;
-      ++n;
-    }
-    return n;
-  }
-};
-
 bool silent_at(const FirmwareFaultPlan& plan, double t_s) {
   return std::any_of(plan.ins_silences.begin(), plan.ins_silences.end(),
                      [t_s](const FirmwareFaultPlan::Silence& s) {
@@ -92,8 +75,8 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     out.series.reserve(total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2);
   }
   loop::TruthFigures figures(sc);
-  Due crc_faults(faults.dtg_crc_error_s);
-  Due drop_faults(faults.ins_frame_drop_s);
+  loop::DueTimes crc_faults(faults.dtg_crc_error_s);
+  loop::DueTimes drop_faults(faults.ins_frame_drop_s);
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
 
   std::uint64_t k = 0;

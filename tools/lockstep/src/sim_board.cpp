@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 #include <numbers>
 
+#include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/drivers/can/messages.hpp"
-#include "gimbal/plant/integrator.hpp"
 
 namespace gimbal::lockstep {
 
@@ -17,19 +17,10 @@ namespace psim = platform::sim;
 
 constexpr std::size_t kCanRxQueue = 256;
 
-/// The highest DTG output data rate whose sample period is a whole multiple of the inner
-/// period (the firmware reads the DTG every period / inner-period ticks), if any.
 std::optional<dtg::Odr> odr_for(std::uint64_t inner_period_ns) {
-  if (inner_period_ns == 0) {
-    return std::nullopt;
-  }
-  for (dtg::Odr o : {dtg::Odr::k4000Hz, dtg::Odr::k2000Hz, dtg::Odr::k1000Hz, dtg::Odr::k500Hz}) {
-    const std::uint64_t p = dtg::odr_period_ns(o);
-    if (p >= inner_period_ns && p % inner_period_ns == 0) {
-      return o;
-    }
-  }
-  return std::nullopt;
+  dtg::Odr o{};
+  return dtg::highest_odr_for_inner_period_ns(inner_period_ns, o) ? std::optional<dtg::Odr>(o)
+                                                                  : std::nullopt;
 }
 
 std::uint64_t inner_period_ns(const sim::ScenarioConfig& s) {
@@ -172,13 +163,9 @@ void SimBoard::advance_to(std::uint64_t t_ns) {
     const plant::JointTorques torque{applied.tau_a_N_m, applied.tau_e_N_m};
     auto base_at = [this](double t_s) { return sim::base_motion(motion_.sample(t_s)); };
     const int substeps = config_.scenario.plant_substeps;
-    const double h = dt / substeps;
-    for (int i = 0; i < substeps; ++i) {
-      state_ = plant::rk4_step(dyn_, state_, t0 + i * h, h, torque, base_at);
-    }
-    plant_finite_ = plant_finite_ && std::isfinite(state_.psi_m_rad) &&
-                    std::isfinite(state_.theta_m_rad) && std::isfinite(state_.psi_m_rate_rad_s) &&
-                    std::isfinite(state_.theta_m_rate_rad_s);
+    plant_finite_ =
+        loop::advance_plant(dyn_, state_, t0, dt / substeps, substeps, torque, base_at) &&
+        plant_finite_;
     clock_.set_ns(to_ns);
     ms_ = motion_.sample(t1);
     joints_ = {ms_.psi_t.angle_rad, state_.psi_m_rad, state_.theta_m_rad};

@@ -3,9 +3,12 @@
 // message. Host-only.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gimbal/closed_loop/joint_rate_filter.hpp"
 #include "gimbal/control/stabilizer.hpp"
@@ -13,6 +16,27 @@
 #include "gimbal/plant/integrator.hpp"
 
 namespace gimbal::loop {
+
+/// Fault times (scenario seconds), sorted and consumed in order: count(t) is how many are due
+/// at t (1 ps tolerance) and not counted before.
+class DueTimes {
+ public:
+  explicit DueTimes(std::vector<double> times_s) : times_(std::move(times_s)) {
+    std::sort(times_.begin(), times_.end());
+  }
+  [[nodiscard]] int count(double t_s) {
+    int n = 0;
+    while (next_ < times_.size() && times_[next_] <= t_s + 1e-12) {
+      ++next_;
+      ++n;
+    }
+    return n;
+  }
+
+ private:
+  std::vector<double> times_;
+  std::size_t next_ = 0;
+};
 
 [[nodiscard]] inline std::string diverged(double t_s, const char* what) {
   return fmt::format("simulation diverged at t = {:.4f} s: {} is not finite", t_s, what);

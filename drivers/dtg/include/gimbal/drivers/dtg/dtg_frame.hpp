@@ -68,6 +68,21 @@ enum class Filter : std::uint8_t { k125Hz = 0, k250Hz = 1, k500Hz = 2, k1000Hz =
   }
   return false;
 }
+/// The highest output data rate whose sample period is a whole multiple of inner_period_ns
+/// (a loop at that period reads every sample, every period / inner_period ticks), if any.
+[[nodiscard]] constexpr bool highest_odr_for_inner_period_ns(std::uint64_t inner_period_ns,
+                                                             Odr& out) {
+  if (inner_period_ns == 0) {
+    return false;
+  }
+  for (Odr o : {Odr::k4000Hz, Odr::k2000Hz, Odr::k1000Hz, Odr::k500Hz}) {
+    if (odr_period_ns(o) >= inner_period_ns && odr_period_ns(o) % inner_period_ns == 0) {
+      out = o;
+      return true;
+    }
+  }
+  return false;
+}
 /// The widest anti-alias filter the device accepts at an ODR (bandwidth <= ODR / 4).
 [[nodiscard]] constexpr Filter widest_filter_for(Odr odr) {
   const std::uint64_t odr_hz = 1'000'000'000ULL / odr_period_ns(odr);

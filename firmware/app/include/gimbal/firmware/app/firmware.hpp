@@ -164,7 +164,7 @@ class Firmware {
 
   static constexpr std::size_t kInsQueue = 8;
 
-  void read_can(std::uint64_t now_ns);
+  void read_can();
   void handle_commands(std::uint64_t now_ns);
   void read_dtg(const TickInfo& tick, std::uint64_t now_ns);
   void read_encoders(std::uint64_t now_ns);
@@ -173,8 +173,8 @@ class Firmware {
   [[nodiscard]] ModeConditions mode_conditions() const;
   [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
   [[nodiscard]] bool ins_fresh(std::uint64_t now_ns) const;
-  void publish_estimator_inputs(std::uint64_t step_ns, bool fused, std::uint64_t validity_ns,
-                                std::uint64_t rx_ns);
+  void publish_estimator_inputs(std::uint64_t step_ns, double step_dt_s, bool fused,
+                                std::uint64_t validity_ns, std::uint64_t rx_ns);
   template <class Msg>
   void send(const Msg& m);
   void restart_drivers(std::uint64_t now_ns);
@@ -234,7 +234,6 @@ class Firmware {
   // Estimator.
   bool align_requested_ = true;
   std::uint32_t estimator_step_ = 0;
-  std::uint64_t last_step_ns_ = 0;
   bool last_fused_ = false;
   double last_nis_ = 0.0;
 
