@@ -60,6 +60,7 @@ pwm_el_channel = 3
   EXPECT_EQ(f.rates.inner_hz, 1000U);
   EXPECT_EQ(f.rates.telemetry_hz, 25U);
   EXPECT_EQ(f.dtg.odr, drivers::dtg::Odr::k1000Hz);
+  EXPECT_EQ(f.dtg.filter, drivers::dtg::Filter::k250Hz);  // <= ODR / 4
   EXPECT_NEAR(f.encoders.encoders[1].offset_rad, std::numbers::pi / 2.0, 1e-12);
   EXPECT_TRUE(fw::validate(f, 100'000).has_value());
 }

@@ -74,6 +74,9 @@ std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
   if (odr_period_ns < period_ns || odr_period_ns % period_ns != 0) {
     return problem("dtg.odr", "the DTG output rate must divide the inner rate");
   }
+  if (4ULL * drivers::dtg::filter_bandwidth_hz(config.dtg.filter) * odr_period_ns > kNsPerS) {
+    return problem("dtg.filter", "the DTG refuses a filter wider than its output rate / 4");
+  }
   for (const drivers::encoder::EncoderConfig& e : config.encoders.encoders) {
     if (!drivers::encoder::validate(e)) {
       return problem("encoders", "encoder settings out of range (docs/drivers/encoder.md)");

@@ -40,6 +40,13 @@ TEST(FirmwareStart, RefusesImpossibleRatesNamingTheField) {
          c.rates.telemetry_hz = 50;
        },
        "dtg.odr"},
+      {"DTG filter wider than ODR / 4",
+       [](FirmwareConfig& c) {
+         c.rates.inner_hz = 1000;
+         c.dtg.odr = drivers::dtg::Odr::k1000Hz;
+         c.dtg.filter = drivers::dtg::Filter::k500Hz;
+       },
+       "dtg.filter"},
       {"CAN budget zero", [](FirmwareConfig& c) { c.can_rx_budget_per_tick = 0; },
        "can_rx_budget_per_tick"},
   };

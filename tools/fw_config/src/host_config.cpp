@@ -384,10 +384,11 @@ fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
   f.fusion.history_steps = sc.fusion.history_steps;
   f.dtg.spi_clock_hz = c.board.spi_clock_hz;
   // The highest DTG rate the inner loop reads every sample of (validate() refuses a rate no
-  // DTG rate fits).
-  if (f.rates.inner_hz > 0) {
-    (void)drivers::dtg::highest_odr_for_inner_period_ns(1'000'000'000ULL / f.rates.inner_hz,
-                                                        f.dtg.odr);
+  // DTG rate fits), with the widest filter the DTG accepts at it (bandwidth <= ODR / 4,
+  // docs/protocols/dtg-spi.md): the driver's default 500 Hz is too wide below 2 kHz.
+  if (f.rates.inner_hz > 0 && drivers::dtg::highest_odr_for_inner_period_ns(
+                                  1'000'000'000ULL / f.rates.inner_hz, f.dtg.odr)) {
+    f.dtg.filter = drivers::dtg::widest_filter_for(f.dtg.odr);
   }
   for (std::size_t i = 0; i < drivers::encoder::kEncoderCount; ++i) {
     drivers::encoder::EncoderConfig& e = f.encoders.encoders[i];
