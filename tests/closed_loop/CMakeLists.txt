@@ -7,3 +7,6 @@ gimbal_add_test(driver_loop_tests
 gimbal_add_test(latency_compensation_tests
   SOURCES latency_compensation_test.cpp
   LIBS gimbal_closed_loop)
+gimbal_add_test(motion_track_closed_loop_test
+  SOURCES motion_track_closed_loop_test.cpp
+  LIBS gimbal_closed_loop)

@@ -8,6 +8,7 @@ add_library(gimbal_scenario
   src/config_write.cpp
   src/motion.cpp
   src/motion_presets.cpp
+  src/motion_track.cpp
   src/setup.cpp
   src/sensors/dtg_model.cpp
   src/sensors/encoder_model.cpp

@@ -44,7 +44,8 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   const double h = T / sc.plant_substeps;
 
   // World, plant and sensors.
-  const sim::VehicleMotion motion(sc.motion, sc.earth_rate_enabled, sc.latitude_rad);
+  const sim::VehicleMotion motion(sc.motion, sc.motion_track, sc.earth_rate_enabled,
+                                  sc.latitude_rad);
   const plant::GimbalDynamics dyn(config.plant);
   sim::DtgModel dtg(config.sensors.dtg, T, sc.seed);
   sim::InsModel ins(config.sensors.ins, sc.seed);

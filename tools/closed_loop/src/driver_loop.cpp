@@ -103,7 +103,8 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
   auto clock_at = [&](std::uint64_t k) { return epoch_ns + k * T_ns; };
 
   // World and plant.
-  const sim::VehicleMotion motion(sc.motion, sc.earth_rate_enabled, sc.latitude_rad);
+  const sim::VehicleMotion motion(sc.motion, sc.motion_track, sc.earth_rate_enabled,
+                                  sc.latitude_rad);
   const plant::GimbalDynamics dyn(config.plant);
   plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
                            sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};

@@ -92,8 +92,8 @@ SimBoard::EncoderSetup SimBoard::encoder_setup(const std::array<double, 3>& angl
 
 SimBoard::SimBoard(const sim::SimConfig& config)
     : config_(config),
-      motion_(config.scenario.motion, config.scenario.earth_rate_enabled,
-              config.scenario.latitude_rad),
+      motion_(config.scenario.motion, config.scenario.motion_track,
+              config.scenario.earth_rate_enabled, config.scenario.latitude_rad),
       dyn_(config.plant),
       state_{config.scenario.initial_psi_m_rad, config.scenario.initial_theta_m_rad,
              config.scenario.initial_psi_m_rate_rad_s, config.scenario.initial_theta_m_rate_rad_s},

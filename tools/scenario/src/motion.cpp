@@ -5,6 +5,7 @@
 
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/scenario/motion_track.hpp"
 
 namespace gimbal::sim {
 
@@ -77,7 +78,11 @@ Matrix3d euler_rate_matrix_dot(const EulerTrig& e, double roll_rate, double pitc
 }  // namespace
 
 VehicleMotion::VehicleMotion(MotionProfile profile, bool earth_rate_enabled, double latitude_rad)
-    : profile_(std::move(profile)) {
+    : VehicleMotion(std::move(profile), nullptr, earth_rate_enabled, latitude_rad) {}
+
+VehicleMotion::VehicleMotion(MotionProfile profile, std::shared_ptr<const MotionTrack> track,
+                             bool earth_rate_enabled, double latitude_rad)
+    : profile_(std::move(profile)), track_(std::move(track)) {
   if (earth_rate_enabled) {
     w_n_0_n_rad_s_ = est::earth_rate_n(latitude_rad);
   }
@@ -89,10 +94,19 @@ MotionSample VehicleMotion::sample(double t_s) const {
   MotionSample s;
   s.t_s = t_s;
   const AngleState delta = evaluate_terms(profile_.structural, t_s);
-  s.roll = plus(evaluate_angle(profile_.roll, t_s), delta);
-  s.pitch = plus(evaluate_angle(profile_.pitch, t_s), delta);
-  s.yaw = plus(evaluate_angle(profile_.yaw, t_s), delta);
-  s.psi_t = plus(evaluate_angle(profile_.psi_t, t_s), delta);
+  if (track_) {
+    // The recording holds its own structural motion.
+    s.roll = track_->roll(t_s);
+    s.pitch = track_->pitch(t_s);
+    s.yaw = track_->yaw(t_s);
+    s.psi_t =
+        track_->has_psi_t() ? track_->psi_t(t_s) : plus(evaluate_angle(profile_.psi_t, t_s), delta);
+  } else {
+    s.roll = plus(evaluate_angle(profile_.roll, t_s), delta);
+    s.pitch = plus(evaluate_angle(profile_.pitch, t_s), delta);
+    s.yaw = plus(evaluate_angle(profile_.yaw, t_s), delta);
+    s.psi_t = plus(evaluate_angle(profile_.psi_t, t_s), delta);
+  }
 
   // Vehicle attitude and its rate with respect to n.
   const EulerTrig trig{std::sin(s.roll.angle_rad),  std::cos(s.roll.angle_rad),

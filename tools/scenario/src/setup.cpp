@@ -3,7 +3,8 @@
 namespace gimbal::sim {
 
 VehicleMotion make_vehicle_motion(const ScenarioConfig& scenario) {
-  return {scenario.motion, scenario.earth_rate_enabled, scenario.latitude_rad};
+  return {scenario.motion, scenario.motion_track, scenario.earth_rate_enabled,
+          scenario.latitude_rad};
 }
 
 SensorSuite make_sensors(const SimConfig& config) {

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <expected>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,7 @@
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/scenario/motion.hpp"
+#include "gimbal/scenario/motion_track.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
 #include "gimbal/scenario/sensors/encoder_model.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
@@ -48,6 +50,10 @@ struct ScenarioConfig {
   double initial_theta_m_rate_rad_s = 0.0;
   std::string motion_preset = "paper";  ///< the preset `motion` started from (for the record)
   MotionProfile motion = paper_motion();
+  /// Recorded vehicle motion (motion_track.hpp) played in place of motion's roll, pitch, yaw
+  /// (and psi_t when the track has it); null: the analytic profile alone. Not in TOML: set by
+  /// code (to_toml() leaves it out, the loader leaves it null); == compares the pointer.
+  std::shared_ptr<const MotionTrack> motion_track;
   bool operator==(const ScenarioConfig&) const = default;
 };
 

@@ -4,7 +4,8 @@
 // azimuth psi_t with respect to the body) is an offset plus a list of sinusoids
 // A sin(w t + p); the structural component Delta, another list, is added on all four. The
 // vehicle's linear acceleration is a constant body-frame vector plus body-frame sinusoids.
-// Derivatives are analytic, so rates and accelerations are exact at any time.
+// Derivatives are analytic, so rates and accelerations are exact at any time. A recorded
+// track (motion_track.hpp) can take the place of the Euler angles (and of psi_t).
 //
 // Frames (estimator/frames.hpp): n is NED and rotates with respect to inertial space 0 at the
 // earth rate (optional; transport rate zero); C_n_b = R3(psi) R2(theta) R1(phi);
@@ -16,6 +17,7 @@
 
 #include <Eigen/Dense>
 #include <expected>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -108,11 +110,19 @@ struct MotionSample {
 /// The plant's input: C_n_t, w_t_0_t, alpha_t_0_t, a_t_0_t.
 [[nodiscard]] plant::BaseMotion base_motion(const MotionSample& s);
 
+class MotionTrack;  // motion_track.hpp
+
 class VehicleMotion {
  public:
   /// earth_rate_enabled: frame n turns with respect to inertial space at
   /// est::earth_rate_n(latitude_rad); otherwise n is inertial.
   VehicleMotion(MotionProfile profile, bool earth_rate_enabled, double latitude_rad);
+  /// With a recorded track (may be null: then as above): roll, pitch and yaw come from the
+  /// track, without the structural component (a recording holds its own); psi_t from the track
+  /// when it has one, else from the profile with the structural component. The linear
+  /// acceleration and r_t_b_b stay the profile's.
+  VehicleMotion(MotionProfile profile, std::shared_ptr<const MotionTrack> track,
+                bool earth_rate_enabled, double latitude_rad);
 
   [[nodiscard]] MotionSample sample(double t_s) const;
   /// True inertial attitude of the navigation frame: exp_so3(t w_n_0_n); I at t = 0.
@@ -120,9 +130,11 @@ class VehicleMotion {
   /// Inertial rate of n in n: the earth rate, or zero.
   [[nodiscard]] const Eigen::Vector3d& w_n_0_n_rad_s() const { return w_n_0_n_rad_s_; }
   [[nodiscard]] const MotionProfile& profile() const { return profile_; }
+  [[nodiscard]] const std::shared_ptr<const MotionTrack>& track() const { return track_; }
 
  private:
   MotionProfile profile_;
+  std::shared_ptr<const MotionTrack> track_;
   Eigen::Vector3d w_n_0_n_rad_s_ = Eigen::Vector3d::Zero();
 };
 
