@@ -25,6 +25,13 @@ add_subdirectory(control)
 add_subdirectory(hal)
 add_subdirectory(drivers)
 add_subdirectory(firmware)
+# Bare metal (toolchain/arm-none-eabi-cortex-m7.cmake sets CMAKE_SYSTEM_NAME Generic): the
+# portable core above and platform/mcu only. tools/, tests/, benchmarks/, platform/linux and
+# platform/sim need an OS and are not configured.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(platform/mcu)
+  return()
+endif()
 add_subdirectory(platform)
 add_subdirectory(tools)
 

@@ -160,7 +160,12 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
 
   // K = P H^T S^-1 with H = [I 0].
   const Eigen::Matrix<double, 6, 3> ph = p_.leftCols<3>();
-  Eigen::Matrix<double, 6, 3> k = llt.solve(ph.transpose()).transpose();
+  // One row of K per solve: Eigen's matrix right-hand-side solve keeps a heap fallback (for
+  // dynamic sizes) that would link malloc into the board build; the vector solve has none.
+  Eigen::Matrix<double, 6, 3> k;
+  for (int i = 0; i < 6; ++i) {
+    k.row(i) = llt.solve(ph.row(i).transpose()).transpose();
+  }
   if (!estimate_bias) {
     // Schmidt update: the bias rows of the gain are zero, so db = 0 and, with the Joseph form
     // below, P_bb stays as it was while P_pp and P_pb follow the suboptimal gain.
