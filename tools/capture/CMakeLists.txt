@@ -4,3 +4,10 @@
 add_library(gimbal_capture src/frame.cpp src/reader.cpp src/writer.cpp)
 target_include_directories(gimbal_capture PUBLIC include)
 target_link_libraries(gimbal_capture PUBLIC gimbal_hal PRIVATE gimbal_warnings)
+
+# The recorder: the writer side of firmware/recording's tap (a thread, or drained between ticks).
+find_package(Threads REQUIRED)
+find_package(fmt REQUIRED)
+add_library(gimbal_capture_recorder src/recorder.cpp src/file_recording.cpp)
+target_link_libraries(gimbal_capture_recorder PUBLIC gimbal_capture gimbal_fw_recording Threads::Threads
+  PRIVATE fmt::fmt gimbal_warnings)

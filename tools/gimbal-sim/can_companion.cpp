@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
 #include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "gimbal/capture/file_recording.hpp"
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
@@ -44,12 +46,23 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
     std::fprintf(stderr, "gimbal-sim: %s\n", bus.error_message().c_str());
     return 2;
   }
+  lx::LinuxMonotonicClock clock;
+  capture::FileRecording recording;
+  auto io_bus = recording.open(o.record_path, o.interface, bus, clock);
+  if (!io_bus) {
+    std::fprintf(stderr, "gimbal-sim: %s\n", io_bus.error().c_str());
+    return 2;
+  }
+  hal::CanBus& io = **io_bus;
   const std::uint64_t epoch_ns =
       o.start_at_unix_s > 0.0 ? lx::monotonic_ns_of_unix_s(o.start_at_unix_s) : lx::monotonic_ns();
-  const sim::VehicleMotion motion(config.scenario.motion, config.scenario.earth_rate_enabled,
-                                  config.scenario.latitude_rad);
+  const sim::VehicleMotion motion(config.scenario.motion, config.scenario.motion_track,
+                                  config.scenario.earth_rate_enabled, config.scenario.latitude_rad);
   sim::InsModel ins(config.sensors.ins, config.scenario.seed);
-  platform::sim::SimInsNode node(bus, {.scenario_epoch_ns = epoch_ns});
+  recording.comment(
+      fmt::format("gimbal: source=gimbal-sim-can seed={} clock=monotonic_us scenario_epoch_us={}",
+                  config.scenario.seed, epoch_ns / 1000U));
+  platform::sim::SimInsNode node(io, {.scenario_epoch_ns = epoch_ns});
   can::HostReceiver rx(can::RxConfig{});
   if (!o.quiet) {
     std::printf(
@@ -69,7 +82,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
     if (auto msg = ins.poll(t_s, motion)) {
       (void)node.send(*msg);  // a refusal (queue full, bus-off) is counted by the node
     }
-    (void)can::drain(bus, rx, 1024);
+    (void)can::drain(io, rx, 1024);
     if (t_s >= next_point_s) {
       next_point_s += 1.0;
       const auto& st = rx.latest<can::TlmStatus>();
@@ -82,8 +95,13 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
     }
   }
   (void)waiter.wait_until(lx::monotonic_ns() + 100'000'000ULL);  // the last telemetry frames
-  (void)can::drain(bus, rx, 4096);
+  (void)can::drain(io, rx, 4096);
 
+  if (!recording.close()) {
+    std::fprintf(stderr, "gimbal-sim: the capture %s could not be written in full\n",
+                 o.record_path.c_str());
+    return 2;
+  }
   const auto& st = rx.latest<can::TlmStatus>();
   const auto& timing = rx.latest<can::TlmTiming>();
   const auto& mean = rx.latest<can::TlmTimingMean>();

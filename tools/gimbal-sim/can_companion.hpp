@@ -20,7 +20,8 @@ struct CompanionOptions {
   double duration_s = 30.0;      ///< scenario time to send
   bool check = false;            ///< exit status says whether the telemetry passed the checks
   double max_bias_sigma_deg_h = 15.0;
-  std::string json_path;  ///< the telemetry summary as JSON ("" = none)
+  std::string json_path;    ///< the telemetry summary as JSON ("" = none)
+  std::string record_path;  ///< capture file for what is sent and received ("" = none)
   bool quiet = false;
 };
 

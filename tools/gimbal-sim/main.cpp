@@ -17,6 +17,7 @@
 #include "gimbal/closed_loop/monte_carlo.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/scenario/config.hpp"
+#include "record_lockstep.hpp"
 
 namespace {
 
@@ -92,6 +93,14 @@ int run(int argc, char** argv) {
   app.add_flag("--check", can_opts.check,
                "with --can: fail unless the telemetry shows the biases converged and the timing");
   app.add_option("--telemetry-json", can_opts.json_path, "with --can: write what was received");
+  std::string record_path;
+  std::string record_iface = "can0";
+  app.add_option("--record", record_path,
+                 "write a CAN capture (candump -l format): with --can, what is sent and "
+                 "received; without, run the scenario through the firmware in lock-step and "
+                 "write every frame on its bus (bias estimation as --bias-estimation on|off)");
+  app.add_option("--record-iface", record_iface,
+                 "interface name written in a lock-step capture's lines");
   CLI11_PARSE(app, argc, argv);
 
   auto loaded =
@@ -120,7 +129,16 @@ int run(int argc, char** argv) {
   if (!can_opts.interface.empty()) {
     can_opts.duration_s = config.scenario.duration_s;
     can_opts.quiet = quiet;
+    can_opts.record_path = record_path;
     return gimbal::companion::run_can_companion(config, can_opts);
+  }
+  if (!record_path.empty()) {
+    if (bias_mode == "both") {
+      bias_mode = "on";
+    }
+    config.scenario.bias_estimation = bias_mode == "on";
+    return gimbal::companion::record_lockstep(
+        config, {.path = record_path, .iface = record_iface, .out_dir = out_dir, .quiet = quiet});
   }
 
   std::error_code ec;

@@ -7,7 +7,7 @@ add_library(gimbal_lockstep
 )
 target_include_directories(gimbal_lockstep PUBLIC include)
 target_link_libraries(gimbal_lockstep
-  PUBLIC gimbal_fw_app gimbal_closed_loop gimbal_scenario gimbal_plant gimbal_sim_dtg
+  PUBLIC gimbal_fw_app gimbal_fw_recording gimbal_closed_loop gimbal_scenario gimbal_plant gimbal_sim_dtg
          gimbal_sim_encoder gimbal_sim_can gimbal_sim_ins gimbal_sim_clock gimbal_sim_torque
          gimbal_sim_tick fmt::fmt
   PRIVATE gimbal_warnings)

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
 
 #include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/closed_loop/truth_figures.hpp"
 #include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/firmware/recording/recording_can_bus.hpp"
 #include "gimbal/platform/sim/sim_tick_waiter.hpp"
 
 namespace gimbal::lockstep {
@@ -42,7 +44,7 @@ fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBo
 
 std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const loop::RunOptions& options, const FirmwareFaultPlan& faults,
-    const TickHook& hook) {
+    const TickHook& hook, const CanRecording& recording) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto made = SimBoard::create(config);
   if (!made) {
@@ -54,9 +56,13 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   const auto total_steps = static_cast<std::uint64_t>(std::llround(sc.duration_s / T));
 
   platform::sim::SimTickWaiter waiter(board.clock(), &board);
+  std::optional<fw::RecordingCanBus> tap;
+  if (recording.queue != nullptr) {
+    tap.emplace(board.gimbal_can(), board.clock(), *recording.queue);
+  }
   fw::Firmware firmware({.dtg_spi = board.dtg_spi(),
                          .encoder_edges = board.encoder_edges(),
-                         .can = board.gimbal_can(),
+                         .can = tap ? static_cast<hal::CanBus&>(*tap) : board.gimbal_can(),
                          .torque = board.torque(),
                          .clock = board.clock()});
   const fw::FirmwareConfig fw_config = firmware_config_for(config, board);
@@ -84,6 +90,9 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     auto tick = firmware.scheduler().run_once(waiter, board.clock());
     if (!tick) {
       return std::unexpected(fmt::format("scheduler: {}", fw::to_string(tick.error())));
+    }
+    if (recording.after_tick) {
+      recording.after_tick(board);
     }
     if (!board.started()) {
       if (!board.torque().enabled()) {

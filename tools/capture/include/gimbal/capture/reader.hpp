@@ -88,6 +88,9 @@ class CaptureReader {
   [[nodiscard]] std::optional<CaptureLine> next_data_frame();
 
   [[nodiscard]] const ReaderStats& stats() const { return stats_; }
+  /// The text of the line next() returned last, without the newline (at most max_line_length
+  /// characters); valid until the next call. A comment's text, for instance.
+  [[nodiscard]] std::string_view text() const { return buffer_; }
 
  private:
   std::istream& in_;

@@ -20,6 +20,7 @@
 
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/firmware/app/firmware.hpp"
+#include "gimbal/firmware/recording/frame_queue.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/scenario/config.hpp"
 
@@ -47,6 +48,15 @@ struct FirmwareFaultPlan {
 /// board.host_can() and look at the firmware's state here.
 using TickHook = std::function<void(double, const fw::Firmware&, SimBoard&)>;
 
+/// Records the firmware's CAN traffic (gimbal-sim --record): with a queue, the firmware talks
+/// through a RecordingCanBus that copies every frame into it; after_tick runs after every tick,
+/// outside the firmware's tasks (the caller drains the queue there; board.started() and
+/// board.epoch_ns() tell the scenario's epoch once it is set).
+struct CanRecording {
+  fw::RecordQueue* queue = nullptr;
+  std::function<void(const SimBoard&)> after_tick;
+};
+
 struct FirmwareRunOutput {
   loop::RunOutput run;  ///< the same figures and series as run_closed_loop
   fw::FirmwareCounters counters;
@@ -62,6 +72,7 @@ struct FirmwareRunOutput {
 
 [[nodiscard]] std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const loop::RunOptions& options = {},
-    const FirmwareFaultPlan& faults = {}, const TickHook& hook = {});
+    const FirmwareFaultPlan& faults = {}, const TickHook& hook = {},
+    const CanRecording& recording = {});
 
 }  // namespace gimbal::lockstep

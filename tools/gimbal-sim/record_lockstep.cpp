@@ -1,0 +1,78 @@
+#include "record_lockstep.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "gimbal/capture/recorder.hpp"
+#include "gimbal/closed_loop/report.hpp"
+#include "gimbal/lockstep/firmware_loop.hpp"
+
+namespace gimbal::companion {
+
+int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) {
+  std::ofstream file(options.path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    std::cerr << "gimbal-sim: cannot write " << options.path << "\n";
+    return 2;
+  }
+  auto queue = std::make_unique<fw::RecordQueue>();
+  capture::CaptureRecorder recorder(file, options.iface, *queue);
+  recorder.comment(fmt::format(
+      "gimbal: source=gimbal-sim-lockstep seed={} duration_s={} inner_hz={} estimator_hz={} "
+      "bias_estimation={} motion={} clock=sim_us",
+      config.scenario.seed, config.scenario.duration_s, config.scenario.inner_rate_hz,
+      config.scenario.estimator_rate_hz, config.scenario.bias_estimation ? 1 : 0,
+      config.scenario.motion_preset));
+  bool epoch_written = false;
+  lockstep::CanRecording rec;
+  rec.queue = queue.get();
+  rec.after_tick = [&](const lockstep::SimBoard& board) {
+    if (!epoch_written && board.started()) {
+      recorder.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+      const Eigen::Vector2d b = board.dtg_bias_rad_s() / est::units::kDegPerHour;
+      recorder.comment(fmt::format("gimbal: true_dtg_bias_deg_h={:.6f},{:.6f}", b.x(), b.y()));
+      epoch_written = true;
+    }
+    (void)recorder.drain();
+  };
+  loop::RunOptions run_options;
+  run_options.record_series = !options.out_dir.empty();
+  auto run = lockstep::run_closed_loop_through_firmware(config, run_options, {}, {}, rec);
+  recorder.stop();
+  if (!run) {
+    std::cerr << "gimbal-sim: through the firmware: " << run.error() << "\n";
+    return 1;
+  }
+  const capture::RecorderStats st = recorder.stats();
+  if (!file || st.refused > 0 || st.overflows > 0) {
+    std::cerr << "gimbal-sim: " << recorder.summary() << "\n";
+    return 2;
+  }
+  const loop::RunSummary& s = run->run.summary;
+  if (!options.quiet) {
+    std::cout << fmt::format(
+        "gimbal-sim: {:.0f} s through the firmware in lock-step, seed {}: drift {:.4f} deg, "
+        "bias RMS {:.2f} / {:.2f} deg/h\n  {}\n  written to {}\n",
+        config.scenario.duration_s, config.scenario.seed, s.los_drift_total_deg,
+        s.bias_error_rms_y_deg_h, s.bias_error_rms_z_deg_h, recorder.summary(), options.path);
+  }
+  if (!options.out_dir.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(options.out_dir, ec);
+    std::ofstream sj(fs::path(options.out_dir) / "summary.json");
+    std::ofstream csv(fs::path(options.out_dir) / "series_filter_on.csv");
+    sj << loop::mode_json({s}).dump(2) << "\n";
+    csv << loop::series_csv(run->run.series);
+    if (!sj || !csv) {
+      std::cerr << "gimbal-sim: cannot write into " << options.out_dir << "\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace gimbal::companion

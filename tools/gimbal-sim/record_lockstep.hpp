@@ -1,0 +1,25 @@
+// gimbal-sim --record FILE (without --can): the scenario through the firmware in lock-step
+// (tools/lockstep, as tests/lockstep runs it), with every CAN frame the firmware sends and
+// receives written to FILE: the INS messages, the telemetry and the estimator's raw inputs
+// (GMB_Est*). The capture's times are the simulated board clock in microseconds; a comment
+// line gives the scenario epoch. Deterministic for a seed: the captures under tests/data are
+// made this way (tests/data/README.md). Host-only.
+#pragma once
+
+#include <string>
+
+#include "gimbal/scenario/config.hpp"
+
+namespace gimbal::companion {
+
+struct RecordOptions {
+  std::string path;
+  std::string iface = "can0";
+  std::string out_dir;  ///< summary.json and the series CSV ("" = none)
+  bool quiet = false;
+};
+
+/// Returns the process exit status (0 done, 1 the run failed, 2 a file could not be written).
+int record_lockstep(const sim::SimConfig& config, const RecordOptions& options);
+
+}  // namespace gimbal::companion
