@@ -34,6 +34,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
 endif()
 add_subdirectory(platform)
 add_subdirectory(tools)
+include(cmake/packaging.cmake)  # the gimbal-fw .deb (cpack -G DEB; docs/board.md)
 
 if(GIMBAL_BUILD_TESTS)
   enable_testing()

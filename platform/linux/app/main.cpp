@@ -27,6 +27,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "board_devices.hpp"
+#include "gimbal/capture/file_recording.hpp"
 #include "gimbal/closed_loop/truth_figures.hpp"
 #include "gimbal/firmware/app/firmware.hpp"
 #include "gimbal/fw_config/host_config.hpp"
@@ -39,6 +41,7 @@
 #include "gimbal/platform/linux/socketcan_bus.hpp"
 #include "gimbal/platform/linux/spidev_device.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
+#include "service.hpp"
 
 namespace {
 
@@ -59,6 +62,7 @@ struct Options {
   std::string stats_json;
   double check_bias_error_deg_h = 0.0;  ///< sim: fail when the final bias error exceeds it
   unsigned trace_ins = 0;               ///< sim: print the first N INS samples against the truth
+  std::string record;                   ///< capture file for the CAN traffic ("" = none)
 };
 
 double us(double ns) { return ns * 1e-3; }
@@ -188,10 +192,30 @@ int run_loop(fw::Firmware& f, hal::TickWaiter& waiter, hal::MonotonicClock& cloc
 }
 
 int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks,
-           const lockstep::SimBoard* board) {
-  const nlohmann::json j = report(f, ticks, board);
+           const lockstep::SimBoard* board, capture::FileRecording& rec) {
+  const bool recorded = rec.close();
+  nlohmann::json j = report(f, ticks, board);
+  if (rec.active()) {
+    const capture::RecorderStats c = rec.stats();
+    j["capture"] = {{"path", rec.path()},
+                    {"written", c.written},
+                    {"dropped", c.overflows},
+                    {"refused", c.refused},
+                    {"clamped", c.clamped},
+                    {"max_queued", c.max_queued},
+                    {"capacity", fw::RecordQueue::kCapacity}};
+  }
   if (!o.quiet) {
     print_report(j);
+    if (rec.active()) {
+      const auto& c = j["capture"];
+      std::printf("  capture %s: %llu frames, %llu dropped (queue full), %llu refused\n",
+                  c["path"].get<std::string>().c_str(), c["written"].get<unsigned long long>(),
+                  c["dropped"].get<unsigned long long>(), c["refused"].get<unsigned long long>());
+    }
+  }
+  if (!recorded) {
+    std::fprintf(stderr, "gimbal-fw: the capture file could not be written in full\n");
   }
   if (!o.stats_json.empty()) {
     std::ofstream out(o.stats_json);
@@ -248,9 +272,21 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     board.start_scenario(epoch);
   }
   lockstep::RealTimeWorldWaiter waiter(linux_waiter, board);
+  capture::FileRecording rec;
+  auto can = rec.open(o.record, external ? o.can : "sim0",
+                      external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(), clock);
+  if (!can) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", can.error().c_str());
+    return 1;
+  }
+  rec.comment(fmt::format("gimbal: source=gimbal-fw platform=sim seed={} clock=monotonic_us",
+                          hc.sim.scenario.seed));
+  if (external) {
+    rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+  }
   fw::Firmware f({.dtg_spi = board.dtg_spi(),
                   .encoder_edges = board.encoder_edges(),
-                  .can = external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(),
+                  .can = **can,
                   .torque = board.torque(),
                   .clock = clock});
   fw::FirmwareConfig fc = lockstep::firmware_config_for(hc.sim, board);
@@ -263,11 +299,15 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
                 external ? o.can.c_str() : "simulated in process", fc.rates.inner_hz,
                 fc.rates.estimator_hz);
   }
+  app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
+  service.ready("sim", fc);
   std::uint64_t ticks = 0;
   std::uint64_t traced = 0;
   const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] {
+    service.after_tick(f, clock);
     if (!board.started() && board.torque().enabled()) {
       board.start_scenario(board.clock().time_ns());
+      rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
     }
     if (traced < o.trace_ins && f.counters().ins_samples > traced) {
       traced = f.counters().ins_samples;
@@ -286,7 +326,8 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
           m.yaw.angle_rad * kDeg);
     }
   });
-  const int rc2 = finish(o, f, ticks, &board);
+  service.stopping();
+  const int rc2 = finish(o, f, ticks, &board, rec);
   if (rc != 0 || rc2 != 0) {
     return rc != 0 ? rc : rc2;
   }
@@ -305,38 +346,38 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
 
 int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
   const hostcfg::BoardConfig& b = hc.board;
-  lx::SocketCanBus bus(lx::SocketCanConfig{.interface = o.can.empty() ? b.can_interface : o.can});
-  if (!bus.open()) {
-    std::fprintf(stderr, "gimbal-fw: CAN: %s\n", bus.error_message().c_str());
+  app::BoardDevices dev(b, o.can);  // opens all four, names every missing one
+  if (auto opened = dev.open_all(); !opened) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", opened.error().c_str());
     return 1;
   }
-  lx::SpidevDevice spi(b.spi_device);
-  if (!spi.open()) {
-    std::fprintf(stderr, "gimbal-fw: SPI: %s\n", spi.error_message().c_str());
-    return 1;
-  }
-  platform::gpiod::GpiodEdgeSource gpio({.lines = b.encoder_lines, .consumer = "gimbal-fw"});
-  if (!gpio.open()) {
-    std::fprintf(stderr, "gimbal-fw: GPIO: %s\n", gpio.message().c_str());
-    return 1;
-  }
-  lx::PwmTorqueOutput pwm(b.pwm);
-  if (!pwm.open()) {
-    std::fprintf(stderr, "gimbal-fw: PWM: %s\n", pwm.error_message().c_str());
-    return 1;
-  }
+  lx::SocketCanBus& bus = dev.can;
+  lx::SpidevDevice& spi = dev.spi;
+  platform::gpiod::GpiodEdgeSource& gpio = dev.gpio;
+  lx::PwmTorqueOutput& pwm = dev.pwm;
   lx::LinuxMonotonicClock clock;
   lx::LinuxTickWaiter waiter;
+  capture::FileRecording rec;
+  auto can = rec.open(o.record, o.can.empty() ? b.can_interface : o.can, bus, clock);
+  if (!can) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", can.error().c_str());
+    return 1;
+  }
+  rec.comment("gimbal: source=gimbal-fw platform=linux clock=monotonic_us");
   fw::Firmware f(
-      {.dtg_spi = spi, .encoder_edges = gpio, .can = bus, .torque = pwm, .clock = clock});
+      {.dtg_spi = spi, .encoder_edges = gpio, .can = **can, .torque = pwm, .clock = clock});
   const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
   if (start_firmware(f, fc, waiter.min_period_ns()) != 0) {
     return 1;
   }
+  app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
+  service.ready("linux", fc);
   std::uint64_t ticks = 0;
-  const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [] {});
+  const int rc =
+      run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] { service.after_tick(f, clock); });
+  service.stopping();
   (void)pwm.enable(false);
-  const int rc2 = finish(o, f, ticks, nullptr);
+  const int rc2 = finish(o, f, ticks, nullptr, rec);
   return rc != 0 ? rc : rc2;
 }
 
@@ -363,6 +404,9 @@ int main(int argc, char** argv) {
                  "sim: exit 3 unless the run ends aligned in STABILIZE with the DTG bias "
                  "estimate within this of the truth")
       ->check(CLI::PositiveNumber);
+  app.add_option("--record", o.record,
+                 "write every CAN frame sent and received to this capture file (candump -l "
+                 "format; docs/protocols/capture.md)");
   app.add_option("--trace-ins", o.trace_ins,
                  "sim: print the first N INS samples against the simulated truth");
   CLI11_PARSE(app, argc, argv);

@@ -1,0 +1,20 @@
+# gimbal-fw as a process: a [board] naming a missing device stops the start, naming it, before
+# any tick (one test per device kind); the systemd notifications of a real run. In a cross
+# build gimbal-fw runs under the toolchain's emulator (qemu-user), passed as the scripts'
+# trailing arguments (empty on the host), as tests/drivers/can does.
+if(NOT TARGET gimbal-fw)
+  return()
+endif()
+foreach(kind can spi gpio_chip gpio_line pwm_chip pwm_channel all)
+  add_test(NAME gimbal_fw_missing_${kind}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/missing_device_test.sh $<TARGET_FILE:gimbal-fw> ${kind}
+                   "$<TARGET_PROPERTY:gimbal-fw,CROSSCOMPILING_EMULATOR>"
+           COMMAND_EXPAND_LISTS)
+  # 77: the case cannot be built on this machine (a GPIO line needs an existing chip).
+  set_tests_properties(gimbal_fw_missing_${kind} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
+endforeach()
+add_test(NAME gimbal_fw_sd_notify
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sd_notify_run_test.py $<TARGET_FILE:gimbal-fw>
+                 "$<TARGET_PROPERTY:gimbal-fw,CROSSCOMPILING_EMULATOR>"
+         COMMAND_EXPAND_LISTS)
+set_tests_properties(gimbal_fw_sd_notify PROPERTIES TIMEOUT 60)
