@@ -1,6 +1,7 @@
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 
 namespace gimbal::platform::linux_os {
@@ -13,13 +14,37 @@ std::uint64_t monotonic_ns() {
          static_cast<std::uint64_t>(t.tv_nsec);
 }
 
+std::int64_t realtime_minus_monotonic_ns() {
+  constexpr std::uint64_t kWindowNs = 20'000;
+  constexpr int kTries = 16;
+  std::uint64_t best_window = ~std::uint64_t{0};
+  std::int64_t best = 0;
+  for (int i = 0; i < kTries && best_window > kWindowNs; ++i) {
+    const std::uint64_t m0 = monotonic_ns();
+    timespec r{};
+    (void)clock_gettime(CLOCK_REALTIME, &r);
+    const std::uint64_t m1 = monotonic_ns();
+    const std::uint64_t window = m1 - m0;
+    if (window < best_window) {
+      best_window = window;
+      const std::uint64_t real = static_cast<std::uint64_t>(r.tv_sec) * 1'000'000'000U +
+                                 static_cast<std::uint64_t>(r.tv_nsec);
+      best = static_cast<std::int64_t>(real) - static_cast<std::int64_t>(m0 + window / 2U);
+    }
+  }
+  return best;
+}
+
 std::uint64_t monotonic_ns_of_unix_s(double unix_s) {
-  timespec rt{};
-  (void)clock_gettime(CLOCK_REALTIME, &rt);
-  const std::uint64_t mono_now = monotonic_ns();
-  const double rt_now = static_cast<double>(rt.tv_sec) + 1e-9 * static_cast<double>(rt.tv_nsec);
-  const double t = static_cast<double>(mono_now) + (unix_s - rt_now) * 1e9;
-  return t <= 0.0 ? 0U : static_cast<std::uint64_t>(std::llround(t));
+  if (!(unix_s > 0.0)) {
+    return 0U;
+  }
+  // Whole seconds and the fraction apart: unix_s * 1e9 as a double would keep only 256 ns.
+  const double whole = std::floor(unix_s);
+  const std::int64_t unix_ns =
+      static_cast<std::int64_t>(whole) * 1'000'000'000LL + std::llround((unix_s - whole) * 1e9);
+  const std::int64_t t = unix_ns - realtime_minus_monotonic_ns();
+  return t <= 0 ? 0U : static_cast<std::uint64_t>(t);
 }
 
 std::uint64_t LinuxMonotonicClock::DoNowNs() { return monotonic_ns(); }

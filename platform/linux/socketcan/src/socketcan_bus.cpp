@@ -13,6 +13,8 @@
 #include <unistd.h>
 #include <utility>
 
+#include "gimbal/platform/linux/monotonic_clock.hpp"
+
 namespace gimbal::platform::linux_os {
 namespace {
 
@@ -21,19 +23,6 @@ constexpr std::uint8_t kPassiveLevel = 128;  // TEC/REC at or above: error-passi
 std::uint64_t to_ns(const timespec& t) {
   return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000U +
          static_cast<std::uint64_t>(t.tv_nsec);
-}
-
-// Realtime minus monotonic, sampled between two monotonic reads (the midpoint bounds the error
-// by half the sampling window, well under a microsecond with the vDSO).
-std::int64_t realtime_minus_monotonic_ns() {
-  timespec m0{};
-  timespec r{};
-  timespec m1{};
-  clock_gettime(CLOCK_MONOTONIC, &m0);
-  clock_gettime(CLOCK_REALTIME, &r);
-  clock_gettime(CLOCK_MONOTONIC, &m1);
-  const std::uint64_t mono_mid = to_ns(m0) + (to_ns(m1) - to_ns(m0)) / 2U;
-  return static_cast<std::int64_t>(to_ns(r)) - static_cast<std::int64_t>(mono_mid);
 }
 
 std::uint64_t monotonic_now_ns() {

@@ -16,6 +16,12 @@ class LinuxMonotonicClock final : public hal::MonotonicClock {
 /// CLOCK_MONOTONIC now, in nanoseconds (the same reading LinuxMonotonicClock returns).
 [[nodiscard]] std::uint64_t monotonic_ns();
 
+/// CLOCK_REALTIME minus CLOCK_MONOTONIC now, in ns: the realtime clock read between two
+/// monotonic reads, against their midpoint. A read whose window is wider than 20 us (the thread
+/// was preempted in it: in an emulated guest, stalls of 10-350 ms were seen) is taken again, up
+/// to 16 times, keeping the narrowest window; the error is at most half of it.
+[[nodiscard]] std::int64_t realtime_minus_monotonic_ns();
+
 /// The CLOCK_MONOTONIC time of a CLOCK_REALTIME instant given as Unix seconds (both clocks read
 /// now): how two processes agree on a start time (gimbal-fw and gimbal-sim --start-at).
 [[nodiscard]] std::uint64_t monotonic_ns_of_unix_s(double unix_s);
