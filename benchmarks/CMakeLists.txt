@@ -24,3 +24,7 @@ target_link_libraries(bench_fusion PRIVATE gimbal_fw_estimation benchmark::bench
 # firmware: the tasks' execution times on the running firmware (lock-step, SimBoard)
 add_executable(bench_firmware firmware_tasks_bench.cpp)
 target_link_libraries(bench_firmware PRIVATE gimbal_lockstep gimbal_fw_app benchmark::benchmark gimbal_warnings)
+# tools/replay: gimbal-replay on a 10-minute capture (issue 5: under 5 s)
+add_executable(bench_replay replay_bench.cpp)
+target_link_libraries(bench_replay PRIVATE gimbal_replay gimbal_lockstep gimbal_capture_recorder
+  gimbal_fw_config benchmark::benchmark gimbal_warnings)

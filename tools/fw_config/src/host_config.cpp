@@ -203,6 +203,7 @@ void read_firmware(Section& s, FirmwareSettings& f, const std::string& source, s
   s.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
   s.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
   s.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
+  s.number("ins_max_age_ms", f.ins_max_age_ms, 1.0, 1.0, 1000.0);
 
   Section h(s.table("health"), s.child("health"), source, err);
   double ins_timeout_ms = static_cast<double>(f.health.ins_timeout_ns) * 1e-6;
@@ -365,6 +366,7 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
   f.fatal_consecutive_overruns = s.fatal_consecutive_overruns;
   f.can_rx_budget_per_tick = s.can_rx_budget_per_tick;
   f.publish_estimator_inputs = s.publish_estimator_inputs;
+  f.can_rx.max_age_us = static_cast<std::uint32_t>(std::llround(s.ins_max_age_ms * 1e3));
   f.health = s.health;
   const double latitude = f.guidance.latitude_rad;
   f.guidance = s.guidance;
@@ -414,6 +416,7 @@ std::string host_sections_to_toml(const HostConfig& c) {
   s += fmt::format("fatal_consecutive_overruns = {}\ncan_rx_budget_per_tick = {}\n",
                    f.fatal_consecutive_overruns, f.can_rx_budget_per_tick);
   s += fmt::format("publish_estimator_inputs = {}\n", f.publish_estimator_inputs);
+  s += fmt::format("ins_max_age_ms = {}\n", f.ins_max_age_ms);
   s += "\n[firmware.health]\n";
   s += fmt::format("ins_timeout_ms = {}\n", static_cast<double>(f.health.ins_timeout_ns) * 1e-6);
   s += fmt::format("dtg_fatal_consecutive = {}\nencoder_fatal_consecutive = {}\n",

@@ -36,6 +36,10 @@ struct FirmwareSettings {
   std::uint32_t fatal_consecutive_overruns = 10;
   std::uint32_t can_rx_budget_per_tick = 16;
   bool publish_estimator_inputs = true;
+  /// The oldest INS validity time the receiver accepts, before its receive time (ms): the
+  /// INS's latency budget. The estimator fuses late samples at their validity time while they
+  /// are inside its history ([fusion] history_steps estimator periods).
+  double ins_max_age_ms = 50.0;
   fw::HealthConfig health{};
   fw::GuidanceConfig guidance{};
 };

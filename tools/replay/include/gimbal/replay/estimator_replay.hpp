@@ -1,0 +1,83 @@
+// Estimator replay (gimbal-replay estimator): a capture holding the INS frames and the
+// gimbal's estimator inputs (GMB_EstDtg, GMB_EstEncoders, GMB_EstTime, GMB_EstIns, sent once
+// per estimator step when [firmware] publish_estimator_inputs is on) goes again through the
+// firmware's decoders (CaptureInput) and the firmware's estimator (fw::FusionEstimator with the
+// config's EKF and fusion settings), step by step on the simulated clock the capture's times
+// drive, as fast as the machine allows (docs/tools/replay.md).
+//
+// Per estimator step k (the four GMB_Est* frames with one step index):
+//   - the INS samples completed since step k-1 (in capture order: the firmware reads them
+//     before it sends the step's frames) are the step's measurements;
+//   - before alignment: align with the newest of them and the step's encoder angles;
+//   - after: propagate with the increment [p_m dt, dtheta_q, dtheta_r], p_m from eq. (4) with
+//     the latest fresh INS p, q, the step's encoders and r_m = dtheta_r / dt (the firmware
+//     integrates eq. (4) at the inner rate with unquantized encoders: the replay's roll
+//     channel is that, quantized to the DBC's 0.0055 deg encoder LSB), then fuse each sample
+//     at its validity time.
+// Each step's state is a StateRecord; the gimbal's own estimates in the capture (GMB_TlmBias,
+// GMB_TlmAttitude) are compared with the replay's at their times.
+// Host-only.
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <string>
+#include <vector>
+
+#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/replay/capture_input.hpp"
+
+namespace gimbal::replay {
+
+/// The estimator after one step.
+struct StateRecord {
+  double t_s = 0.0;  ///< step time on the gimbal clock, from the first step
+  std::uint64_t step_time_us = 0;
+  double roll_deg = 0.0;  ///< Z-Y-X Euler angles of C_n_m
+  double pitch_deg = 0.0;
+  double yaw_deg = 0.0;
+  double bias_deg_h[3] = {0, 0, 0};
+  double bias_sigma_deg_h[3] = {0, 0, 0};
+  double attitude_sigma_deg[3] = {0, 0, 0};
+  double nis = 0.0;         ///< of the last fusion in the step (0 if none)
+  std::uint32_t fused = 0;  ///< fusions accepted in the step
+  std::uint32_t gated = 0;  ///< refused by the innovation gate
+  bool aligned = false;
+  bool recorded_fused = false;  ///< what GMB_EstIns said the firmware did in this step
+};
+
+/// The gimbal's own estimate, as its telemetry carried it.
+struct RecordedEstimate {
+  double t_s = 0.0;
+  double bias_deg_h[3] = {0, 0, 0};
+};
+
+struct EstimatorReplayResult {
+  std::vector<StateRecord> states;
+  std::vector<RecordedEstimate> recorded;  ///< GMB_TlmBias frames, if any
+  InputReport input;
+  std::uint64_t steps = 0;
+  std::uint64_t incomplete_steps = 0;    ///< a step whose four frames did not all arrive
+  std::uint64_t step_time_gaps = 0;      ///< a step time not after the previous one, or a hole
+  std::uint64_t frames_before_zero = 0;  ///< placed before the gimbal clock's zero: skipped
+  std::uint64_t ins_samples = 0;
+  std::uint64_t ins_unusable = 0;  ///< attitude/heading invalid or not time-synced
+  std::uint64_t fused = 0;
+  std::uint64_t gated = 0;
+  std::uint64_t too_old = 0;
+  std::uint64_t aligns = 0;
+  std::uint64_t fused_agree = 0;  ///< steps where "fused or not" agrees with GMB_EstIns
+  std::uint64_t fused_disagree = 0;
+  /// Replay minus recorded bias over the GMB_TlmBias frames after alignment (deg/h): RMS
+  /// and max per axis; NaN when the capture has none.
+  double vs_recorded_rms_deg_h[3] = {0, 0, 0};
+  double vs_recorded_max_deg_h[3] = {0, 0, 0};
+  std::uint64_t vs_recorded_count = 0;
+  double wall_s = 0.0;
+};
+
+/// Replays `capture` (find_clock_offset() already applied or applied here).
+[[nodiscard]] std::expected<EstimatorReplayResult, std::string> replay_estimator(
+    LoadedCapture& capture, const fw::FirmwareConfig& config);
+
+}  // namespace gimbal::replay

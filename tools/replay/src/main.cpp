@@ -1,0 +1,587 @@
+// gimbal-replay: lock-step replay of CAN captures (docs/tools/replay.md).
+//
+//   gimbal-replay estimator CAPTURE [--config F] [--out DIR] [--golden F | --write-golden F]
+//       the firmware's estimator again on the capture's INS frames and estimator inputs
+//   gimbal-replay motion CAPTURE [--config F] [--out DIR] [--duration S]
+//       the capture's INS frames as the simulated vehicle motion, in closed loop
+//   gimbal-replay telemetry CAPTURE [--out DIR] [--check-converged SIGMA]
+//       the gimbal's telemetry in a capture, decoded (telemetry.csv), and optionally checked
+//   gimbal-replay retime CAPTURE --start-at UNIX_S --out FILE
+//       the capture moved to a new scenario epoch on this machine's clock, for canplayer
+//
+// Exit status: 0 done, 1 the replay failed, 2 bad command line, config or capture file,
+// 3 the replay differs from the golden file.
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gimbal/capture/writer.hpp"
+#include "gimbal/closed_loop/report.hpp"
+#include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/fw_config/host_config.hpp"
+#include "gimbal/platform/linux/monotonic_clock.hpp"
+#include "gimbal/replay/capture_input.hpp"
+#include "gimbal/replay/estimator_replay.hpp"
+#include "gimbal/replay/motion_replay.hpp"
+#include "gimbal/replay/retime.hpp"
+#include "gimbal/replay/state_history.hpp"
+#include "gimbal/replay/telemetry.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace gimbal;  // NOLINT(google-build-using-namespace): a main file
+
+struct Common {
+  std::string capture;
+  std::string config;
+  std::string out_dir;
+  bool quiet = false;
+  bool plots = false;
+};
+
+bool write_file(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  return static_cast<bool>(f);
+}
+
+std::optional<std::string> read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    return std::nullopt;
+  }
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::expected<hostcfg::HostConfig, std::string> load_config(const std::string& path) {
+  return path.empty() ? hostcfg::default_host_config() : hostcfg::load_host_config_file(path);
+}
+
+std::expected<replay::LoadedCapture, std::string> load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::unexpected("cannot read " + path);
+  }
+  replay::LoadedCapture c = replay::load_capture(in);
+  replay::find_clock_offset(c);
+  return c;
+}
+
+nlohmann::json input_json(const replay::InputReport& r) {
+  nlohmann::json kinds = nlohmann::json::object();
+  for (std::size_t k = 0; k < capture::kLineKindCount; ++k) {
+    if (r.lines.count[k] > 0) {
+      const auto kind = static_cast<capture::LineKind>(k);
+      kinds[std::string(capture::to_string(kind))] = {{"count", r.lines.count[k]},
+                                                      {"first_line", r.lines.first_line[k]}};
+    }
+  }
+  auto rx = [](const drivers::can::RxCounters& c) {
+    return nlohmann::json{{"accepted", c.accepted},
+                          {"rejected", c.rejected()},
+                          {"bad_crc", c.bad_crc},
+                          {"wrong_length", c.wrong_length},
+                          {"counter", c.invalid_counter + c.repeated_counter + c.counter_jump},
+                          {"out_of_range", c.out_of_range},
+                          {"stale", c.stale},
+                          {"future", c.future},
+                          {"frames_lost", c.frames_lost}};
+  };
+  return {{"lines", r.lines.lines},
+          {"lines_rejected", r.lines.rejected()},
+          {"line_kinds", kinds},
+          {"data_frames", r.data_frames},
+          {"unknown_ids", r.unknown_ids},
+          {"remote_error_fd_frames", r.not_classic},
+          {"ins_frames", rx(r.ins_rx)},
+          {"gimbal_frames", rx(r.host_rx)},
+          {"clock_offset_us", r.clock_offset_us},
+          {"clock_source", r.clock_source}};
+}
+
+std::string recorded_csv(const std::vector<replay::RecordedEstimate>& rec) {
+  std::string s = "t_s,bias_x_deg_h,bias_y_deg_h,bias_z_deg_h\n";
+  for (const replay::RecordedEstimate& e : rec) {
+    s += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f}\n", e.t_s, e.bias_deg_h[0], e.bias_deg_h[1],
+                     e.bias_deg_h[2]);
+  }
+  return s;
+}
+
+/// With --out: writes each (file name, text) into the folder, then with --plots the PNGs
+/// (tools/plot/gimbal-plot). False when a file cannot be written (the caller exits 2).
+bool write_outputs(const Common& o,
+                   std::initializer_list<std::pair<const char*, std::string>> files) {
+  if (o.out_dir.empty()) {
+    return true;
+  }
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  const fs::path d(o.out_dir);
+  for (const auto& [name, text] : files) {
+    if (ec || !write_file(d / name, text)) {
+      std::cerr << "gimbal-replay: cannot write into " << o.out_dir << "\n";
+      return false;
+    }
+  }
+  if (!o.quiet) {
+    std::cout << "  written into " << o.out_dir << ":";
+    for (const auto& f : files) {
+      std::cout << " " << f.first;
+    }
+    std::cout << "\n";
+  }
+  if (o.plots) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' --out '{}'", GIMBAL_PLOT_SCRIPT,
+                                        o.out_dir, o.out_dir);
+    if (std::system(cmd.c_str()) != 0) {  // NOLINT(cert-env33-c): fixed interpreter and script
+      std::cerr << "gimbal-replay: plotting failed (needs python3-matplotlib)\n";
+    }
+  }
+  return true;
+}
+
+int run_estimator(const Common& o, const std::string& golden, const std::string& write_golden,
+                  double interval_s) {
+  auto hc = load_config(o.config);
+  if (!hc) {
+    std::cerr << "gimbal-replay: " << hc.error() << "\n";
+    return 2;
+  }
+  fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(*hc);
+  fw::apply_derived(fc);
+  auto cap = load(o.capture);
+  if (!cap) {
+    std::cerr << "gimbal-replay: " << cap.error() << "\n";
+    return 2;
+  }
+  auto res = replay::replay_estimator(*cap, fc);
+  if (!res) {
+    std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
+              << cap->report.text();
+    return 1;
+  }
+  const replay::EstimatorReplayResult& r = *res;
+  const replay::StateRecord* last = r.states.empty() ? nullptr : &r.states.back();
+  const double span_s = last != nullptr ? last->t_s : 0.0;
+
+  nlohmann::json j;
+  j["capture"] = o.capture;
+  j["header"] = cap->header.values;
+  j["input"] = input_json(r.input);
+  j["steps"] = r.steps;
+  j["span_s"] = span_s;
+  j["incomplete_steps"] = r.incomplete_steps;
+  j["step_time_gaps"] = r.step_time_gaps;
+  j["frames_before_zero"] = r.frames_before_zero;
+  j["ins_samples"] = r.ins_samples;
+  j["ins_unusable"] = r.ins_unusable;
+  j["aligns"] = r.aligns;
+  j["fused"] = r.fused;
+  j["gated"] = r.gated;
+  j["too_old"] = r.too_old;
+  j["fused_agree_steps"] = r.fused_agree;
+  j["fused_disagree_steps"] = r.fused_disagree;
+  if (last != nullptr) {
+    j["final"] = {
+        {"aligned", last->aligned},
+        {"attitude_deg", {last->roll_deg, last->pitch_deg, last->yaw_deg}},
+        {"bias_deg_h", {last->bias_deg_h[0], last->bias_deg_h[1], last->bias_deg_h[2]}},
+        {"bias_sigma_deg_h",
+         {last->bias_sigma_deg_h[0], last->bias_sigma_deg_h[1], last->bias_sigma_deg_h[2]}}};
+  }
+  if (r.vs_recorded_count > 0) {
+    j["vs_recorded"] = {
+        {"frames", r.vs_recorded_count},
+        {"bias_rms_deg_h",
+         {r.vs_recorded_rms_deg_h[0], r.vs_recorded_rms_deg_h[1], r.vs_recorded_rms_deg_h[2]}},
+        {"bias_max_deg_h",
+         {r.vs_recorded_max_deg_h[0], r.vs_recorded_max_deg_h[1], r.vs_recorded_max_deg_h[2]}}};
+  }
+  if (auto tb = cap->header.values.find("true_dtg_bias_deg_h");
+      tb != cap->header.values.end() && last != nullptr) {
+    double by = 0.0;
+    double bz = 0.0;
+    if (std::sscanf(tb->second.c_str(), "%lf,%lf", &by, &bz) == 2) {
+      j["truth"] = {{"dtg_bias_deg_h", {by, bz}},
+                    {"bias_error_deg_h", {last->bias_deg_h[1] - by, last->bias_deg_h[2] - bz}}};
+    }
+  }
+  j["wall_s"] = r.wall_s;
+
+  if (!o.quiet) {
+    std::cout << fmt::format("gimbal-replay estimator: {}\n", o.capture);
+    std::cout << r.input.text();
+    std::cout << fmt::format(
+        "  {} estimator steps over {:.2f} s ({} incomplete, {} time gaps); {} INS samples ({} "
+        "unusable)\n  alignments {}, fused {}, gated {}, too old {}; fused-or-not agrees with "
+        "GMB_EstIns in {} of {} steps\n",
+        r.steps, span_s, r.incomplete_steps, r.step_time_gaps, r.ins_samples, r.ins_unusable,
+        r.aligns, r.fused, r.gated, r.too_old, r.fused_agree, r.fused_agree + r.fused_disagree);
+    if (last != nullptr) {
+      std::cout << fmt::format(
+          "  final bias [deg/h] x {:.3f} y {:.3f} z {:.3f} (sigma y {:.3f} z {:.3f})\n",
+          last->bias_deg_h[0], last->bias_deg_h[1], last->bias_deg_h[2], last->bias_sigma_deg_h[1],
+          last->bias_sigma_deg_h[2]);
+    }
+    if (r.vs_recorded_count > 0) {
+      std::cout << fmt::format(
+          "  against the gimbal's GMB_TlmBias ({} frames): RMS x {:.3f} y {:.3f} z {:.3f}, max "
+          "{:.3f} / {:.3f} / {:.3f} deg/h\n",
+          r.vs_recorded_count, r.vs_recorded_rms_deg_h[0], r.vs_recorded_rms_deg_h[1],
+          r.vs_recorded_rms_deg_h[2], r.vs_recorded_max_deg_h[0], r.vs_recorded_max_deg_h[1],
+          r.vs_recorded_max_deg_h[2]);
+    }
+    if (j.contains("truth")) {
+      std::cout << fmt::format(
+          "  against the simulated truth: bias error y {:.3f} z {:.3f} deg/h\n",
+          j["truth"]["bias_error_deg_h"][0].get<double>(),
+          j["truth"]["bias_error_deg_h"][1].get<double>());
+    }
+    std::cout << fmt::format("  wall time {:.3f} s\n", r.wall_s);
+  }
+
+  const std::string history = replay::history_csv(r.states, interval_s);
+  int rc = 0;
+  if (!write_golden.empty()) {
+    if (!write_file(write_golden, history)) {
+      std::cerr << "gimbal-replay: cannot write " << write_golden << "\n";
+      return 2;
+    }
+    if (!o.quiet) {
+      std::cout << "  golden file written: " << write_golden << "\n";
+    }
+  }
+  if (!golden.empty()) {
+    auto g = read_file(golden);
+    if (!g) {
+      std::cerr << "gimbal-replay: cannot read the golden file " << golden << "\n";
+      return 2;
+    }
+    const replay::HistoryDiff d = replay::compare_history(*g, history);
+    j["golden"] = {
+        {"file", golden}, {"same", d.same}, {"rows", d.rows_compared}, {"message", d.message}};
+    if (d.same) {
+      std::cout << fmt::format("  golden {}: the same ({} rows, every {} s)\n", golden,
+                               d.rows_compared, interval_s);
+    } else {
+      std::cout << fmt::format("  golden {}: DIFFERENT: {}\n", golden, d.message);
+      rc = 3;
+    }
+  }
+  if (!write_outputs(o, {{"states.csv", replay::states_csv(r.states)},
+                         {"history.csv", history},
+                         {"recorded.csv", recorded_csv(r.recorded)},
+                         {"summary.json", j.dump(2) + "\n"}})) {
+    return 2;
+  }
+  return rc;
+}
+
+int run_motion(const Common& o, double duration_s, double window_s) {
+  auto hc = load_config(o.config);
+  if (!hc) {
+    std::cerr << "gimbal-replay: " << hc.error() << "\n";
+    return 2;
+  }
+  auto cap = load(o.capture);
+  if (!cap) {
+    std::cerr << "gimbal-replay: " << cap.error() << "\n";
+    return 2;
+  }
+  sim::TrackOptions to;
+  if (window_s >= 0.0) {
+    to.smoothing_window_s = window_s;
+  }
+  auto res = replay::replay_motion(*cap, hc->sim, duration_s, to);
+  if (!res) {
+    std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
+              << cap->report.text();
+    return 1;
+  }
+  const replay::MotionReplayResult& r = *res;
+  const sim::TrackFit& fit = r.track->fit();
+  cap->report.ins_rx = r.ins_rx;
+  nlohmann::json j;
+  j["capture"] = o.capture;
+  j["input"] = input_json(cap->report);
+  j["ins_samples"] = r.samples;
+  j["ins_unusable"] = r.unusable;
+  j["duration_s"] = r.duration_s;
+  j["track"] = {
+      {"begin_s", r.track->begin_s()},
+      {"end_s", r.track->end_s()},
+      {"period_s", fit.period_s},
+      {"window_points", fit.window_points},
+      {"residual_rms_deg",
+       {fit.residual_rms_roll_rad / est::units::kDeg, fit.residual_rms_pitch_rad / est::units::kDeg,
+        fit.residual_rms_heading_rad / est::units::kDeg}},
+      {"ins_rate_consistency_rms_deg_s",
+       {r.rate_consistency_rms_deg_s[0], r.rate_consistency_rms_deg_s[1],
+        r.rate_consistency_rms_deg_s[2]}}};
+  j["filter_on"] = loop::mode_json({r.filter_on.summary});
+  j["filter_off"] = loop::mode_json({r.filter_off.summary});
+  const loop::RunSummary& on = r.filter_on.summary;
+  const loop::RunSummary& off = r.filter_off.summary;
+  if (!o.quiet) {
+    std::cout << fmt::format("gimbal-replay motion: {}\n", o.capture) << cap->report.text();
+    std::cout << fmt::format(
+        "  {} INS samples ({} unusable) -> track {:.3f} .. {:.3f} s at {:.4f} s, smoothing {} "
+        "points; INS rates vs the track's RMS p {:.4f} q {:.4f} r {:.4f} deg/s\n",
+        r.samples, r.unusable, r.track->begin_s(), r.track->end_s(), fit.period_s,
+        fit.window_points, r.rate_consistency_rms_deg_s[0], r.rate_consistency_rms_deg_s[1],
+        r.rate_consistency_rms_deg_s[2]);
+    auto line = [](const char* name, double a, double b, const char* unit) {
+      std::cout << fmt::format("  {:<34} {:>10.4f} {:>10.4f} {}\n", name, a, b, unit);
+    };
+    std::cout << fmt::format("  {:<34} {:>10} {:>10}\n",
+                             "closed loop, recorded motion:", "filter on", "off");
+    line("sight-line drift total", on.los_drift_total_deg, off.los_drift_total_deg, "deg");
+    line("sight-line drift max over run", on.los_drift_max_deg, off.los_drift_max_deg, "deg");
+    line("bias error RMS y", on.bias_error_rms_y_deg_h, off.bias_error_rms_y_deg_h, "deg/h");
+    line("bias error RMS z", on.bias_error_rms_z_deg_h, off.bias_error_rms_z_deg_h, "deg/h");
+    line("sight-line jitter RMS (> 5 Hz)", on.los_jitter_rms_urad, off.los_jitter_rms_urad, "urad");
+    line("wall time", on.wall_s, off.wall_s, "s");
+  }
+  if (!write_outputs(o, {{"summary.json", j.dump(2) + "\n"},
+                         {"series_filter_on.csv", loop::series_csv(r.filter_on.series)},
+                         {"series_filter_off.csv", loop::series_csv(r.filter_off.series)}})) {
+    return 2;
+  }
+  return 0;
+}
+
+int run_telemetry(const Common& o, double check_sigma, bool check_running, bool realtime_capture) {
+  auto cap = load(o.capture);
+  if (!cap) {
+    std::cerr << "gimbal-replay: " << cap.error() << "\n";
+    return 2;
+  }
+  if (realtime_capture) {
+    // candump stamps with CLOCK_REALTIME; the INS time tags are on CLOCK_MONOTONIC of this boot.
+    const std::int64_t off_us = platform::linux_os::realtime_minus_monotonic_ns() / 1000;
+    for (replay::LoadedCapture::Frame& f : cap->frames) {
+      f.time_us = static_cast<std::uint64_t>(static_cast<std::int64_t>(f.time_us) - off_us);
+    }
+  }
+  const replay::TelemetryResult t = replay::decode_telemetry(*cap);
+  nlohmann::json j;
+  j["capture"] = o.capture;
+  j["input"] = input_json(t.input);
+  j["status_rows"] = t.rows.size();
+  j["ins_frames"] = t.ins_frames;
+  j["ins_age_us"] = {
+      {"min", t.ins_age_min_us}, {"mean", t.ins_age_mean_us}, {"max", t.ins_age_max_us}};
+  if (!t.rows.empty()) {
+    const replay::TelemetryRow& f = t.rows.front();
+    const replay::TelemetryRow& l = t.rows.back();
+    j["span_s"] = l.t_s - f.t_s;
+    j["final"] = {
+        {"mode", l.mode},
+        {"aligned", l.aligned},
+        {"bias_deg_h", {l.bias_deg_h[0], l.bias_deg_h[1], l.bias_deg_h[2]}},
+        {"bias_sigma_deg_h", {l.bias_sigma_deg_h[0], l.bias_sigma_deg_h[1], l.bias_sigma_deg_h[2]}},
+        {"inner_exec_max_us", l.inner_exec_max_us},
+        {"inner_late_max_us", l.inner_late_max_us},
+        {"overruns_mod256", l.overruns}};
+  }
+  if (!o.quiet) {
+    std::cout << fmt::format("gimbal-replay telemetry: {}\n", o.capture) << t.input.text();
+    std::cout << fmt::format(
+        "  {} GMB_TlmStatus rows; {} INS frames, bus time - validity "
+        "{:.0f} / {:.0f} / {:.0f} us (min / mean / max)\n",
+        t.rows.size(), t.ins_frames, t.ins_age_min_us, t.ins_age_mean_us, t.ins_age_max_us);
+    const std::size_t n = t.rows.size();
+    const std::size_t step = std::max<std::size_t>(1, n / 10);
+    for (std::size_t i = 0; i < n; i += step) {
+      const replay::TelemetryRow& r = t.rows[i];
+      std::cout << fmt::format(
+          "  t {:7.2f} s  mode {} aligned {}  bias y {:8.2f} z {:8.2f}  sigma y {:8.2f} z {:8.2f} "
+          "deg/h  inner exec max {:6.1f} us late max {:7.1f} us\n",
+          r.t_s, r.mode, r.aligned ? 1 : 0, r.bias_deg_h[1], r.bias_deg_h[2], r.bias_sigma_deg_h[1],
+          r.bias_sigma_deg_h[2], r.inner_exec_max_us, r.inner_late_max_us);
+    }
+  }
+  int rc = 0;
+  if (check_running && check_sigma <= 0.0) {
+    const std::vector<std::string> fails = replay::check_running(t);
+    j["check"] = {{"running", true}, {"failures", fails}};
+    for (const std::string& f : fails) {
+      std::cout << "  check: FAIL: " << f << "\n";
+    }
+    if (fails.empty()) {
+      std::cout << "  check: PASS (STABILIZE and aligned, for at least 1 s)\n";
+    }
+    rc = fails.empty() ? 0 : 3;
+  }
+  if (check_sigma > 0.0) {
+    const std::vector<std::string> fails =
+        replay::check_converged(t, {.max_sigma_deg_h = check_sigma});
+    j["check"] = {{"max_sigma_deg_h", check_sigma}, {"failures", fails}};
+    for (const std::string& f : fails) {
+      std::cout << "  check: FAIL: " << f << "\n";
+    }
+    if (fails.empty()) {
+      std::cout << fmt::format(
+          "  check: PASS (STABILIZE, aligned, bias sigmas below {:.1f} deg/h "
+          "and 5x below the first)\n",
+          check_sigma);
+    }
+    rc = fails.empty() ? 0 : 3;
+  }
+  if (!write_outputs(o, {{"telemetry.csv", replay::telemetry_csv(t.rows)},
+                         {"telemetry.json", j.dump(2) + "\n"}})) {
+    return 2;
+  }
+  return rc;
+}
+
+int run_retime(const std::string& capture_path, const std::string& out_path, double start_at,
+               bool keep_all, double lead_s, const std::string& iface) {
+  auto cap = load(capture_path);
+  if (!cap) {
+    std::cerr << "gimbal-replay: " << cap.error() << "\n";
+    return 2;
+  }
+  const std::optional<double> old_epoch = cap->header.number("scenario_epoch_us");
+  if (!old_epoch || *old_epoch < 0.0) {
+    std::cerr << "gimbal-replay: " << capture_path
+              << " has no '# gimbal: scenario_epoch_us=' header line (recorded by gimbal-sim or "
+                 "gimbal-fw --record)\n";
+    return 2;
+  }
+  replay::RetimeOptions ro;
+  ro.old_epoch_us = static_cast<std::uint64_t>(*old_epoch);
+  ro.new_epoch_us = platform::linux_os::monotonic_ns_of_unix_s(start_at) / 1000U;
+  ro.keep_all = keep_all;
+  ro.iface = iface;
+  const replay::RetimeResult r = replay::retime(*cap, ro);
+  std::ofstream out(out_path, std::ios::binary | std::ios::trunc);
+  out << "# gimbal: source=gimbal-replay-retime scenario_epoch_us=" << ro.new_epoch_us << "\n";
+  if (lead_s >= 0.0) {
+    // canplayer sends the lead-in at once and every other frame at its distance from it. The
+    // lead-in is stamped now, as late as possible (the retimed lines are ready), plus the time
+    // canplayer is expected to take to start (--lead-in).
+    hal::CanFrame lead;
+    lead.id = replay::kLeadInId;
+    lead.rx_time_ns = platform::linux_os::monotonic_ns() + static_cast<std::uint64_t>(lead_s * 1e9);
+    capture::CaptureWriter w(out, iface);
+    (void)w.write(lead);
+  }
+  out << r.log;
+  if (!out) {
+    std::cerr << "gimbal-replay: cannot write " << out_path << "\n";
+    return 2;
+  }
+  std::cout << fmt::format(
+      "gimbal-replay retime: {} frames ({} INS time tags moved by {:+.6f} s), {} of the "
+      "gimbal's own dropped, {} refused -> {}\n",
+      r.frames, r.retagged,
+      (static_cast<double>(ro.new_epoch_us) - static_cast<double>(ro.old_epoch_us)) * 1e-6,
+      r.dropped, r.refused, out_path);
+  return r.frames > 0 ? 0 : 1;
+}
+
+void add_common(CLI::App& sub, Common& o) {
+  sub.add_option("capture", o.capture, "candump log file (docs/protocols/capture.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub.add_option("--config", o.config, "TOML config (as gimbal-fw takes; default: built-in)")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--out", o.out_dir, "output folder (summary.json, CSV)");
+  sub.add_flag("--plots", o.plots, "with --out: also the PNGs (tools/plot/gimbal-plot)");
+  sub.add_flag("--quiet", o.quiet, "no summary on stdout");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gimbal-replay: lock-step replay of CAN captures"};
+  app.require_subcommand(1);
+  Common o;
+  std::string golden;
+  std::string write_golden;
+  double interval_s = 0.1;
+  CLI::App* est = app.add_subcommand(
+      "estimator", "the firmware's estimator again on a capture's INS frames and estimator inputs");
+  add_common(*est, o);
+  est->add_option("--golden", golden, "compare the state history with this golden file (exit 3)")
+      ->check(CLI::ExistingFile);
+  est->add_option("--write-golden", write_golden, "write the state history as a golden file");
+  est->add_option("--golden-interval", interval_s, "seconds between golden rows")
+      ->check(CLI::PositiveNumber);
+  CLI::App* mot = app.add_subcommand(
+      "motion", "the capture's INS frames as the simulated vehicle motion, in closed loop");
+  add_common(*mot, o);
+  double mot_duration = 0.0;
+  double window_s = -1.0;
+  mot->add_option("--duration", mot_duration, "at most this many seconds (default: the track)")
+      ->check(CLI::PositiveNumber);
+  mot->add_option("--smoothing-window", window_s,
+                  "seconds of the attitude smoothing (default 0.15; docs/config.md)");
+  CLI::App* tlm = app.add_subcommand("telemetry", "the gimbal's telemetry in a capture, decoded");
+  add_common(*tlm, o);
+  double check_sigma = 0.0;
+  tlm->add_option("--check-converged", check_sigma,
+                  "exit 3 unless the telemetry ends in STABILIZE, aligned, with the DTG-axis bias "
+                  "sigmas below this (deg/h) and 5x below the first reported")
+      ->check(CLI::PositiveNumber);
+  bool check_running = false;
+  tlm->add_flag("--check-running", check_running,
+                "exit 3 unless the telemetry ends in STABILIZE, aligned, for at least 1 s");
+  bool realtime_capture = false;
+  tlm->add_flag("--realtime-capture", realtime_capture,
+                "the capture was stamped with CLOCK_REALTIME (candump) on this machine since its "
+                "boot: move it to CLOCK_MONOTONIC, so that the INS frames' delays are true");
+  CLI::App* rt = app.add_subcommand(
+      "retime", "move a capture to a new scenario epoch for real-time replay with canplayer");
+  std::string rt_capture;
+  std::string rt_out;
+  double start_at = 0.0;
+  bool keep_all = false;
+  double lead_s = 0.0;
+  std::string rt_iface = "can0";
+  rt->add_option("capture", rt_capture, "capture with a scenario_epoch_us header")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rt->add_option("--out", rt_out, "the retimed capture")->required();
+  rt->add_option("--start-at", start_at,
+                 "scenario t = 0 as a Unix time (as given to gimbal-fw --start-at)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  rt->add_flag("--keep-all", keep_all, "keep the gimbal's own frames too");
+  rt->add_option("--lead-in", lead_s,
+                 "seconds after now for the lead-in frame that starts canplayer's clock "
+                 "(negative: none)");
+  rt->add_option("--iface", rt_iface, "interface name written in the lines");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (est->parsed()) {
+      return run_estimator(o, golden, write_golden, interval_s);
+    }
+    if (mot->parsed()) {
+      return run_motion(o, mot_duration, window_s);
+    }
+    if (tlm->parsed()) {
+      return run_telemetry(o, check_sigma, check_running, realtime_capture);
+    }
+    if (rt->parsed()) {
+      return run_retime(rt_capture, rt_out, start_at, keep_all, lead_s, rt_iface);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "gimbal-replay: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

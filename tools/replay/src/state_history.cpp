@@ -1,0 +1,147 @@
+#include "gimbal/replay/state_history.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <sstream>
+
+namespace gimbal::replay {
+
+namespace {
+
+constexpr std::string_view kHistoryHeader =
+    "t_s,roll_deg,pitch_deg,yaw_deg,bias_x_deg_h,bias_y_deg_h,bias_z_deg_h,sigma_y_deg_h,"
+    "sigma_z_deg_h,aligned";
+constexpr std::size_t kColumns = 10;
+/// Which tolerance applies to each column: 0 time, 1 angle, 2 bias, 3 flag.
+constexpr int kKind[kColumns] = {0, 1, 1, 1, 2, 2, 2, 2, 2, 3};
+
+std::vector<std::string_view> split(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t p = line.find(sep, start);
+    out.push_back(line.substr(start, p == std::string_view::npos ? p : p - start));
+    if (p == std::string_view::npos) {
+      return out;
+    }
+    start = p + 1;
+  }
+}
+
+bool parse(std::string_view s, double& v) {
+  while (!s.empty() && s.front() == ' ') {
+    s.remove_prefix(1);
+  }
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
+}
+
+std::vector<std::string_view> lines_of(std::string_view text) {
+  std::vector<std::string_view> lines = split(text, '\n');
+  while (!lines.empty() && lines.back().empty()) {
+    lines.pop_back();
+  }
+  return lines;
+}
+
+}  // namespace
+
+std::string states_csv(const std::vector<StateRecord>& states) {
+  std::string s =
+      "t_s,step_time_us,aligned,roll_deg,pitch_deg,yaw_deg,bias_x_deg_h,bias_y_deg_h,"
+      "bias_z_deg_h,sigma_x_deg_h,sigma_y_deg_h,sigma_z_deg_h,att_sigma_x_deg,att_sigma_y_deg,"
+      "att_sigma_z_deg,nis,fused,gated,recorded_fused\n";
+  for (const StateRecord& r : states) {
+    s += fmt::format(
+        "{:.6f},{},{},{:.9f},{:.9f},{:.9f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
+        "{:.9f},{:.9f},{:.9f},{:.6f},{},{},{}\n",
+        r.t_s, r.step_time_us, r.aligned ? 1 : 0, r.roll_deg, r.pitch_deg, r.yaw_deg,
+        r.bias_deg_h[0], r.bias_deg_h[1], r.bias_deg_h[2], r.bias_sigma_deg_h[0],
+        r.bias_sigma_deg_h[1], r.bias_sigma_deg_h[2], r.attitude_sigma_deg[0],
+        r.attitude_sigma_deg[1], r.attitude_sigma_deg[2], r.nis, r.fused, r.gated,
+        r.recorded_fused ? 1 : 0);
+  }
+  return s;
+}
+
+std::string history_csv(const std::vector<StateRecord>& states, double interval_s) {
+  std::string s(kHistoryHeader);
+  s += '\n';
+  double next = 0.0;
+  for (const StateRecord& r : states) {
+    if (r.t_s + 1e-9 < next) {
+      continue;
+    }
+    while (next <= r.t_s + 1e-9) {
+      next += interval_s;
+    }
+    s += fmt::format("{:.6f},{:.9f},{:.9f},{:.9f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n", r.t_s,
+                     r.roll_deg, r.pitch_deg, r.yaw_deg, r.bias_deg_h[0], r.bias_deg_h[1],
+                     r.bias_deg_h[2], r.bias_sigma_deg_h[1], r.bias_sigma_deg_h[2],
+                     r.aligned ? 1 : 0);
+  }
+  return s;
+}
+
+HistoryDiff compare_history(std::string_view golden_csv, std::string_view actual_csv,
+                            const HistoryTolerance& tol) {
+  HistoryDiff d;
+  const std::vector<std::string_view> g = lines_of(golden_csv);
+  const std::vector<std::string_view> a = lines_of(actual_csv);
+  if (g.empty() || g.front() != kHistoryHeader) {
+    d.message =
+        "the golden file is not a state history (its first line is not the header: "
+        "regenerate it, docs/tools/replay.md)";
+    return d;
+  }
+  if (a.empty() || a.front() != kHistoryHeader) {
+    d.message = "the replay's history has no header";
+    return d;
+  }
+  const std::vector<std::string_view> names = split(kHistoryHeader, ',');
+  const std::size_t rows = std::min(g.size(), a.size());
+  for (std::size_t i = 1; i < rows; ++i) {
+    const std::vector<std::string_view> gf = split(g[i], ',');
+    const std::vector<std::string_view> af = split(a[i], ',');
+    if (gf.size() != kColumns || af.size() != kColumns) {
+      d.message = fmt::format("golden line {}: {} fields, the replay {} (expected {})", i + 1,
+                              gf.size(), af.size(), kColumns);
+      return d;
+    }
+    double t = 0.0;
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      double gv = 0.0;
+      double av = 0.0;
+      if (!parse(gf[c], gv) || !parse(af[c], av)) {
+        d.message = fmt::format("line {}, {}: not a number (golden '{}', replay '{}')", i + 1,
+                                names[c], gf[c], af[c]);
+        return d;
+      }
+      if (c == 0) {
+        t = gv;
+      }
+      const double limit = kKind[c] == 0   ? 1e-6
+                           : kKind[c] == 1 ? tol.angle_deg
+                           : kKind[c] == 2 ? tol.bias_deg_h
+                                           : 0.0;
+      if (std::abs(gv - av) > limit) {
+        d.message = fmt::format(
+            "first difference at t = {:.3f} s (line {}): {} is {} in the replay, {} in the "
+            "golden file (difference {:.3g}, tolerance {:.3g})",
+            t, i + 1, names[c], af[c], gf[c], av - gv, limit);
+        return d;
+      }
+    }
+    ++d.rows_compared;
+  }
+  if (g.size() != a.size()) {
+    d.message = fmt::format("the golden file has {} rows, the replay {} (all {} in both agree)",
+                            g.size() - 1, a.size() - 1, d.rows_compared);
+    return d;
+  }
+  d.same = true;
+  return d;
+}
+
+}  // namespace gimbal::replay
