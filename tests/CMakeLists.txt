@@ -1,4 +1,17 @@
-find_package(GTest REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  # Cross builds (toolchain/*-linux-*.cmake): Debian has no GTest package for the target, so
+  # Debian's googletest sources are built with the target's compiler, their headers as system
+  # ones (not compiled with the project's warnings), gtest only (no gmock), nothing installed.
+  # googletest 1.12 defines the GTest::gtest and GTest::gtest_main aliases itself.
+  set(GIMBAL_GTEST_SOURCE_DIR /usr/src/googletest CACHE PATH "googletest sources (cross builds)")
+  set(BUILD_GMOCK OFF CACHE BOOL "")
+  set(INSTALL_GTEST OFF CACHE BOOL "")
+  add_subdirectory(${GIMBAL_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)
+  # GCC 12 false positive in libstdc++'s string concatenation inlined into gtest.cc (GCC PR 105329).
+  target_compile_options(gtest PRIVATE -Wno-restrict)
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
 # gimbal_add_test(<name> SOURCES <files...> LIBS <targets...>)

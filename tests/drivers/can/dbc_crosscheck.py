@@ -11,7 +11,9 @@ did not write: Debian's python3-canmatrix (DBC) and python3-can (candump logs).
    with a flipped bit must fail the CRC, and raw values outside a signal's range must be
    reported out of range.
 Run with /usr/bin/python3 (the Debian interpreter that sees python3-canmatrix).
-Usage: dbc_crosscheck.py <can_dbc_vectors> <gimbal.dbc>
+Usage: dbc_crosscheck.py <can_dbc_vectors> <gimbal.dbc> [EMULATOR [ARG...]]
+EMULATOR: what runs can_dbc_vectors in a cross build (ctest passes the toolchain's
+CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu); none on the host.
 """
 import decimal
 import os
@@ -72,7 +74,7 @@ def payload_signals(frame):
 
 def cxx_to_canmatrix(db, vectors, tmp):
     log = os.path.join(tmp, "cxx.log")
-    out = subprocess.run([vectors, "encode", log], check=True, capture_output=True, text=True)
+    out = subprocess.run(vectors + ["encode", log], check=True, capture_output=True, text=True)
     lines = out.stdout.splitlines()
     messages = list(can.io.CanutilsLogReader(log))
     if len(messages) != len(lines):
@@ -158,7 +160,7 @@ def canmatrix_to_cxx(db, vectors, tmp):
             t += 0.001
             expected.append((frame.arbitration_id.id, frame.name, phys, crc_ok, in_range))
     writer.stop()
-    out = subprocess.run([vectors, "decode", log], check=True, capture_output=True, text=True)
+    out = subprocess.run(vectors + ["decode", log], check=True, capture_output=True, text=True)
     lines = out.stdout.splitlines()
     if len(lines) != len(expected):
         fail("decode: %d frames written, C++ printed %d lines" % (len(expected), len(lines)))
@@ -193,10 +195,10 @@ def canmatrix_to_cxx(db, vectors, tmp):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) < 3:
         print(__doc__, file=sys.stderr)
         return 2
-    vectors, dbc = sys.argv[1], sys.argv[2]
+    vectors, dbc = sys.argv[3:] + [sys.argv[1]], sys.argv[2]
     db = canmatrix.formats.loadp_flat(dbc)
     if db is None or not db.frames:
         print("dbc_crosscheck: FAIL: canmatrix read no messages from %s" % dbc, file=sys.stderr)
