@@ -192,6 +192,12 @@ TEST(Telemetry, ConvergenceCheckPassesAndFailsOnItsThreshold) {
   ASSERT_FALSE(f.empty());
   EXPECT_NE(f.front().find("bias sigma"), std::string::npos) << f.front();
   EXPECT_FALSE(check_converged(decode_telemetry(load_text("")), {}).empty());
+  // The reduction from the prior is checked too: 100x is more than 10 s give.
+  const std::vector<std::string> slow =
+      check_converged(t, {.max_sigma_deg_h = 1000.0, .min_reduction = 100.0});
+  ASSERT_EQ(slow.size(), 2U);
+  EXPECT_NE(slow.front().find("100x smaller"), std::string::npos) << slow.front();
+  EXPECT_TRUE(check_converged(t, {.max_sigma_deg_h = 120.0, .min_reduction = 1.25}).empty());
   EXPECT_TRUE(check_running(t).empty());
   EXPECT_FALSE(check_running(decode_telemetry(load_text(""))).empty());
   // Cut before alignment (the first second of the capture): not running yet.

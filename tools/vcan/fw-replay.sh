@@ -9,9 +9,9 @@
 # POSIX sh (runs in the busybox guest of tools/vcan/run-socketcan-tests, or natively).
 # Usage: fw-replay.sh <gimbal-fw> <gimbal-replay> <capture> <iface> <out-dir> <check>
 #                     [gimbal-fw config]
-#   <check>: a number: the bias sigmas must end below it (deg/h) and 5x below the prior
-#            (gimbal-replay telemetry --check-converged); "running": STABILIZE and aligned only
-#            (--check-running), where the CPU cannot hold the loop in real time (QEMU TCG)
+#   <check>: SIGMA[:R]: the bias sigmas must end below SIGMA deg/h and R times (default 5)
+#            below the prior (gimbal-replay telemetry --check-converged SIGMA --min-reduction R);
+#            "running": STABILIZE and aligned only (--check-running)
 set -u
 fw=$1 rp=$2 cap=$3 iface=$4 out=$5 check=$6 cfg=${7:-}
 mkdir -p "$out"
@@ -47,8 +47,12 @@ fw_rc=$?
 sleep 1
 kill "$dump_pid" 2>/dev/null
 wait "$dump_pid" 2>/dev/null
-if [ "$check" = running ]; then check_args="--check-running"; else check_args="--check-converged $check"; fi
-# shellcheck disable=SC2086  # check_args is one or two words
+case $check in
+  running) check_args="--check-running" ;;
+  *:*) check_args="--check-converged ${check%%:*} --min-reduction ${check#*:}" ;;
+  *) check_args="--check-converged $check" ;;
+esac
+# shellcheck disable=SC2086  # check_args is several words
 "$rp" telemetry "$out/candump.log" --realtime-capture $check_args --out "$out" \
   >"$out/telemetry.txt" 2>&1
 tlm_rc=$?

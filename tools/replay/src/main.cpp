@@ -362,7 +362,8 @@ int run_motion(const Common& o, double duration_s, double window_s) {
   return 0;
 }
 
-int run_telemetry(const Common& o, double check_sigma, bool check_running, bool realtime_capture) {
+int run_telemetry(const Common& o, double check_sigma, double min_reduction, bool check_running,
+                  bool realtime_capture) {
   auto cap = load(o.capture);
   if (!cap) {
     std::cerr << "gimbal-replay: " << cap.error() << "\n";
@@ -426,17 +427,18 @@ int run_telemetry(const Common& o, double check_sigma, bool check_running, bool 
     rc = fails.empty() ? 0 : 3;
   }
   if (check_sigma > 0.0) {
-    const std::vector<std::string> fails =
-        replay::check_converged(t, {.max_sigma_deg_h = check_sigma});
-    j["check"] = {{"max_sigma_deg_h", check_sigma}, {"failures", fails}};
+    const std::vector<std::string> fails = replay::check_converged(
+        t, {.max_sigma_deg_h = check_sigma, .min_reduction = min_reduction});
+    j["check"] = {
+        {"max_sigma_deg_h", check_sigma}, {"min_reduction", min_reduction}, {"failures", fails}};
     for (const std::string& f : fails) {
       std::cout << "  check: FAIL: " << f << "\n";
     }
     if (fails.empty()) {
       std::cout << fmt::format(
           "  check: PASS (STABILIZE, aligned, bias sigmas below {:.1f} deg/h "
-          "and 5x below the first)\n",
-          check_sigma);
+          "and {:g}x below the first)\n",
+          check_sigma, min_reduction);
     }
     rc = fails.empty() ? 0 : 3;
   }
@@ -535,8 +537,13 @@ int main(int argc, char** argv) {
   double check_sigma = 0.0;
   tlm->add_option("--check-converged", check_sigma,
                   "exit 3 unless the telemetry ends in STABILIZE, aligned, with the DTG-axis bias "
-                  "sigmas below this (deg/h) and 5x below the first reported")
+                  "sigmas below this (deg/h) and --min-reduction times below the first reported")
       ->check(CLI::PositiveNumber);
+  double min_reduction = 5.0;
+  tlm->add_option("--min-reduction", min_reduction,
+                  "with --check-converged: the end sigmas at least this many times below the "
+                  "first reported after alignment (default 5)")
+      ->check(CLI::Range(1.0, 1e6));
   bool check_running = false;
   tlm->add_flag("--check-running", check_running,
                 "exit 3 unless the telemetry ends in STABILIZE, aligned, for at least 1 s");
@@ -574,7 +581,7 @@ int main(int argc, char** argv) {
       return run_motion(o, mot_duration, window_s);
     }
     if (tlm->parsed()) {
-      return run_telemetry(o, check_sigma, check_running, realtime_capture);
+      return run_telemetry(o, check_sigma, min_reduction, check_running, realtime_capture);
     }
     if (rt->parsed()) {
       return run_retime(rt_capture, rt_out, start_at, keep_all, lead_s, rt_iface);

@@ -153,7 +153,7 @@ std::vector<std::string> check_converged(const TelemetryResult& t, const Converg
     if (!(s1 <= c.max_sigma_deg_h) || !(s1 * c.min_reduction <= s0)) {
       failures.push_back(fmt::format(
           "bias sigma {}: {:.2f} deg/h at the end, {:.2f} at alignment (wanted below {:.2f} and "
-          "{:.0f}x smaller)",
+          "{:g}x smaller)",
           axis == 1 ? "y" : "z", s1, s0, c.max_sigma_deg_h, c.min_reduction));
     }
   }
