@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/drivers/encoder/quadrature.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
@@ -20,10 +21,6 @@ namespace {
 
 constexpr double kDegH = est::units::kDegPerHour;
 constexpr double kDeg = est::units::kDeg;
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
-
 /// The four GMB_Est* frames of one estimator step.
 struct StepGroup {
   std::int32_t step = -1;
@@ -127,7 +124,7 @@ class Replayer {
   }
 
  private:
-  bool begin(std::uint32_t step, std::uint64_t t_us) {
+  void begin(std::uint32_t step, std::uint64_t t_us) {
     if (group_.step != static_cast<std::int32_t>(step)) {
       if (group_.any()) {
         ++out_.incomplete_steps;
@@ -136,7 +133,6 @@ class Replayer {
       group_.step = static_cast<std::int32_t>(step);
     }
     group_.last_frame_us = t_us;
-    return true;
   }
   void add(const can::EstDtg& m, std::uint64_t t) {
     begin(m.step, t);
@@ -179,8 +175,8 @@ class Replayer {
   est::JointAngles continuous(const can::EstEncoders& e) {
     est::JointAngles j{e.psi_t_rad, e.psi_m_rad, e.theta_m_rad};
     if (have_enc_) {
-      j.psi_t_rad = enc_.psi_t_rad + wrap_pi(e.psi_t_rad - enc_.psi_t_rad);
-      j.psi_m_rad = enc_.psi_m_rad + wrap_pi(e.psi_m_rad - enc_.psi_m_rad);
+      j.psi_t_rad = enc_.psi_t_rad + drivers::encoder::wrap_pi(e.psi_t_rad - enc_.psi_t_rad);
+      j.psi_m_rad = enc_.psi_m_rad + drivers::encoder::wrap_pi(e.psi_m_rad - enc_.psi_m_rad);
     }
     enc_ = j;
     have_enc_ = true;
