@@ -63,7 +63,7 @@ TEST(EstimatorReplay, PaperCaptureAgreesWithWhatTheFirmwareReported) {
   EXPECT_EQ(r->fused_disagree, 0U);
   // Against the firmware's own GMB_TlmBias: the replay's roll channel uses the 0.0055 deg
   // encoder LSB of GMB_EstEncoders (the firmware integrates eq. 4 at 2 kHz unquantized); on
-  // the DTG axes measured 0.52 / 0.27 deg/h RMS over this capture (limit: 2x that, rounded up).
+  // the DTG axes measured 0.90 / 0.44 deg/h RMS over this capture (limits 1.1 and 0.6).
   ASSERT_GT(r->vs_recorded_count, 400U);
   EXPECT_LT(r->vs_recorded_rms_deg_h[1], 1.1);
   EXPECT_LT(r->vs_recorded_rms_deg_h[2], 0.6);
