@@ -35,7 +35,12 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${GIMBAL_CROSS_TRIPLET}/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# ctest (and gtest_discover_tests at build time) run the target's programs under qemu-user; -L
-# points its dynamic loader at the cross libc. A host script that runs a built program takes it
-# from the target's CROSSCOMPILING_EMULATOR property (tests/drivers/can/CMakeLists.txt).
-set(CMAKE_CROSSCOMPILING_EMULATOR /usr/bin/${GIMBAL_CROSS_QEMU} -L /usr/${GIMBAL_CROSS_TRIPLET})
+# ctest (and gtest_discover_tests at build time) run the target's programs under qemu-user. -L /
+# runs them on the target's own multiarch runtime: the dynamic loader /lib/ld-linux-<arch>.so.*
+# and libc from libc6:arm64 (pulled in by the -dev packages), which match. Not -L
+# /usr/<triplet>: that loader is the cross package's older glibc build (2.36-8cross1, while
+# libc6:arm64 is 2.36-9+deb12u<n>), and qemu still finds libc.so.6 in /lib/<triplet>, so the
+# loader and libc disagree on glibc's private state and the second pthread_create walks its
+# stack cache for ever (docs/toolchains.md). A host script that runs a built program takes the
+# emulator from the target's CROSSCOMPILING_EMULATOR property (tests/drivers/can/CMakeLists.txt).
+set(CMAKE_CROSSCOMPILING_EMULATOR /usr/bin/${GIMBAL_CROSS_QEMU} -L /)

@@ -13,7 +13,7 @@ did not write: Debian's python3-canmatrix (DBC) and python3-can (candump logs).
 Run with /usr/bin/python3 (the Debian interpreter that sees python3-canmatrix).
 Usage: dbc_crosscheck.py <can_dbc_vectors> <gimbal.dbc> [EMULATOR [ARG...]]
 EMULATOR: what runs can_dbc_vectors in a cross build (ctest passes the toolchain's
-CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu); none on the host.
+CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /); none on the host.
 """
 import decimal
 import os
