@@ -53,4 +53,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
 else()
   add_executable(gimbal-selftest src/main_host.cpp)
   target_link_libraries(gimbal-selftest PRIVATE gimbal_selftest gimbal_core_flags)
+  # The same run with instruction-count marks, for tools/insn-count (qemu user mode + plugin).
+  add_executable(gimbal-selftest-insn src/main_insn.cpp)
+  target_link_libraries(gimbal-selftest-insn PRIVATE gimbal_selftest gimbal_core_flags)
 endif()
