@@ -92,6 +92,12 @@ int run(int argc, char** argv) {
                  "with --can: scenario t = 0 as a Unix time (give gimbal-fw the same)");
   app.add_flag("--check", can_opts.check,
                "with --can: fail unless the telemetry shows the biases converged and the timing");
+  app.add_option("--check-max-sigma", can_opts.max_bias_sigma_deg_h,
+                 "with --check: both bias sigmas must end below this, deg/h")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--check-sigma-fall", can_opts.sigma_fall_factor,
+                 "with --check: ... and this many times below the first ones reported")
+      ->check(CLI::Range(1.0, 1000.0));
   app.add_option("--telemetry-json", can_opts.json_path, "with --can: write what was received");
   std::string record_path;
   std::string record_iface = "can0";
