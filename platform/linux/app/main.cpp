@@ -60,9 +60,10 @@ struct Options {
   bool print_config = false;
   bool quiet = false;
   std::string stats_json;
-  double check_bias_error_deg_h = 0.0;  ///< sim: fail when the final bias error exceeds it
-  unsigned trace_ins = 0;               ///< sim: print the first N INS samples against the truth
-  std::string record;                   ///< capture file for the CAN traffic ("" = none)
+  double check_bias_error_deg_h = 0.0;   ///< sim: fail when the final bias error exceeds it
+  double check_bias_error_sigmas = 0.0;  ///< sim: ... or exceeds this many of its own sigmas
+  unsigned trace_ins = 0;                ///< sim: print the first N INS samples against the truth
+  std::string record;                    ///< capture file for the CAN traffic ("" = none)
 };
 
 double us(double ns) { return ns * 1e-3; }
@@ -331,14 +332,30 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
   if (rc != 0 || rc2 != 0) {
     return rc != 0 ? rc : rc2;
   }
-  if (o.check_bias_error_deg_h > 0.0) {
+  if (o.check_bias_error_deg_h > 0.0 || o.check_bias_error_sigmas > 0.0) {
     const est::Vec3 b = f.estimator().ekf().bias_rad_s() / est::units::kDegPerHour;
+    const est::Vec3 sigma = f.estimator().ekf().bias_sigma_rad_s() / est::units::kDegPerHour;
     const Eigen::Vector2d bt = board.dtg_bias_rad_s() / est::units::kDegPerHour;
-    const double err = std::max(std::abs(b.y() - bt.x()), std::abs(b.z() - bt.y()));
-    const bool ok =
-        f.mode() == fw::Mode::kStabilize && f.aligned() && err <= o.check_bias_error_deg_h;
-    std::printf("gimbal-fw: check: mode %s, bias error %.2f deg/h (limit %.2f): %s\n",
-                fw::to_string(f.mode()), err, o.check_bias_error_deg_h, ok ? "PASS" : "FAIL");
+    const double err_y = std::abs(b.y() - bt.x());
+    const double err_z = std::abs(b.z() - bt.y());
+    const double err = std::max(err_y, err_z);
+    // In sigmas: each DTG axis's error over that axis's own 1-sigma (y, z of the m axes).
+    const double err_sigmas = std::max(err_y / sigma.y(), err_z / sigma.z());
+    bool ok = f.mode() == fw::Mode::kStabilize && f.aligned();
+    if (o.check_bias_error_deg_h > 0.0) {
+      ok = ok && err <= o.check_bias_error_deg_h;
+      std::printf("gimbal-fw: check: mode %s, bias error %.2f deg/h (limit %.2f)\n",
+                  fw::to_string(f.mode()), err, o.check_bias_error_deg_h);
+    }
+    if (o.check_bias_error_sigmas > 0.0) {
+      ok = ok && err_sigmas <= o.check_bias_error_sigmas;
+      std::printf(
+          "gimbal-fw: check: mode %s, bias error %.2f sigmas (y %.2f / %.2f, z %.2f / "
+          "%.2f deg/h; limit %g sigmas)\n",
+          fw::to_string(f.mode()), err_sigmas, err_y, sigma.y(), err_z, sigma.z(),
+          o.check_bias_error_sigmas);
+    }
+    std::printf("gimbal-fw: check: %s\n", ok ? "PASS" : "FAIL");
     return ok ? 0 : 3;
   }
   return 0;
@@ -403,6 +420,10 @@ int main(int argc, char** argv) {
   app.add_option("--check-bias-error-deg-h", o.check_bias_error_deg_h,
                  "sim: exit 3 unless the run ends aligned in STABILIZE with the DTG bias "
                  "estimate within this of the truth")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--check-bias-error-sigmas", o.check_bias_error_sigmas,
+                 "sim: exit 3 unless the run ends aligned in STABILIZE with each DTG axis's bias "
+                 "error within this many of the filter's own sigmas (with the option above: both)")
       ->check(CLI::PositiveNumber);
   app.add_option("--record", o.record,
                  "write every CAN frame sent and received to this capture file (candump -l "
