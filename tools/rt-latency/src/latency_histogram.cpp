@@ -14,7 +14,7 @@ void LatencyHistogram::add_us(std::uint64_t v) {
   ++count;
   sum_us += static_cast<double>(v);
   if (v < counts_us.size()) {
-    ++counts_us[v];
+    ++counts_us[static_cast<std::size_t>(v)];  // v < size(), so it fits a 32-bit size_t
   } else {
     ++overflow;
   }
