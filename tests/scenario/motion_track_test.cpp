@@ -83,7 +83,7 @@ TEST(MotionTrack, WithoutSmoothingItGoesThroughTheRecording) {
   const MotionTrack tr =
       build(s, TrackOptions{.smoothing_window_s = 0.0, .psi_t_smoothing_window_s = 0.0});
   EXPECT_EQ(tr.fit().window_points, 1U);
-  for (const std::size_t i : {0UL, 1UL, 500UL, s.size() - 1}) {
+  for (const std::size_t i : {std::size_t{0}, std::size_t{1}, std::size_t{500}, s.size() - 1}) {
     EXPECT_NEAR(tr.roll(s[i].t_s + 1e-12).angle_rad, s[i].roll_rad, 1e-12) << i;
     EXPECT_NEAR(tr.psi_t(s[i].t_s + 1e-12).angle_rad, *s[i].psi_t_rad, 1e-12) << i;
   }

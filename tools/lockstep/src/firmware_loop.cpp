@@ -78,7 +78,8 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   s.seed = sc.seed;
   s.bias_estimation = sc.bias_estimation;
   if (options.record_series) {
-    out.series.reserve(total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2);
+    out.series.reserve(static_cast<std::size_t>(
+        total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2));
   }
   loop::TruthFigures figures(sc);
   loop::DueTimes crc_faults(faults.dtg_crc_error_s);

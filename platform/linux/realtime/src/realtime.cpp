@@ -109,7 +109,9 @@ std::expected<void, RealtimeError> check_realtime_config(const RealtimeConfig& c
   }
   if (c.prefault_stack_bytes > 0) {
     const std::size_t stack = thread_stack_bytes();
-    if (stack != 0 && c.prefault_stack_bytes + 2 * kStackMarginBytes > stack) {
+    // Written so that no sum can wrap around (a config may give any size_t).
+    if (stack != 0 && (c.prefault_stack_bytes > stack ||
+                       stack - c.prefault_stack_bytes < 2 * kStackMarginBytes)) {
       return std::unexpected(RealtimeError{
           RealtimeError::Kind::kBadStackSize,
           fmt::format("realtime prefault_stack_bytes {}: the thread's stack is {} bytes (at "

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <linux/capability.h>
 #include <pthread.h>
 #include <sched.h>
@@ -66,7 +67,15 @@ TEST(Realtime, RefusesACpuThatDoesNotExist) {
 
 TEST(Realtime, RefusesAPrefaultLargerThanTheStack) {
   RealtimeConfig c;
-  c.prefault_stack_bytes = std::size_t{1} << 34;
+  c.prefault_stack_bytes = std::size_t{1} << 30;  // 1 GiB: larger than any thread's stack
+  const auto r = apply_realtime(c);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().kind, RealtimeError::Kind::kBadStackSize);
+}
+
+TEST(Realtime, RefusesAPrefaultSoLargeThatAddingTheMarginsWrapsAround) {
+  RealtimeConfig c;
+  c.prefault_stack_bytes = std::numeric_limits<std::size_t>::max() - 1;
   const auto r = apply_realtime(c);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().kind, RealtimeError::Kind::kBadStackSize);
