@@ -132,7 +132,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
                  {"estimator_exec_mean_us", mean.value.est_exec_mean_s * 1e6}};
 
   // The checks: STABILIZE and aligned at the end; the bias sigmas fell below the limit and
-  // sigma_fall_factor times below the first ones reported; the loop timing was reported.
+  // min_reduction times below the first ones reported; the loop timing was reported.
   std::vector<std::string> failures;
   if (!st.valid || st.value.mode != static_cast<std::uint32_t>(can::Mode::kStabilize) ||
       !st.value.aligned) {
@@ -146,7 +146,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
     if (!(last.sy_deg_h < o.max_bias_sigma_deg_h && last.sz_deg_h < o.max_bias_sigma_deg_h)) {
       failures.emplace_back("the bias sigmas did not fall below the limit");
     }
-    const double f = o.sigma_fall_factor;
+    const double f = o.min_reduction;
     if (!(f * last.sy_deg_h < first.sy_deg_h && f * last.sz_deg_h < first.sz_deg_h)) {
       char what[96];
       std::snprintf(what, sizeof what, "the bias sigmas did not fall %g times below the first ones",

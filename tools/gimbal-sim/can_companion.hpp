@@ -19,11 +19,12 @@ struct CompanionOptions {
   double start_at_unix_s = 0.0;  ///< 0: now
   double duration_s = 30.0;      ///< scenario time to send
   bool check = false;            ///< exit status says whether the telemetry passed the checks
-  /// --check: both bias sigmas end below this (deg/h) and at least sigma_fall_factor times
-  /// below the first ones reported. The defaults are the native check; the emulated QEMU guest
-  /// (tools/vcan/run-socketcan-tests) passes weaker ones, as for the real-time replay.
+  /// --check: both bias sigmas end below this (deg/h) and at least min_reduction times below
+  /// the first ones reported (gimbal-replay telemetry's --min-reduction, the same check). The
+  /// defaults are the native check; the emulated QEMU guest (tools/vcan/run-socketcan-tests) passes
+  /// weaker ones, as for the real-time replay.
   double max_bias_sigma_deg_h = 15.0;
-  double sigma_fall_factor = 5.0;
+  double min_reduction = 5.0;
   std::string json_path;    ///< the telemetry summary as JSON ("" = none)
   std::string record_path;  ///< capture file for what is sent and received ("" = none)
   bool quiet = false;

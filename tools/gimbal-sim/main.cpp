@@ -95,7 +95,7 @@ int run(int argc, char** argv) {
   app.add_option("--check-max-sigma", can_opts.max_bias_sigma_deg_h,
                  "with --check: both bias sigmas must end below this, deg/h")
       ->check(CLI::PositiveNumber);
-  app.add_option("--check-sigma-fall", can_opts.sigma_fall_factor,
+  app.add_option("--check-min-reduction", can_opts.min_reduction,
                  "with --check: ... and this many times below the first ones reported")
       ->check(CLI::Range(1.0, 1000.0));
   app.add_option("--telemetry-json", can_opts.json_path, "with --can: write what was received");

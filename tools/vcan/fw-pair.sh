@@ -5,14 +5,18 @@
 # the loop timing is reported; gimbal-fw, which has the truth, that the estimate is within
 # 30 deg/h of the true DTG bias (docs/firmware/app.md). POSIX sh (runs in the busybox guest).
 # Usage: fw-pair.sh <gimbal-fw> <gimbal-sim> <iface> <seconds> <out-dir> [gimbal-fw config]
-#                   [SIGMA:R]
-# SIGMA:R: gimbal-sim's check that both bias sigmas end below SIGMA deg/h and R times below
-# the first ones reported (default 15:5, the native check; the emulated guest passes its own).
+#                   [SIGMA[:R]]
+# SIGMA[:R]: gimbal-sim's check that both bias sigmas end below SIGMA deg/h and R times (default
+# 5) below the first ones reported, as fw-replay.sh's <check> (default 15:5, the native check;
+# the emulated guest passes its own).
 # GIMBAL_PAIR_FW_CHECK: gimbal-fw's check against the simulated truth (default
 # "--check-bias-error-deg-h 30"; the guest's: tools/vcan/run-socketcan-tests).
 set -u
 fw=$1 sim=$2 iface=$3 secs=$4 out=$5 cfg=${6:-} sigma_spec=${7:-15:5}
-sigma_max=${sigma_spec%%:*} sigma_fall=${sigma_spec#*:}
+case $sigma_spec in
+  *:*) sigma_max=${sigma_spec%%:*} min_reduction=${sigma_spec#*:} ;;
+  *) sigma_max=$sigma_spec min_reduction=5 ;;
+esac
 fw_check=${GIMBAL_PAIR_FW_CHECK:---check-bias-error-deg-h 30}
 mkdir -p "$out"
 start=$(($(date +%s) + 3))
@@ -24,7 +28,7 @@ cfg_args=""
 fw_pid=$!
 # shellcheck disable=SC2086
 "$sim" --can "$iface" --start-at "$start" --duration "$secs" --check $cfg_args \
-  --check-max-sigma "$sigma_max" --check-sigma-fall "$sigma_fall" \
+  --check-max-sigma "$sigma_max" --check-min-reduction "$min_reduction" \
   --telemetry-json "$out/telemetry.json" >"$out/sim.log" 2>&1
 sim_rc=$?
 wait "$fw_pid"

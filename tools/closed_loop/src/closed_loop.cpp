@@ -78,8 +78,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   s.seed = sc.seed;
   s.bias_estimation = sc.bias_estimation;
   if (options.record_series) {
-    out.series.reserve(static_cast<std::size_t>(
-        total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2));
+    out.series.reserve(series_capacity(total_steps, sc.output_decimation));
   }
   TruthFigures figures(sc);
   double last_nis = 0.0;

@@ -78,8 +78,7 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   s.seed = sc.seed;
   s.bias_estimation = sc.bias_estimation;
   if (options.record_series) {
-    out.series.reserve(static_cast<std::size_t>(
-        total_steps / static_cast<std::uint64_t>(sc.output_decimation) + 2));
+    out.series.reserve(loop::series_capacity(total_steps, sc.output_decimation));
   }
   loop::TruthFigures figures(sc);
   loop::DueTimes crc_faults(faults.dtg_crc_error_s);

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <expected>
 #include <functional>
@@ -50,6 +51,12 @@ struct SeriesRecord {
   double tau_a_N_m = 0.0;
   double tau_e_N_m = 0.0;
 };
+
+/// How many SeriesRecords a run of total_steps inner steps writes, one every output_decimation
+/// steps, with room for the last: what every runner reserves before its loop.
+inline std::size_t series_capacity(std::uint64_t total_steps, int output_decimation) {
+  return static_cast<std::size_t>(total_steps / static_cast<std::uint64_t>(output_decimation) + 2);
+}
 
 /// The base-disturbance tones whose sight-line amplitude is reported.
 inline constexpr std::array<double, 3> kJitterTones_rad_s = {60.0, 101.0, 258.0};
