@@ -4,8 +4,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# The testable part: latency histograms and the parser of cyclictest's histogram output.
-add_library(gimbal_rt_latency src/latency_histogram.cpp src/cyclictest_output.cpp)
+# The testable part: latency histograms, the parser of cyclictest's histogram output and the
+# phase plan of concurrent runs.
+add_library(gimbal_rt_latency src/latency_histogram.cpp src/cyclictest_output.cpp
+  src/phase_plan.cpp)
 target_include_directories(gimbal_rt_latency PUBLIC include)
 target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal_warnings)
 

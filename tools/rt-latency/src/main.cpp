@@ -27,12 +27,14 @@
 #include "gimbal/platform/linux/tick_waiter.hpp"
 #include "gimbal/tools/rt_latency/cyclictest_output.hpp"
 #include "gimbal/tools/rt_latency/latency_histogram.hpp"
+#include "gimbal/tools/rt_latency/phase_plan.hpp"
 
 namespace {
 
 namespace fw = gimbal::fw;
 namespace linux_os = gimbal::platform::linux_os;
 using gimbal::tools::rt_latency::LatencyHistogram;
+using gimbal::tools::rt_latency::PhasePlan;
 
 constexpr double kTargetRatio = 1.2;
 
@@ -49,6 +51,10 @@ struct Options {
   /// >= 0: cyclictest runs at the same time as the scheduler, pinned to this CPU, so that a
   /// stall of the whole (virtual) machine hits both measurements alike.
   int concurrent_cpu = -1;
+  /// Concurrent runs: each grid's offset from the whole seconds of CLOCK_MONOTONIC, swapped
+  /// every round (PhasePlan); -1: the default.
+  std::int64_t scheduler_phase_us = -1;
+  std::int64_t cyclictest_phase_us = -1;
   std::string json_path;
 };
 
@@ -79,7 +85,9 @@ struct SchedulerRun {
   std::uint64_t max_index = 0;
 };
 
-std::expected<SchedulerRun, std::string> run_scheduler(const Options& o, std::uint64_t loops) {
+/// first_deadline_ns 0: one period from now.
+std::expected<SchedulerRun, std::string> run_scheduler(const Options& o, std::uint64_t loops,
+                                                       std::uint64_t first_deadline_ns) {
   SchedulerRun out{LatencyHistogram(o.hist_us)};
   linux_os::LinuxTickWaiter waiter;
   linux_os::LinuxMonotonicClock clock;
@@ -98,7 +106,7 @@ std::expected<SchedulerRun, std::string> run_scheduler(const Options& o, std::ui
   if (auto r = sched.add_task(probe, fw::TaskSpec{"probe"}); !r) {
     return std::unexpected(std::string("scheduler: ") + fw::to_string(r.error()));
   }
-  sched.start(clock.now_ns() + c.base_period_ns);
+  sched.start(first_deadline_ns != 0 ? first_deadline_ns : clock.now_ns() + c.base_period_ns);
   if (auto r = sched.run(waiter, clock, loops); !r) {
     return std::unexpected(std::string("scheduler: ") + fw::to_string(r.error()));
   }
@@ -108,7 +116,9 @@ std::expected<SchedulerRun, std::string> run_scheduler(const Options& o, std::ui
   return out;
 }
 
-std::vector<std::string> cyclictest_args(const Options& o, std::uint64_t loops) {
+/// cyclictest_phase_us < 0: not aligned (alternating runs).
+std::vector<std::string> cyclictest_args(const Options& o, std::uint64_t loops,
+                                         std::int64_t cyclictest_phase_us) {
   std::vector<std::string> a{o.cyclictest,
                              "-t1",
                              fmt::format("-p{}", o.priority),
@@ -116,12 +126,18 @@ std::vector<std::string> cyclictest_args(const Options& o, std::uint64_t loops) 
                              fmt::format("-l{}", loops),
                              "-q",
                              fmt::format("--histogram={}", o.hist_us)};
+  if (o.priority == 0) {
+    a.emplace_back("--policy=other");  // cyclictest's -p0 alone runs SCHED_FIFO 2
+  }
   if (o.mlock) {
     a.emplace_back("-m");
   }
   const int cpu = o.concurrent_cpu >= 0 ? o.concurrent_cpu : o.cpu;
   if (cpu >= 0) {
     a.push_back(fmt::format("-a{}", cpu));
+  }
+  if (cyclictest_phase_us >= 0) {
+    a.push_back(fmt::format("--secaligned={}", cyclictest_phase_us));
   }
   return a;
 }
@@ -240,8 +256,19 @@ int main(int argc, char** argv) {
   app.add_option("--cyclictest", o.cyclictest, "cyclictest program");
   app.add_option("--concurrent-cpu", o.concurrent_cpu,
                  "run cyclictest at the same time as the scheduler, pinned to this CPU");
+  app.add_option("--scheduler-phase-us", o.scheduler_phase_us,
+                 "concurrent runs: the scheduler's grid this long after whole seconds in even "
+                 "rounds, cyclictest's in odd rounds (default: a quarter of the period)");
+  app.add_option("--cyclictest-phase-us", o.cyclictest_phase_us,
+                 "concurrent runs: cyclictest's grid this long after whole seconds in even "
+                 "rounds, the scheduler's in odd rounds (default: three quarters of the period)");
   app.add_option("--json", o.json_path, "write the figures to this file");
   CLI11_PARSE(app, argc, argv);
+  const auto plan = PhasePlan::make(o.period_us, o.scheduler_phase_us, o.cyclictest_phase_us);
+  if (o.concurrent_cpu >= 0 && !plan) {
+    fmt::print(stderr, "gimbal-rt-latency: --concurrent-cpu: {}\n", plan.error());
+    return 2;
+  }
 
   linux_os::RealtimeConfig rt;
   rt.fifo_priority = o.priority;
@@ -268,19 +295,24 @@ int main(int argc, char** argv) {
   std::uint64_t max_round = 0;
   std::uint64_t max_index = 0;
   std::string cyc_command;
+  const bool concurrent_run = o.concurrent_cpu >= 0;
   for (unsigned r = 0; r < o.rounds; ++r) {
     const std::uint64_t loops = o.loops / o.rounds + (r < o.loops % o.rounds ? 1 : 0);
-    const auto args = cyclictest_args(o, loops);
+    const auto args = cyclictest_args(
+        o, loops,
+        concurrent_run ? static_cast<std::int64_t>(plan->for_round(r).cyclictest_us) : -1);
     cyc_command = fmt::format("{}", fmt::join(args, " "));
     std::expected<Spawned, std::string> concurrent;
-    if (o.concurrent_cpu >= 0) {
+    std::uint64_t first_deadline_ns = 0;
+    if (concurrent_run) {
       concurrent = start_captured(args);
       if (!concurrent) {
         fmt::print(stderr, "gimbal-rt-latency: {}\n", concurrent.error());
         return 1;
       }
+      first_deadline_ns = plan->first_deadline_ns(r, linux_os::LinuxMonotonicClock{}.now_ns());
     }
-    auto s = run_scheduler(o, loops);
+    auto s = run_scheduler(o, loops, first_deadline_ns);
     if (!s) {
       fmt::print(stderr, "gimbal-rt-latency: {}\n", s.error());
       return 1;
@@ -295,7 +327,7 @@ int main(int argc, char** argv) {
       max_index = s->max_index;
     }
 
-    if (o.concurrent_cpu < 0) {
+    if (!concurrent_run) {
       concurrent = start_captured(args);  // alternating: cyclictest after the scheduler
       if (!concurrent) {
         fmt::print(stderr, "gimbal-rt-latency: {}\n", concurrent.error());
@@ -319,6 +351,12 @@ int main(int argc, char** argv) {
   const double rmax = ratio(sched_all.max_us, cyc_all.max_us);
   fmt::print("period {} us, {} loops in {} round(s), priority {}, cpu {}, mlock {}\n", o.period_us,
              o.loops, o.rounds, o.priority, o.cpu, o.mlock ? "on" : "off");
+  if (concurrent_run) {
+    fmt::print(
+        "concurrent: cyclictest on cpu {}; wake-ups {} us (scheduler) and {} us (cyclictest) "
+        "after whole seconds in even rounds, swapped in odd rounds\n",
+        o.concurrent_cpu, plan->base().scheduler_us, plan->base().cyclictest_us);
+  }
   fmt::print("{:<12} {:>9} {:>8} {:>8} {:>8} {:>8} {:>9} {:>9}\n", "lateness us", "samples", "min",
              "mean", "p50", "p99", "p99.9", "max");
   for (const auto& [name, h] :
@@ -336,9 +374,17 @@ int main(int argc, char** argv) {
 
   if (!o.json_path.empty()) {
     nlohmann::json j;
-    j["config"] = {{"period_us", o.period_us},     {"loops", o.loops},    {"rounds", o.rounds},
-                   {"priority", o.priority},       {"cpu", o.cpu},        {"mlock", o.mlock},
-                   {"prefault_kb", o.prefault_kb}, {"hist_us", o.hist_us}};
+    j["config"] = {{"period_us", o.period_us},
+                   {"loops", o.loops},
+                   {"rounds", o.rounds},
+                   {"priority", o.priority},
+                   {"cpu", o.cpu},
+                   {"mlock", o.mlock},
+                   {"prefault_kb", o.prefault_kb},
+                   {"hist_us", o.hist_us},
+                   {"concurrent_cpu", o.concurrent_cpu},
+                   {"scheduler_phase_us", plan ? plan->base().scheduler_us : 0},
+                   {"cyclictest_phase_us", plan ? plan->base().cyclictest_us : 0}};
     j["realtime"] = {{"applied", report->summary()},
                      {"warnings", report->warnings},
                      {"cpu_dma_latency_held", dma.held()}};
