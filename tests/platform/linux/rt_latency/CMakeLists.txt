@@ -10,4 +10,7 @@ if(TARGET gimbal-rt-latency AND NOT CMAKE_CROSSCOMPILING)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/concurrent_run_test.py
                    $<TARGET_FILE:gimbal-rt-latency>)
   set_tests_properties(rt_latency_concurrent_run PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+  add_test(NAME rt_latency_cyclictest_alignment
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cyclictest_alignment_test.py)
+  set_tests_properties(rt_latency_cyclictest_alignment PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()
