@@ -5,6 +5,7 @@
 // recording replays step for step.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -286,9 +287,18 @@ TEST(MotionReplay, ARecordedRoughDriveDisturbsTheLoopAsTheAnalyticMotionDoes) {
   auto loaded = sim::load_config_file(kData + "/rough_seed3.toml");
   ASSERT_TRUE(loaded) << loaded.error();
   const LoadedCapture c = load_file("rough_ins_seed3_20s.log");
+  // Every sample gets its r, although INS_Rates2 comes after the frame that completes it.
+  const MotionInput in = motion_input(c);
+  ASSERT_EQ(in.rates_rad_s.size(), 4001U);
+  for (const auto& w : in.rates_rad_s) {
+    ASSERT_TRUE(std::isfinite(w[2]));
+  }
   auto r = replay_motion(c, *loaded, 0.0);
   ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(r->samples, 4001U);
+  for (const double rms : r->rate_consistency_rms_deg_s) {
+    EXPECT_TRUE(std::isfinite(rms));
+  }
   EXPECT_EQ(r->unusable, 0U);
   EXPECT_NEAR(r->duration_s, 20.0, 0.01);
   auto analytic_on = loop::run_closed_loop(*loaded);

@@ -45,4 +45,15 @@ bool InsSampleAssembler::poll(const GimbalReceiver& rx, InsSample& out) {
   return true;
 }
 
+bool InsSampleAssembler::complete_r(const GimbalReceiver& rx, InsSample& s) {
+  const auto& r2 = rx.latest<InsRates2>();
+  if (s.r_valid || !r2.valid || r2.validity_time_us != s.validity_time_us) {
+    return false;
+  }
+  s.r_rad_s = r2.value.r_rad_s;
+  s.r_valid = true;
+  s.rx_time_us = std::max(s.rx_time_us, r2.rx_time_us);
+  return true;
+}
+
 }  // namespace gimbal::drivers::can

@@ -146,6 +146,7 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   have_inner_index_ = false;
   dtg_dtheta_q_rad_ = dtg_dtheta_r_rad_ = 0.0;
   have_ins_ = false;
+  have_ins_r_ = false;
   ins_queue_size_ = 0;
   align_requested_ = true;
   counters_ = FirmwareCounters{};
@@ -218,6 +219,15 @@ void Firmware::read_can() {
       ins_queue_[kInsQueue - 1] = s;
       ++counters_.ins_queue_overflows;
     }
+  }
+  // INS_Rates2 is the sample's last frame: it may come a tick after the sample was published.
+  if (have_ins_ && !latest_ins_.r_valid) {
+    (void)can::InsSampleAssembler::complete_r(receiver_, latest_ins_);
+  }
+  if (have_ins_ && latest_ins_.r_valid) {
+    ins_r_rad_s_ = latest_ins_.r_rad_s;
+    ins_r_rx_ns_ = latest_ins_.rx_time_us * 1000U;
+    have_ins_r_ = true;
   }
 }
 
@@ -365,7 +375,11 @@ void Firmware::run_loop(std::uint64_t now_ns, double dt_s) {
   gi.joints = e;
   gi.psi_t_rate_rad_s = inner_.psi_t_rate_rad_s;
   gi.ins_rates_valid = ins_rates;
-  gi.w_b_0_b_rad_s = est::Vec3(p_ins, q_ins, ins_rates ? latest_ins_.r_rad_s : 0.0);
+  // r: the newest INS_Rates2 within the INS timeout (the sample before, until this one's
+  // arrives); zero without one, as p and q without INS rates.
+  const bool r_fresh = have_ins_r_ && now_ns >= ins_r_rx_ns_ &&
+                       now_ns - ins_r_rx_ns_ <= config_.health.ins_timeout_ns;
+  gi.w_b_0_b_rad_s = est::Vec3(p_ins, q_ins, ins_rates && r_fresh ? ins_r_rad_s_ : 0.0);
   gi.ins_attitude_valid = ins_fresh(now_ns) && ins_usable(latest_ins_);
   if (gi.ins_attitude_valid) {
     gi.C_n_b =

@@ -80,5 +80,29 @@ TEST_F(InsSampleTest, MixedSamplesAreNotCombinedAndMissingRIsFlagged) {
   EXPECT_FALSE(s.r_valid);  // INS_Rates2 of this sample never came
 }
 
+TEST_F(InsSampleTest, RatesTwoArrivingAfterThePublishCompletesThePublishedSample) {
+  // On a real bus INS_Rates2 (the last frame) often comes a tick after INS_Rates1.
+  const std::uint64_t t = 5'000'000;
+  InsSample s;
+  send_a1(t, t + 1000, 0.3);
+  send_a2(t, t + 1000);
+  send_r1(t, t + 1100);
+  ASSERT_TRUE(assembler.poll(rx, s));
+  EXPECT_FALSE(s.r_valid);
+  EXPECT_FALSE(InsSampleAssembler::complete_r(rx, s));  // no INS_Rates2 yet
+  send_r2(t - 5000, t + 1200);                          // the previous sample's: not this one's
+  EXPECT_FALSE(InsSampleAssembler::complete_r(rx, s));
+  EXPECT_FALSE(s.r_valid);
+  send_r2(t, t + 1400);
+  ASSERT_TRUE(InsSampleAssembler::complete_r(rx, s));
+  EXPECT_TRUE(s.r_valid);
+  EXPECT_NEAR(s.r_rad_s, 0.03, 1e-4);
+  EXPECT_EQ(s.rx_time_us, t + 1400);
+  EXPECT_EQ(s.validity_time_us, t);
+  EXPECT_FALSE(InsSampleAssembler::complete_r(rx, s));  // once
+  EXPECT_FALSE(assembler.poll(rx, s));                  // and no second publish
+  EXPECT_EQ(assembler.published(), 1U);
+}
+
 }  // namespace
 }  // namespace gimbal::drivers::can

@@ -244,6 +244,26 @@ TEST(FirmwareHealth, CanBusOffIsFlaggedAndRecovered) {
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
 }
 
+TEST(FirmwareCan, InsRatesTwoReadATickAfterItsSampleStillReachesTheFirmware) {
+  // A budget of 3 frames per tick reads INS_Attitude1, INS_Attitude2 and INS_Rates1 in one tick
+  // and INS_Rates2 in the next, as a real bus often delivers them (about 260 us per frame).
+  FirmwareOnBoard f(sim::default_config(), [](FirmwareConfig& c) { c.can_rx_budget_per_tick = 3; });
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  int checked = 0;
+  for (int i = 0; i < 200; ++i) {  // 100 ms: 20 INS samples
+    f.tick();
+    const can::InsSample& s = f.firmware->latest_ins();
+    const auto& r2 = f.firmware->receiver().latest<can::InsRates2>();
+    if (r2.valid && r2.validity_time_us == s.validity_time_us) {
+      ++checked;
+      ASSERT_TRUE(s.r_valid) << "tick " << i;
+      EXPECT_EQ(s.r_rad_s, r2.value.r_rad_s);
+    }
+  }
+  EXPECT_GT(checked, 100);  // about 9 of every 10 ticks
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+}
+
 TEST(FirmwareCan, AFloodIsReadWithinTheBudgetAndTheLoopKeepsItsTicks) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));

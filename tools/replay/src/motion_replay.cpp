@@ -26,9 +26,13 @@ MotionInput motion_input(const LoadedCapture& capture) {
       continue;
     }
     can::InsSample s;
-    if (can::is_accepted(
-            rx.receive(f.id, false, f.data.data(), f.dlc, static_cast<std::uint64_t>(t))) &&
-        assembler.poll(rx, s)) {
+    const bool accepted = can::is_accepted(
+        rx.receive(f.id, false, f.data.data(), f.dlc, static_cast<std::uint64_t>(t)));
+    // INS_Rates2 comes after the frame that published its sample: add it to that sample.
+    if (accepted && !samples.empty()) {
+      (void)can::InsSampleAssembler::complete_r(rx, samples.back().second);
+    }
+    if (accepted && assembler.poll(rx, s)) {
       if (s.attitude_valid && s.heading_valid) {
         samples.emplace_back(s.validity_time_us, s);
       } else {

@@ -5,8 +5,13 @@
 // validity time matches too; otherwise r_valid is false. Each sample is published once, and
 // only when it is newer than the last one published.
 //
+// INS_Rates2 is the last frame of a sample, so on a real bus (about 260 us per frame at
+// 500 kbit/s) it often arrives in a later tick than INS_Rates1, after the sample was
+// published: complete_r(rx, sample) then adds it to the published sample.
+//
 // Use: after draining the bus into a GimbalReceiver, call poll(rx); it returns true and fills
-// `out` when a new sample completed. Pure: no clock, no heap, no hal.
+// `out` when a new sample completed; while the last sample lacks r, call complete_r(rx, it).
+// Pure: no clock, no heap, no hal.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +43,9 @@ class InsSampleAssembler {
  public:
   /// True when a new complete sample is available (then written to `out`).
   [[nodiscard]] bool poll(const GimbalReceiver& rx, InsSample& out);
+  /// True when `s` lacked r and the receiver's INS_Rates2 carries s's validity time: then r,
+  /// r_valid and rx_time_us are set in `s`. Otherwise `s` is left as it is.
+  [[nodiscard]] static bool complete_r(const GimbalReceiver& rx, InsSample& s);
   [[nodiscard]] std::uint32_t published() const { return published_; }
 
  private:

@@ -227,6 +227,10 @@ class Firmware {
   drivers::can::InsSample latest_ins_{};
   bool have_ins_ = false;
   std::uint64_t ins_last_rx_ns_ = 0;
+  // The newest INS r (INS_Rates2), held while a newer sample waits for its own (it comes last).
+  double ins_r_rad_s_ = 0.0;
+  std::uint64_t ins_r_rx_ns_ = 0;
+  bool have_ins_r_ = false;
   std::array<drivers::can::InsSample, kInsQueue> ins_queue_{};
   std::size_t ins_queue_size_ = 0;
   std::uint64_t ins_rejects_seen_ = 0;
