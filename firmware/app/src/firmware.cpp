@@ -323,9 +323,12 @@ bool Firmware::ins_usable(const can::InsSample& s) const {
   return s.attitude_valid && s.heading_valid && s.time_synced;
 }
 
+bool Firmware::ins_within_timeout(std::uint64_t rx_ns, std::uint64_t now_ns) const {
+  return now_ns >= rx_ns && now_ns - rx_ns <= config_.health.ins_timeout_ns;
+}
+
 bool Firmware::ins_fresh(std::uint64_t now_ns) const {
-  return have_ins_ && now_ns >= ins_last_rx_ns_ &&
-         now_ns - ins_last_rx_ns_ <= config_.health.ins_timeout_ns;
+  return have_ins_ && ins_within_timeout(ins_last_rx_ns_, now_ns);
 }
 
 void Firmware::run_loop(std::uint64_t now_ns, double dt_s) {
@@ -377,8 +380,7 @@ void Firmware::run_loop(std::uint64_t now_ns, double dt_s) {
   gi.ins_rates_valid = ins_rates;
   // r: the newest INS_Rates2 within the INS timeout (the sample before, until this one's
   // arrives); zero without one, as p and q without INS rates.
-  const bool r_fresh = have_ins_r_ && now_ns >= ins_r_rx_ns_ &&
-                       now_ns - ins_r_rx_ns_ <= config_.health.ins_timeout_ns;
+  const bool r_fresh = have_ins_r_ && ins_within_timeout(ins_r_rx_ns_, now_ns);
   gi.w_b_0_b_rad_s = est::Vec3(p_ins, q_ins, ins_rates && r_fresh ? ins_r_rad_s_ : 0.0);
   gi.ins_attitude_valid = ins_fresh(now_ns) && ins_usable(latest_ins_);
   if (gi.ins_attitude_valid) {

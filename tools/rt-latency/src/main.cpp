@@ -382,9 +382,11 @@ int main(int argc, char** argv) {
                    {"mlock", o.mlock},
                    {"prefault_kb", o.prefault_kb},
                    {"hist_us", o.hist_us},
-                   {"concurrent_cpu", o.concurrent_cpu},
-                   {"scheduler_phase_us", plan ? plan->base().scheduler_us : 0},
-                   {"cyclictest_phase_us", plan ? plan->base().cyclictest_us : 0}};
+                   {"concurrent_cpu", o.concurrent_cpu}};
+    if (concurrent_run) {  // the phases mean nothing in alternating runs
+      j["config"]["scheduler_phase_us"] = plan->base().scheduler_us;
+      j["config"]["cyclictest_phase_us"] = plan->base().cyclictest_us;
+    }
     j["realtime"] = {{"applied", report->summary()},
                      {"warnings", report->warnings},
                      {"cpu_dma_latency_held", dma.held()}};

@@ -173,6 +173,8 @@ class Firmware {
   [[nodiscard]] ModeConditions mode_conditions() const;
   [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
   [[nodiscard]] bool ins_fresh(std::uint64_t now_ns) const;
+  /// A frame received at rx_ns is within the INS timeout at now_ns.
+  [[nodiscard]] bool ins_within_timeout(std::uint64_t rx_ns, std::uint64_t now_ns) const;
   void publish_estimator_inputs(std::uint64_t step_ns, double step_dt_s, bool fused,
                                 std::uint64_t validity_ns, std::uint64_t rx_ns);
   template <class Msg>
