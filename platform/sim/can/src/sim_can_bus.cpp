@@ -5,11 +5,29 @@ namespace gimbal::sim::can {
 // ---- SimCanWire ----
 
 hal::Status SimCanWire::add_fault(const FaultRule& rule) {
-  if (rule_count_ >= kMaxFaultRules) {
+  if (rule_count_ >= kMaxFaultRules || rule.count == 0) {
     return std::unexpected(hal::Error::kInvalidArgument);
   }
   rules_[rule_count_++] = rule;
   return {};
+}
+
+hal::Status SimCanWire::start_flood(const Flood& flood) {
+  if (flood_count_ >= kMaxFloods || flood.period_ns == 0 || flood.dlc > 8) {
+    return std::unexpected(hal::Error::kInvalidArgument);
+  }
+  floods_[flood_count_++] = FloodState{flood, clock_.now_ns()};
+  return {};
+}
+
+std::size_t SimCanWire::floods_active() {
+  const std::uint64_t now = clock_.now_ns();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < flood_count_; ++i) {
+    const FloodState& fs = floods_[i];
+    n += fs.next_ns < fs.flood.until_ns && fs.flood.until_ns > now ? 1U : 0U;
+  }
+  return n;
 }
 
 bool SimCanWire::attach(SimCanNode* node) {
@@ -47,7 +65,8 @@ bool SimCanWire::transmit(const SimCanNode* sender, const hal::CanFrame& frame) 
   ++counters_.frames;
   InFlight f{frame, clock_.now_ns(), sender};
   bool duplicate = false;
-  for (std::size_t i = 0; i < rule_count_; ++i) {
+  bool dropped = false;
+  for (std::size_t i = 0; i < rule_count_ && !dropped; ++i) {
     FaultRule& r = rules_[i];
     if (r.count == 0 || (frame.id & r.id_mask) != (r.id & r.id_mask)) {
       continue;
@@ -56,7 +75,8 @@ bool SimCanWire::transmit(const SimCanNode* sender, const hal::CanFrame& frame) 
     switch (r.kind) {
       case FaultKind::kDrop:
         ++counters_.dropped;
-        return true;  // the sender saw it go out
+        dropped = true;  // the sender saw it go out
+        break;
       case FaultKind::kDelay:
         f.due_ns += r.delay_ns;
         ++counters_.delayed;
@@ -74,6 +94,17 @@ bool SimCanWire::transmit(const SimCanNode* sender, const hal::CanFrame& frame) 
         break;
     }
   }
+  // Spent rules free their places (kept in order: the earlier rule applies first).
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < rule_count_; ++i) {
+    if (rules_[i].count > 0) {
+      rules_[kept++] = rules_[i];
+    }
+  }
+  rule_count_ = kept;
+  if (dropped) {
+    return true;
+  }
   (void)push_in_flight(f);
   if (duplicate) {
     (void)push_in_flight(f);
@@ -81,25 +112,60 @@ bool SimCanWire::transmit(const SimCanNode* sender, const hal::CanFrame& frame) 
   return true;
 }
 
+bool SimCanWire::next_due(std::uint64_t now, InFlight& out) {
+  // In order of due time (stable for equal times): the in-flight list is short.
+  std::size_t best = in_flight_count_;
+  for (std::size_t i = 0; i < in_flight_count_; ++i) {
+    if (in_flight_[i].due_ns <= now &&
+        (best == in_flight_count_ || in_flight_[i].due_ns < in_flight_[best].due_ns)) {
+      best = i;
+    }
+  }
+  std::size_t flood = flood_count_;
+  for (std::size_t i = 0; i < flood_count_; ++i) {
+    const FloodState& fs = floods_[i];
+    if (fs.next_ns <= now && fs.next_ns < fs.flood.until_ns &&
+        (flood == flood_count_ || fs.next_ns < floods_[flood].next_ns)) {
+      flood = i;
+    }
+  }
+  const bool take_flood =
+      flood < flood_count_ &&
+      (best == in_flight_count_ || floods_[flood].next_ns < in_flight_[best].due_ns);
+  if (take_flood) {
+    FloodState& fs = floods_[flood];
+    out = InFlight{hal::CanFrame{.id = fs.flood.id,
+                                 .extended = fs.flood.extended,
+                                 .dlc = fs.flood.dlc,
+                                 .data = fs.flood.data},
+                   fs.next_ns, nullptr};
+    fs.next_ns += fs.flood.period_ns;
+    ++counters_.flood_frames;
+    return true;
+  }
+  // Floods that are over free their places.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < flood_count_; ++i) {
+    if (floods_[i].next_ns < floods_[i].flood.until_ns) {
+      floods_[kept++] = floods_[i];
+    }
+  }
+  flood_count_ = kept;
+  if (best == in_flight_count_) {
+    return false;
+  }
+  out = in_flight_[best];
+  for (std::size_t i = best + 1; i < in_flight_count_; ++i) {
+    in_flight_[i - 1] = in_flight_[i];
+  }
+  --in_flight_count_;
+  return true;
+}
+
 void SimCanWire::deliver_due() {
   const std::uint64_t now = clock_.now_ns();
-  // Deliver in order of due time (stable for equal times): the in-flight list is short.
-  while (true) {
-    std::size_t best = in_flight_count_;
-    for (std::size_t i = 0; i < in_flight_count_; ++i) {
-      if (in_flight_[i].due_ns <= now &&
-          (best == in_flight_count_ || in_flight_[i].due_ns < in_flight_[best].due_ns)) {
-        best = i;
-      }
-    }
-    if (best == in_flight_count_) {
-      return;
-    }
-    InFlight f = in_flight_[best];
-    for (std::size_t i = best + 1; i < in_flight_count_; ++i) {
-      in_flight_[i - 1] = in_flight_[i];
-    }
-    --in_flight_count_;
+  InFlight f{};
+  while (next_due(now, f)) {
     f.frame.rx_time_ns = f.due_ns;
     for (SimCanNode* n : nodes_) {
       if (n != nullptr && n != f.sender) {
@@ -120,7 +186,9 @@ SimCanNode::SimCanNode(SimCanWire& wire, std::size_t rx_capacity, std::uint64_t 
 
 SimCanNode::~SimCanNode() { wire_.detach(this); }
 
-void SimCanNode::force_bus_off() {
+void SimCanNode::force_bus_off(std::uint64_t hold_ns) {
+  const std::uint64_t until = wire_.now_ns() + hold_ns;
+  hold_until_ns_ = until > hold_until_ns_ ? until : hold_until_ns_;
   if (state_ != hal::BusState::kBusOff) {
     state_ = hal::BusState::kBusOff;
     ++counters_.bus_off_events;
@@ -130,7 +198,9 @@ void SimCanNode::force_bus_off() {
 }
 
 void SimCanNode::update_recovery() {
-  if (state_ == hal::BusState::kBusOff && recovering_ && wire_.now_ns() >= recover_at_ns_) {
+  const std::uint64_t now = wire_.now_ns();
+  if (state_ == hal::BusState::kBusOff && recovering_ && now >= recover_at_ns_ &&
+      now >= hold_until_ns_) {
     state_ = hal::BusState::kErrorActive;
     recovering_ = false;
     counters_.tx_error_counter = 0;

@@ -17,6 +17,19 @@ constexpr std::uint8_t reg(dtg::Reg r) { return static_cast<std::uint8_t>(r); }
 
 std::size_t idx(SimDtgInjection k) { return static_cast<std::size_t>(k); }
 
+/// The driver's checks of a frame in run, as far as the bytes decide them: a frame that passes
+/// them carries a new sample (docs/drivers/dtg.md, "Faults and counters").
+bool passes_as_new_sample(std::span<const std::uint8_t, dtg::kFrameBytes> f,
+                          std::uint16_t previous_counter) {
+  if (dtg::check_data_frame(f) != dtg::FrameCheck::kOk) {
+    return false;
+  }
+  const dtg::DataFrame d = dtg::decode_data_frame(f);
+  return (d.status & dtg::status::kMarkerMask) == dtg::status::kMarker &&
+         (d.status & dtg::status::kDataValid) != 0 &&
+         (d.status & dtg::status::kSampleErrors) == 0 && d.counter != previous_counter;
+}
+
 }  // namespace
 
 SimDtgDevice::SimDtgDevice(const SimDtgConfig& config)
@@ -43,6 +56,14 @@ void SimDtgDevice::fail(SimDtgErrorKind kind, std::string message) {
 }
 
 void SimDtgDevice::inject(SimDtgInjection kind, int frames) { pending_[idx(kind)] += frames; }
+
+int SimDtgDevice::pending_injections() const {
+  int n = stuck_ ? 1 : 0;
+  for (const int p : pending_) {
+    n += p;
+  }
+  return n;
+}
 
 hal::Status SimDtgDevice::DoConfigure(const hal::SpiConfig& config) {
   spi_bad_ = false;
@@ -102,6 +123,7 @@ void SimDtgDevice::make_sample() {
   }
   const int skip = pending_[idx(SimDtgInjection::kDropSample)] > 0 ? 1 : 0;
   pending_[idx(SimDtgInjection::kDropSample)] -= skip;
+  stats_.dropped_samples += static_cast<std::uint64_t>(skip);
   counter_ = static_cast<std::uint16_t>(counter_ + 1 + skip);
   sample_valid_ = true;
 }
@@ -137,8 +159,18 @@ hal::Status SimDtgDevice::DoTransfer(std::span<const std::uint8_t> tx, std::span
     return {};
   }
   const std::span<std::uint8_t, dtg::kFrameBytes> out = rx.first<dtg::kFrameBytes>();
+  ++stats_.frames;
+  // An injected frame is faulted unless its bytes happen to pass as a new sample (a glitch
+  // with a right CRC): the truth is what a correct driver must reject.
+  auto count_frame = [this](bool injected, std::span<const std::uint8_t, dtg::kFrameBytes> f) {
+    const std::uint16_t previous = dtg::decode_data_frame(last_frame_).counter;
+    const bool faulted = injected && !passes_as_new_sample(f, previous);
+    stats_.faulted_frames += faulted ? 1U : 0U;
+    stats_.consecutive_faulted = faulted ? stats_.consecutive_faulted + 1U : 0U;
+  };
   if (stuck_) {
     std::copy(last_frame_.begin(), last_frame_.end(), out.begin());
+    count_frame(true, last_frame_);
     return {};
   }
   std::array<std::uint8_t, dtg::kFrameBytes> frame{};
@@ -149,25 +181,32 @@ hal::Status SimDtgDevice::DoTransfer(std::span<const std::uint8_t> tx, std::span
     }
     return false;
   };
+  bool injected = false;
   if (take(SimDtgInjection::kRepeat)) {
     frame = last_frame_;
+    injected = true;
   } else {
     build_frame(frame);
   }
   if (take(SimDtgInjection::kCorruptCrc)) {
     frame[dtg::kFrameBytes - 1] ^= 0x01U;
+    injected = true;
   }
   if (take(SimDtgInjection::kGlitch)) {
     for (std::uint8_t& b : frame) {
       b = static_cast<std::uint8_t>(glitch_rng_.next_u64() & 0xFFU);
     }
+    injected = true;
   }
   if (take(SimDtgInjection::kAllZero)) {
     frame.fill(0x00);
+    injected = true;
   }
   if (take(SimDtgInjection::kAllOne)) {
     frame.fill(0xFF);
+    injected = true;
   }
+  count_frame(injected, frame);
   std::copy(frame.begin(), frame.end(), out.begin());
   last_frame_ = frame;
   execute(tx.first<dtg::kFrameBytes>());

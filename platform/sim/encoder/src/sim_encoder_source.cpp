@@ -27,8 +27,9 @@ SimEncoderSource::SimEncoderSource(SimEncoderConfig config)
       angle_rad_(config_.channels.size(), 0.0),
       phase_(config_.channels.size(), 0.0),
       level_(config_.line_count, false),
-      simultaneous_(config_.channels.size(), false),
-      drop_(config_.channels.size(), 0U) {
+      simultaneous_(config_.channels.size(), 0U),
+      drop_(config_.channels.size(), 0U),
+      index_drop_(config_.channels.size(), 0U) {
   reset(0, std::vector<double>(config_.channels.size(), 0.0));
 }
 
@@ -62,13 +63,28 @@ void SimEncoderSource::reset(std::uint64_t t_ns, std::span<const double> angles_
 
 void SimEncoderSource::inject_glitch(std::size_t ch, SimLine line, std::uint64_t width_ns,
                                      std::uint64_t delay_ns) {
-  pulses_.push_back(Pulse{ch, line, 1U, width_ns, 0U, delay_ns});
+  pulses_.push_back(Pulse{ch, line, 1U, width_ns, 0U, delay_ns, false});
 }
-void SimEncoderSource::inject_simultaneous(std::size_t ch) { simultaneous_.at(ch) = true; }
+void SimEncoderSource::inject_simultaneous(std::size_t ch, std::uint32_t n) {
+  simultaneous_.at(ch) += n;
+}
 void SimEncoderSource::drop_edges(std::size_t ch, std::uint32_t n) { drop_.at(ch) += n; }
 void SimEncoderSource::inject_storm(std::size_t ch, SimLine line, std::uint32_t pulses,
                                     std::uint64_t period_ns) {
-  pulses_.push_back(Pulse{ch, line, pulses, period_ns / 2U, period_ns, 1U});
+  pulses_.push_back(Pulse{ch, line, pulses, period_ns / 2U, period_ns, 1U, true});
+}
+void SimEncoderSource::suppress_index(std::size_t ch, std::uint32_t n) {
+  if (config_.channels.at(ch).has_index) {  // a disk without index has none to lose
+    index_drop_[ch] += 2U * static_cast<std::uint64_t>(n);
+  }
+}
+
+std::uint64_t SimEncoderSource::pending_faults() const {
+  std::uint64_t n = pulses_.size();
+  for (std::size_t ch = 0; ch < config_.channels.size(); ++ch) {
+    n += simultaneous_[ch] + drop_[ch] + index_drop_[ch];
+  }
+  return n;
 }
 
 void SimEncoderSource::disk_edges(std::size_t ch, double v0, double v1, std::uint64_t t0,
@@ -132,6 +148,11 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   for (std::size_t i = 0; i < step_.size(); ++i) {
     StepEdge& e = step_[i];
     if (!e.ab) {
+      if (index_drop_[e.ch] > 0) {  // the disk's index edges (no pulses are in step_ yet)
+        --index_drop_[e.ch];
+        e.dropped = true;
+        ++stats_.index_suppressed;
+      }
       continue;
     }
     if (drop_[e.ch] > 0) {
@@ -140,11 +161,12 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
       ++stats_.edges_dropped;
       continue;
     }
-    if (simultaneous_[e.ch]) {
+    if (simultaneous_[e.ch] > 0) {
       const std::ptrdiff_t f = first_ab[e.ch];
       if (f >= 0 && step_[static_cast<std::size_t>(f)].line != e.line) {
         e.time_ns = step_[static_cast<std::size_t>(f)].time_ns;
-        simultaneous_[e.ch] = false;
+        --simultaneous_[e.ch];
+        first_ab[e.ch] = -1;  // the next pair starts after this one
         ++stats_.simultaneous;
       } else {
         first_ab[e.ch] = static_cast<std::ptrdiff_t>(i);
@@ -153,10 +175,12 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   }
   // Spurious pulses: two toggles each.
   const std::uint64_t dt = t_ns - t0;
+  bool storm = false;
   for (const Pulse& p : pulses_) {
     if (p.ch >= config_.channels.size()) {
       continue;
     }
+    storm = storm || p.storm;
     const std::uint8_t line = line_of(p.ch, p.line);
     const std::uint64_t start = t0 + std::min(p.delay_ns == kMidStep ? dt / 2U : p.delay_ns, dt);
     for (std::uint32_t k = 0; k < p.count; ++k) {
@@ -168,6 +192,8 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
     }
   }
   pulses_.clear();
+  stats_.storm_steps += storm ? 1U : 0U;
+  storm_run_ = storm ? storm_run_ + 1U : 0U;
   std::stable_sort(step_.begin(), step_.end(), by_time);
 
   for (const StepEdge& e : step_) {

@@ -40,9 +40,22 @@ hal::Status SimInsNode::put(const can::RawFrame& f) {
   return s;
 }
 
+template <class Msg>
+can::RawFrame SimInsNode::encode_next(const Msg& m, std::size_t i) {
+  std::uint8_t saturated = 0;
+  const can::RawFrame f = can::encode(m, counters_of_[i], &saturated);
+  counters_.saturated += saturated;
+  if (!frozen_) {
+    counters_of_[i] = static_cast<std::uint8_t>((counters_of_[i] + 1U) % can::kCounterModulo);
+  }
+  return f;
+}
+
 hal::Status SimInsNode::send(const gimbal::sim::InsSample& sample) {
   ++counters_.samples;
-  const auto tag = static_cast<std::uint32_t>(validity_time_us(sample) % kTagModulo);
+  const std::uint64_t valid_us = validity_time_us(sample);
+  const std::uint64_t tagged_us = valid_us > lag_us_ ? valid_us - lag_us_ : 0;
+  const auto tag = static_cast<std::uint32_t>(tagged_us % kTagModulo);
 
   can::InsAttitude1 a1;
   a1.time_tag_us = tag;
@@ -74,13 +87,12 @@ hal::Status SimInsNode::send(const gimbal::sim::InsSample& sample) {
       first = s;
     }
   };
-  keep(put(tx_.encode_next(a1)));
-  keep(put(tx_.encode_next(a2)));
-  keep(put(tx_.encode_next(r1)));
+  keep(put(encode_next(a1, 0)));
+  keep(put(encode_next(a2, 1)));
+  keep(put(encode_next(r1, 2)));
   if (config_.send_rates2) {
-    keep(put(tx_.encode_next(r2)));
+    keep(put(encode_next(r2, 3)));
   }
-  counters_.saturated = tx_.saturated_signals();
   return first;
 }
 

@@ -3,11 +3,15 @@
 namespace gimbal::platform::sim {
 
 std::expected<std::uint64_t, hal::Error> SimTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
-  if (deadline_ns > clock_.time_ns()) {
+  const std::uint64_t now_ns = clock_.time_ns();
+  const std::uint64_t stall_ns = cpu_ != nullptr ? cpu_->take_stall() : 0;
+  const std::uint64_t from_ns = deadline_ns > now_ns ? deadline_ns : now_ns;
+  const std::uint64_t wake_ns = from_ns + stall_ns;
+  if (wake_ns > now_ns) {
     if (world_ != nullptr) {
-      world_->advance_to(deadline_ns);
+      world_->advance_to(wake_ns);
     }
-    (void)clock_.set_ns(deadline_ns);  // cannot fail: deadline_ns is later than now
+    (void)clock_.set_ns(wake_ns);  // cannot fail: wake_ns is later than now
     ++advances_;
   }
   return clock_.time_ns();

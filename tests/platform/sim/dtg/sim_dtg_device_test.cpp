@@ -8,22 +8,17 @@
 #include <cstdint>
 
 #include "gimbal/drivers/dtg/dtg_frame.hpp"
+#include "sim_dtg_test_support.hpp"
 
 namespace gimbal::platform::sim {
 namespace {
 
 namespace dtg = drivers::dtg;
-using Bytes = std::array<std::uint8_t, dtg::kFrameBytes>;
-
-Bytes command(dtg::Cmd cmd, dtg::Reg reg = dtg::Reg::kWhoAmI, std::uint16_t value = 0) {
-  Bytes b{};
-  dtg::encode_command(dtg::Command{cmd, static_cast<std::uint8_t>(reg), value}, b);
-  return b;
-}
+using test::Bytes;
+using test::command;
 
 dtg::DataFrame xfer(SimDtgDevice& dev, const Bytes& tx) {
-  Bytes rx{};
-  EXPECT_TRUE(dev.transfer(tx, rx).has_value());
+  const Bytes rx = test::transfer(dev, tx);
   EXPECT_EQ(dtg::check_data_frame(rx), dtg::FrameCheck::kOk);
   return dtg::decode_data_frame(rx);
 }

@@ -9,33 +9,16 @@
 #include <numbers>
 #include <vector>
 
+#include "sim_encoder_test_support.hpp"
+
 namespace gimbal::platform::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SimEncoderConfig one_channel(std::uint32_t lines, std::int8_t direction = 1) {
-  SimEncoderConfig c;
-  c.channels = {SimEncoderChannel{.lines_per_rev = lines, .direction = direction}};
-  c.line_count = 3;
-  return c;
-}
-
-std::vector<hal::EdgeEvent> drain(SimEncoderSource& s) {
-  std::vector<hal::EdgeEvent> all;
-  std::array<hal::EdgeEvent, 16> buf;
-  for (;;) {
-    auto n = s.read_events(buf);
-    EXPECT_TRUE(n.has_value());
-    if (!n || *n == 0) break;
-    all.insert(all.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n));
-  }
-  return all;
-}
-
-double counts_to_rad(double counts, std::uint32_t lines) {
-  return counts * 2.0 * kPi / (4.0 * lines);
-}
+using test::counts_to_rad;
+using test::drain;
+using test::one_channel;
 
 TEST(SimEncoderSource, EdgesAtInterpolatedTimesWithTheirKinds) {
   SimEncoderSource s(one_channel(10));

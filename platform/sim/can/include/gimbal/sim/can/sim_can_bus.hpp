@@ -9,11 +9,18 @@
 //   tx_dropped when the wire is full, kBusOff while bus-off), receive() pops its rx queue
 //   (capacity set at construction, at most kMaxRxQueue; overflow counted in rx_dropped),
 //   set_filters() as the hal contract says. A node does not receive its own frames.
-// - Faults (tests): a FaultRule applies to the next `count` frames whose identifier matches
-//   (any sender): drop, delay by delay_ns (late), corrupt (XOR one byte), duplicate. Bus-off:
-//   force_bus_off() on a node; recover() restarts it after recovery_ns (0: at once) counted
-//   from the call (the node restarts on its first send() or receive() after that time;
-//   state() reports, it does not restart); while bus-off the node neither sends nor receives.
+// - Faults (tests, fault schedules): a FaultRule applies to the next `count` frames whose
+//   identifier matches (any sender): drop, delay by delay_ns (late), corrupt (XOR one byte),
+//   duplicate. A spent rule frees its place: kMaxFaultRules bounds the rules pending at once,
+//   not the rules ever added. Bus-off: force_bus_off() on a node; recover() restarts it after
+//   recovery_ns (0: at once) counted from the call, and not before the hold given to
+//   force_bus_off() has passed (the node restarts on its first send() or receive() after that
+//   time; state() reports, it does not restart); while bus-off the node neither sends nor
+//   receives.
+// - Flood (a babbling node): start_flood() puts a frame of the flood's identifier on the wire
+//   every period_ns from now until until_ns, from no attached node, so every node receives
+//   them through its filters (in time order with the other frames). The wire models neither
+//   arbitration nor bandwidth: a flood the gimbal's filters refuse does not delay its frames.
 // No heap: fixed-capacity arrays.
 #pragma once
 
@@ -48,6 +55,16 @@ struct WireCounters {
   std::uint64_t corrupted = 0;
   std::uint64_t duplicated = 0;
   std::uint64_t in_flight_full = 0;
+  std::uint64_t flood_frames = 0;  ///< delivered by floods
+};
+
+struct Flood {
+  std::uint32_t id = 0;
+  bool extended = false;
+  std::uint64_t period_ns = 1'000'000;  ///< > 0
+  std::uint64_t until_ns = 0;           ///< no frame at or after this clock time
+  std::uint8_t dlc = 8;
+  std::array<std::uint8_t, 8> data{};
 };
 
 class SimCanNode;
@@ -56,15 +73,23 @@ class SimCanWire {
  public:
   static constexpr std::size_t kMaxNodes = 8;
   static constexpr std::size_t kMaxInFlight = 256;
-  static constexpr std::size_t kMaxFaultRules = 8;
+  /// Rules pending at once (at least sim::kMaxFaultEvents: a fault schedule cannot fill it).
+  static constexpr std::size_t kMaxFaultRules = 1024;
+  static constexpr std::size_t kMaxFloods = 8;
 
   explicit SimCanWire(hal::MonotonicClock& clock) : clock_(clock) {}
   SimCanWire(const SimCanWire&) = delete;
   SimCanWire& operator=(const SimCanWire&) = delete;
 
-  /// kInvalidArgument when the wire already has kMaxFaultRules rules.
+  /// kInvalidArgument when kMaxFaultRules rules are pending, or the rule's count is 0.
   [[nodiscard]] hal::Status add_fault(const FaultRule& rule);
   void clear_faults() { rule_count_ = 0; }
+  /// Rules not yet spent.
+  [[nodiscard]] std::size_t pending_rules() const { return rule_count_; }
+  /// kInvalidArgument when kMaxFloods floods run, the period is 0 or the DLC above 8.
+  [[nodiscard]] hal::Status start_flood(const Flood& flood);
+  /// Floods that still have frames to send (at now_ns()).
+  [[nodiscard]] std::size_t floods_active();
   /// Moves every frame due by now to the attached nodes' rx queues.
   void deliver_due();
   [[nodiscard]] const WireCounters& counters() const { return counters_; }
@@ -84,6 +109,9 @@ class SimCanWire {
   /// false when the wire is full.
   bool transmit(const SimCanNode* sender, const hal::CanFrame& frame);
   bool push_in_flight(const InFlight& f);
+  /// The due frame to deliver next, in time order (in-flight before flood at equal times);
+  /// false when none is due by now.
+  bool next_due(std::uint64_t now, InFlight& out);
 
   hal::MonotonicClock& clock_;
   std::array<SimCanNode*, kMaxNodes> nodes_{};
@@ -91,6 +119,12 @@ class SimCanWire {
   std::size_t in_flight_count_ = 0;
   std::array<FaultRule, kMaxFaultRules> rules_{};
   std::size_t rule_count_ = 0;
+  struct FloodState {
+    Flood flood;
+    std::uint64_t next_ns = 0;
+  };
+  std::array<FloodState, kMaxFloods> floods_{};
+  std::size_t flood_count_ = 0;
   WireCounters counters_{};
 };
 
@@ -106,8 +140,9 @@ class SimCanNode final : public hal::CanBus {
   SimCanNode& operator=(const SimCanNode&) = delete;
 
   [[nodiscard]] bool attached() const { return attached_; }
-  /// Test hook: the controller goes bus-off now (counted in bus_off_events).
-  void force_bus_off();
+  /// Test hook: the controller goes bus-off now (counted in bus_off_events); recover() brings
+  /// it back no earlier than hold_ns from now.
+  void force_bus_off(std::uint64_t hold_ns = 0);
   [[nodiscard]] std::size_t rx_pending() const { return rx_count_; }
 
  private:
@@ -136,6 +171,7 @@ class SimCanNode final : public hal::CanBus {
   std::uint64_t recovery_ns_;
   bool recovering_ = false;
   std::uint64_t recover_at_ns_ = 0;
+  std::uint64_t hold_until_ns_ = 0;
   hal::CanCounters counters_{};
 };
 

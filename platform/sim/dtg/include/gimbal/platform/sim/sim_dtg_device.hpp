@@ -55,6 +55,18 @@ struct SimDtgError {
   std::string message;
 };
 
+/// What the device sent (the truth a fault soak checks the firmware against). A faulted frame
+/// is one an injection or the stuck line made (CRC, glitch, all-zero, all-one, repeat, stuck)
+/// and that a correct driver must reject: its bytes fail the frame checks, or it repeats the
+/// previous counter. (A glitch whose random bytes pass as a new sample is not counted.) A
+/// dropped sample (kDropSample) is no faulted frame: its frame is good, the counter skips.
+struct SimDtgStats {
+  std::uint64_t frames = 0;               ///< 20-byte transfers answered
+  std::uint64_t faulted_frames = 0;       ///< of which faulted
+  std::uint32_t consecutive_faulted = 0;  ///< the faulted frames in a row up to the last one
+  std::uint64_t dropped_samples = 0;      ///< counter steps skipped by kDropSample
+};
+
 /// Fault injection: each applies to the next `frames` data frames the device sends.
 enum class SimDtgInjection : std::uint8_t {
   kCorruptCrc,  ///< one bit of the CRC flipped
@@ -89,6 +101,9 @@ class SimDtgDevice final : public hal::SpiDevice {
   [[nodiscard]] bool running() const { return running_; }
   [[nodiscard]] bool config_mismatch() const { return spi_bad_ || regs_bad_ || sim_config_bad_; }
   [[nodiscard]] std::uint16_t counter() const { return counter_; }
+  [[nodiscard]] const SimDtgStats& stats() const { return stats_; }
+  /// Injected frames and samples not yet spent (stuck counts as one while set).
+  [[nodiscard]] int pending_injections() const;
   /// The measured rate of the last sample (DtgModel output, before quantization), [y, z].
   [[nodiscard]] Eigen::Vector2d last_measured_rate_rad_s() const { return last_measured_; }
   [[nodiscard]] const gimbal::sim::DtgModel& model() const { return model_; }
@@ -138,6 +153,7 @@ class SimDtgDevice final : public hal::SpiDevice {
   // Faults.
   std::array<int, 6> pending_{};
   bool stuck_ = false;
+  SimDtgStats stats_{};
   std::array<std::uint8_t, drivers::dtg::kFrameBytes> last_frame_{};
   std::vector<SimDtgError> errors_;
 };

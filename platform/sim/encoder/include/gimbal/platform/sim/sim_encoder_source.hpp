@@ -17,9 +17,15 @@
 // Faults (each applies to the next advance() call, then is spent):
 // - inject_glitch(ch, line, width_ns, delay_ns): a spurious pulse (two edges) delay_ns after
 //   the step's start (default: mid-step).
-// - inject_simultaneous(ch): the next A edge and B edge of ch get one timestamp.
+// - inject_simultaneous(ch, n): the next n pairs of an A edge and a B edge of ch in one step
+//   get one timestamp each (armed until spent, across steps).
 // - drop_edges(ch, n): the next n A/B edges of ch change the line but queue no event.
 // - inject_storm(ch, line, pulses, period_ns): pulses spurious pulses from the step start.
+// - suppress_index(ch, n): the next n index pulses of ch (rising and falling edge) change the
+//   line but queue no event (a missing index; a spurious one is inject_glitch on kIndex). On a
+//   channel without index it does nothing.
+// Stats count what was injected; storm_steps / consecutive_storm_steps() the steps that carried
+// a storm (the truth a fault soak checks a driver's storm detection against).
 // Queue overflow: at queue_capacity pending events, new events are dropped (newest lost, as
 // the kernel's kfifo does) and overflows() counts them.
 #pragma once
@@ -57,9 +63,11 @@ enum class SimLine : std::uint8_t { kA, kB, kIndex };
 
 struct SimEncoderStats {
   std::uint64_t edges_queued = 0;
-  std::uint64_t edges_dropped = 0;  ///< by drop_edges()
-  std::uint64_t glitch_edges = 0;   ///< spurious edges (glitches and storms)
-  std::uint64_t simultaneous = 0;   ///< edge pairs given one timestamp
+  std::uint64_t edges_dropped = 0;     ///< by drop_edges()
+  std::uint64_t glitch_edges = 0;      ///< spurious edges (glitches and storms)
+  std::uint64_t simultaneous = 0;      ///< edge pairs given one timestamp
+  std::uint64_t storm_steps = 0;       ///< advance() steps that carried a storm
+  std::uint64_t index_suppressed = 0;  ///< index edges suppressed
 };
 
 class SimEncoderSource final : public hal::GpioEdgeSource {
@@ -74,12 +82,17 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   static constexpr std::uint64_t kMidStep = ~std::uint64_t{0};
   void inject_glitch(std::size_t ch, SimLine line, std::uint64_t width_ns,
                      std::uint64_t delay_ns = kMidStep);
-  void inject_simultaneous(std::size_t ch);
+  void inject_simultaneous(std::size_t ch, std::uint32_t n = 1);
   void drop_edges(std::size_t ch, std::uint32_t n);
   void inject_storm(std::size_t ch, SimLine line, std::uint32_t pulses, std::uint64_t period_ns);
+  void suppress_index(std::size_t ch, std::uint32_t n);
 
   [[nodiscard]] std::size_t pending() const { return queue_.size(); }
   [[nodiscard]] const SimEncoderStats& stats() const { return stats_; }
+  /// Steps in a row, up to the last advance(), that carried a storm (on any channel).
+  [[nodiscard]] std::uint32_t consecutive_storm_steps() const { return storm_run_; }
+  /// Injections armed and not yet spent (pulses, simultaneous pairs, edges to drop or suppress).
+  [[nodiscard]] std::uint64_t pending_faults() const;
   /// The disk phase of a channel in counts (v above), for tests.
   [[nodiscard]] double phase_counts(std::size_t ch) const;
 
@@ -91,6 +104,7 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
     std::uint64_t width_ns;
     std::uint64_t period_ns;
     std::uint64_t delay_ns;
+    bool storm;
   };
   struct StepEdge {
     std::uint64_t time_ns;
@@ -121,8 +135,10 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   std::uint64_t overflows_ = 0;
   std::vector<StepEdge> step_;
   std::vector<Pulse> pulses_;
-  std::vector<bool> simultaneous_;   ///< per channel, armed
-  std::vector<std::uint32_t> drop_;  ///< per channel, edges still to drop
+  std::vector<std::uint32_t> simultaneous_;  ///< per channel, pairs still to merge
+  std::vector<std::uint32_t> drop_;          ///< per channel, edges still to drop
+  std::vector<std::uint64_t> index_drop_;    ///< per channel, index edges still to suppress
+  std::uint32_t storm_run_ = 0;
   SimEncoderStats stats_{};
 };
 

@@ -9,9 +9,14 @@
 // (scenario_epoch_ns + validity_time_s * 1e9) / 1000 us, modulo 2^20. The INS is time-synced
 // (TimeSynced set), as the protocol requires for fusion.
 //
-// Faults are injected on the bus (SimCanWire fault rules: drop, delay, corrupt, duplicate).
+// Faults: on the bus (SimCanWire fault rules: drop, delay, corrupt, duplicate), and in the
+// node itself: set_time_tag_lag_us() tags every frame older than its sample by the lag (stale
+// time tags: the INS clock lags); freeze_counters() makes every message repeat the rolling
+// counter it had when frozen, until unfrozen (then each goes on from there).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "gimbal/drivers/can/codec.hpp"
@@ -57,14 +62,23 @@ class SimInsNode {
   /// Validity time of a sample on the clock, in us (unwrapped).
   [[nodiscard]] std::uint64_t validity_time_us(const gimbal::sim::InsSample& sample) const;
   [[nodiscard]] const SimInsNodeCounters& counters() const { return counters_; }
+  /// Stale time tags: each frame's tag is lag_us older than its sample's validity time.
+  void set_time_tag_lag_us(std::uint64_t lag_us) { lag_us_ = lag_us; }
+  /// A frozen rolling counter: every frame of a message carries the same counter.
+  void freeze_counters(bool frozen) { frozen_ = frozen; }
   [[nodiscard]] const SimInsNodeConfig& config() const { return config_; }
 
  private:
   hal::Status put(const drivers::can::RawFrame& f);
+  /// Encodes with message i's rolling counter (advanced unless frozen).
+  template <class Msg>
+  [[nodiscard]] drivers::can::RawFrame encode_next(const Msg& m, std::size_t i);
 
   hal::CanBus& bus_;
   SimInsNodeConfig config_;
-  drivers::can::Transmitter<InsMessages> tx_{};
+  std::array<std::uint8_t, InsMessages::kSize> counters_of_{};  ///< rolling counter per message
+  std::uint64_t lag_us_ = 0;
+  bool frozen_ = false;
   SimInsNodeCounters counters_{};
 };
 

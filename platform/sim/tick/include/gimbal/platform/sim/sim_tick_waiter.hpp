@@ -10,15 +10,16 @@
 
 #include "gimbal/hal/tick_waiter.hpp"
 #include "gimbal/platform/sim/sim_clock.hpp"
+#include "gimbal/platform/sim/sim_cpu.hpp"
 #include "gimbal/platform/sim/sim_world.hpp"
 
 namespace gimbal::platform::sim {
 
 class SimTickWaiter final : public hal::TickWaiter {
  public:
-  /// world may be null (the clock alone moves). Both must outlive the waiter.
-  explicit SimTickWaiter(SimClock& clock, SimWorld* world = nullptr)
-      : clock_(clock), world_(world) {}
+  /// world and cpu may be null (the clock alone moves; no stalls). All must outlive the waiter.
+  explicit SimTickWaiter(SimClock& clock, SimWorld* world = nullptr, SimCpu* cpu = nullptr)
+      : clock_(clock), world_(world), cpu_(cpu) {}
 
   /// Waits done so far (deadlines in the future).
   [[nodiscard]] std::uint64_t advances() const { return advances_; }
@@ -29,6 +30,7 @@ class SimTickWaiter final : public hal::TickWaiter {
 
   SimClock& clock_;
   SimWorld* world_;
+  SimCpu* cpu_;
   std::uint64_t advances_ = 0;
 };
 
