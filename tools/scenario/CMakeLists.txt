@@ -6,6 +6,8 @@ add_library(gimbal_scenario
   src/config_load.cpp
   src/config_validate.cpp
   src/config_write.cpp
+  src/fault_schedule.cpp
+  src/fault_schedule_toml.cpp
   src/motion.cpp
   src/motion_presets.cpp
   src/motion_track.cpp

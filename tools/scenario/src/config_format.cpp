@@ -55,4 +55,12 @@ double to_toml_unit(double si, double unit) {
   return best;
 }
 
+std::string format_bound(double b) {
+  std::string s = format_double(b);
+  if (s.size() > 2 && s.ends_with(".0")) {
+    s.resize(s.size() - 2);
+  }
+  return s;
+}
+
 }  // namespace gimbal::sim::detail

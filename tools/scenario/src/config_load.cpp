@@ -17,7 +17,9 @@
 
 #include "config_format.hpp"
 #include "config_schema.hpp"
+#include "fault_schedule_toml.hpp"
 #include "gimbal/scenario/config.hpp"
+#include "toml_types.hpp"
 
 namespace gimbal::sim {
 
@@ -26,31 +28,7 @@ namespace {
 using detail::Choice;
 using detail::Range;
 
-std::string_view type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    case toml::node_type::none:
-      break;
-  }
-  return "nothing";
-}
+std::string_view type_name(const toml::node& n) { return detail::toml_type_name(n); }
 
 class Loader {
  public:
@@ -64,6 +42,7 @@ class Loader {
     for (const std::string_view s : kHostSections) {
       frames_.back().used.push_back(s);
     }
+    frames_.back().used.push_back("faults");  // fault_schedule_toml.cpp reads it
     check_unknown(frames_.back());
   }
 
@@ -299,15 +278,7 @@ class Loader {
     }
   }
 
-  static std::optional<double> as_number(const toml::node& n) {
-    if (const auto* f = n.as_floating_point()) {
-      return f->get();
-    }
-    if (const auto* i = n.as_integer()) {
-      return static_cast<double>(i->get());
-    }
-    return std::nullopt;
-  }
+  static std::optional<double> as_number(const toml::node& n) { return detail::toml_number(n); }
 
   template <int N>
   bool read_row(const toml::node& n, const std::string& path, double unit, double* out) {
@@ -402,6 +373,7 @@ std::expected<SimConfig, std::string> load_config_string(std::string_view toml_t
   Loader loader(root);
   detail::visit_config(loader, config);
   loader.finish();
+  detail::read_faults(root, config.faults, loader.errors());
   if (!loader.errors().empty()) {
     return std::unexpected(join(loader.errors()));
   }

@@ -21,14 +21,7 @@ using detail::format_double;
 using detail::Range;
 using detail::to_toml_unit;
 
-// A bound as people write it: "0", "90", "1e+06".
-std::string bound(double b) {
-  std::string s = format_double(b);
-  if (s.size() > 2 && s.ends_with(".0")) {
-    s.resize(s.size() - 2);
-  }
-  return s;
-}
+std::string bound(double b) { return detail::format_bound(b); }
 
 std::string describe(const Range& r) {
   const bool has_lo = std::isfinite(r.lo);
@@ -248,6 +241,9 @@ std::expected<void, std::string> validate_config(const SimConfig& config) {
   Validator v;
   detail::visit_config(v, config);
   check_cross_field(v, config);
+  if (auto faults = validate_faults(config.faults); !faults) {
+    v.errors().push_back(faults.error());
+  }
   if (v.errors().empty()) {
     return {};
   }

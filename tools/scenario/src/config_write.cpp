@@ -8,6 +8,7 @@
 
 #include "config_format.hpp"
 #include "config_schema.hpp"
+#include "fault_schedule_toml.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim {
@@ -160,7 +161,7 @@ std::string to_toml(const SimConfig& config) {
   return "# gimbal-sim configuration: every key, as the run used it (docs/config.md).\n"
          "# Units are in the key names. [scenario.motion] preset is the base profile the\n"
          "# tables below it override.\n" +
-         w.text();
+         w.text() + detail::write_faults(config.faults);
 }
 
 }  // namespace gimbal::sim

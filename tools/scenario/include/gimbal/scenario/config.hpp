@@ -26,6 +26,7 @@
 #include "gimbal/control/gimbal_params.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/scenario/fault_schedule.hpp"
 #include "gimbal/scenario/motion.hpp"
 #include "gimbal/scenario/motion_track.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
@@ -84,6 +85,8 @@ struct SimConfig {
   ctl::GimbalParams plant;
   est::EkfConfig estimator;
   ctl::StabilizerConfig controller;
+  /// [faults]: what the runs through the firmware inject (empty: none).
+  FaultSchedule faults;
 };
 
 /// Top-level TOML sections that belong to the gimbal-fw process (tools/fw_config) and that

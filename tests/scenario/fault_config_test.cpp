@@ -1,0 +1,318 @@
+// [faults] in the TOML config (docs/config.md, "[faults]"): every kind with every key loads and
+// comes back from to_toml bit for bit; every bad value is refused with its key and reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "gimbal/scenario/config.hpp"
+#include "gimbal/scenario/fault_schedule.hpp"
+
+namespace gimbal::sim {
+namespace {
+
+/// Every kind once, each with every key it takes.
+constexpr const char* kEveryKind = R"toml(
+[[faults.event]]
+time_s = 0.5
+kind = "dtg_crc"
+count = 3
+[[faults.event]]
+time_s = 0.6
+kind = "dtg_glitch"
+count = 2
+[[faults.event]]
+time_s = 0.7
+kind = "dtg_all_zero"
+count = 1
+[[faults.event]]
+time_s = 0.8
+kind = "dtg_all_one"
+count = 4
+[[faults.event]]
+time_s = 0.9
+kind = "dtg_repeat"
+count = 5
+[[faults.event]]
+time_s = 1.0
+kind = "dtg_drop"
+count = 6
+[[faults.event]]
+time_s = 1.1
+kind = "dtg_stuck"
+duration_s = 0.003
+[[faults.event]]
+time_s = 1.2
+kind = "encoder_glitch"
+joint = "azimuth"
+line = "b"
+width_us = 3.5
+count = 2
+[[faults.event]]
+time_s = 1.3
+kind = "encoder_illegal"
+joint = "elevation"
+count = 2
+[[faults.event]]
+time_s = 1.4
+kind = "encoder_storm"
+joint = "base"
+line = "index"
+pulses = 300
+period_us = 1.5
+duration_s = 0.01
+[[faults.event]]
+time_s = 1.5
+kind = "encoder_lost_edges"
+joint = "azimuth"
+count = 7
+[[faults.event]]
+time_s = 1.6
+kind = "encoder_index_spurious"
+joint = "elevation"
+width_us = 4.0
+count = 1
+[[faults.event]]
+time_s = 1.7
+kind = "encoder_index_missing"
+joint = "base"
+count = 2
+[[faults.event]]
+time_s = 1.8
+kind = "can_drop"
+id = 0x100
+id_mask = 0x7FC
+count = 100
+[[faults.event]]
+time_s = 1.9
+kind = "can_delay"
+id = 0x101
+id_mask = 0x7FF
+count = 3
+delay_ms = 12.5
+[[faults.event]]
+time_s = 2.0
+kind = "can_corrupt"
+id = 0x102
+id_mask = 0x7FF
+count = 2
+byte = 5
+xor = 0x80
+[[faults.event]]
+time_s = 2.1
+kind = "can_duplicate"
+id = 0x120
+id_mask = 0x7FE
+count = 4
+[[faults.event]]
+time_s = 2.2
+kind = "can_flood"
+id = 0x0
+rate_hz = 8000
+duration_s = 0.25
+[[faults.event]]
+time_s = 2.3
+kind = "can_bus_off"
+duration_s = 0.3
+[[faults.event]]
+time_s = 2.4
+kind = "ins_silence"
+duration_s = 0.2
+[[faults.event]]
+time_s = 2.5
+kind = "ins_stale"
+duration_s = 0.4
+age_ms = 80
+[[faults.event]]
+time_s = 2.6
+kind = "ins_frozen_counter"
+duration_s = 0.1
+[[faults.event]]
+time_s = 2.7
+kind = "cpu_stall"
+stall_ms = 1.2
+count = 12
+)toml";
+
+std::string error_of(const std::string& doc) {
+  auto r = load_config_string(doc);
+  EXPECT_FALSE(r.has_value()) << doc;
+  return r ? std::string() : r.error();
+}
+
+std::string event(const std::string& body) { return "[[faults.event]]\n" + body; }
+
+TEST(FaultConfig, NoSectionMeansNoFaultsAndWritesNone) {
+  const SimConfig d = default_config();
+  EXPECT_TRUE(d.faults.events.empty());
+  EXPECT_EQ(to_toml(d).find("faults"), std::string::npos);
+}
+
+TEST(FaultConfig, EveryKindWithEveryKeyLoadsAndComesBackExactly) {
+  auto c = load_config_string(kEveryKind);
+  ASSERT_TRUE(c.has_value()) << c.error();
+  ASSERT_EQ(c->faults.events.size(), kFaultKindCount);
+  for (std::size_t i = 0; i < kFaultKindCount; ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(c->faults.events[i].kind), i) << i;
+  }
+  const FaultEvent& glitch = c->faults.events[7];
+  EXPECT_EQ(glitch.joint, FaultJoint::kAzimuth);
+  EXPECT_EQ(glitch.line, FaultLine::kB);
+  EXPECT_DOUBLE_EQ(glitch.width_s, 3.5e-6);
+  EXPECT_EQ(c->faults.events[13].count, 100U);
+  EXPECT_EQ(c->faults.events[13].can_id_mask, 0x7FC);
+  EXPECT_DOUBLE_EQ(c->faults.events[14].delay_s, 12.5e-3);
+  EXPECT_EQ(c->faults.events[15].xor_mask, 0x80);
+  EXPECT_DOUBLE_EQ(c->faults.events[20].age_s, 0.08);
+  EXPECT_DOUBLE_EQ(c->faults.events[22].stall_s, 1.2e-3);
+  const std::string text = to_toml(*c);
+  auto back = load_config_string(text);
+  ASSERT_TRUE(back.has_value()) << back.error() << "\n" << text;
+  EXPECT_EQ(back->faults, c->faults);
+  EXPECT_EQ(to_toml(*back), text);
+}
+
+TEST(FaultConfig, OptionalKeysTakeTheirDefaults) {
+  auto c = load_config_string(event("time_s = 1\nkind = \"encoder_storm\"\njoint = \"base\"\n"));
+  ASSERT_TRUE(c.has_value()) << c.error();
+  const FaultEvent& e = c->faults.events.at(0);
+  EXPECT_EQ(e.line, FaultLine::kA);
+  EXPECT_EQ(e.pulses, 200U);
+  EXPECT_DOUBLE_EQ(e.duration_s, 0.0);  // one tick
+  EXPECT_DOUBLE_EQ(e.time_s, 1.0);
+}
+
+TEST(FaultConfig, AThousandEventsAndAHundredInsDropsLoad) {
+  std::string doc;
+  for (int i = 0; i < static_cast<int>(kMaxFaultEvents); ++i) {
+    doc += event("time_s = " + std::to_string(0.01 * i) + "\nkind = \"can_drop\"\nid = 0x100\n");
+  }
+  auto c = load_config_string(doc);
+  ASSERT_TRUE(c.has_value()) << c.error().substr(0, 400);
+  EXPECT_EQ(c->faults.events.size(), kMaxFaultEvents);
+  const std::string more = doc + event("time_s = 20\nkind = \"dtg_crc\"\n");
+  EXPECT_NE(error_of(more).find("faults.event (line 1): at most 1024 events (got 1025)"),
+            std::string::npos)
+      << error_of(more);
+}
+
+TEST(FaultConfig, UnknownKeysAreRefusedWithTheirName) {
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"dtg_crc\"\ncuont = 2\n"))
+                .find("faults.event[0].cuont (line 4): unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("[faults]\nevents = []\n").find("faults.events (line 2): unknown key"),
+            std::string::npos);
+  const std::string other = error_of(event("time_s = 1\nkind = \"dtg_crc\"\nwidth_us = 2\n"));
+  EXPECT_NE(other.find("faults.event[0].width_us (line 4): not a key of kind \"dtg_crc\" (its "
+                       "keys: time_s, kind, count)"),
+            std::string::npos)
+      << other;
+}
+
+TEST(FaultConfig, MissingKeysAndBadNamesAreRefused) {
+  EXPECT_NE(error_of(event("kind = \"dtg_crc\"\n"))
+                .find("faults.event[0].time_s (line 1): "
+                      "missing key"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\n")).find("faults.event[0].kind (line 1): missing key"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"ins_silence\"\n"))
+                .find("faults.event[0].duration_s (line 1): missing key (kind \"ins_silence\" "
+                      "needs it)"),
+            std::string::npos);
+  const std::string kind = error_of(event("time_s = 1\nkind = \"dtg_crcc\"\n"));
+  EXPECT_NE(kind.find("faults.event[0].kind (line 3): must be one of \"dtg_crc\", "),
+            std::string::npos)
+      << kind;
+  EXPECT_NE(kind.find("(got \"dtg_crcc\")"), std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"encoder_glitch\"\njoint = \"roll\"\n"))
+                .find("faults.event[0].joint (line 4): must be one of \"base\", \"azimuth\", "
+                      "\"elevation\" (got \"roll\")"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"encoder_illegal\"\n"))
+                .find("faults.event[0].joint (line 1): missing key"),
+            std::string::npos);
+}
+
+TEST(FaultConfig, WrongTypesAndIntegersOutOfRangeAreRefused) {
+  EXPECT_NE(error_of(event("time_s = \"1\"\nkind = \"dtg_crc\"\n"))
+                .find("faults.event[0].time_s (line 2): expected a number, got a string"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = 3\n")).find("(got an integer)"), std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"dtg_crc\"\ncount = 1.5\n"))
+                .find("faults.event[0].count (line 4): expected an integer, got a float"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"dtg_crc\"\ncount = 0\n"))
+                .find("faults.event[0].count (line 4): must be in [1, 1000000] (got 0)"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"can_drop\"\nid = 0x800\n"))
+                .find("faults.event[0].id (line 4): must be in [0, 2047] (got 2048)"),
+            std::string::npos);
+  EXPECT_NE(error_of("faults = 3\n").find("faults (line 1): expected a table"), std::string::npos);
+  EXPECT_NE(error_of("[faults]\nevent = 3\n").find("expected an array of tables"),
+            std::string::npos);
+}
+
+TEST(FaultConfig, NumbersOutOfRangeAreRefusedInTheirTomlUnit) {
+  EXPECT_NE(error_of(event("time_s = -1\nkind = \"dtg_crc\"\n"))
+                .find("faults.event[0].time_s: must be in [0, 10000000] (got -1.0)"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = nan\nkind = \"dtg_crc\"\n")).find("(got nan)"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"ins_silence\"\nduration_s = 0\n"))
+                .find("faults.event[0].duration_s: must be in (0, 10000000] (got 0.0)"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(event("time_s = 1\nkind = \"ins_silence\"\nduration_s = inf\n")).find("(got inf)"),
+      std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"encoder_glitch\"\njoint = \"base\"\n"
+                           "width_us = 0\n"))
+                .find("faults.event[0].width_us: must be in (0, 1000] (got 0.0)"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"cpu_stall\"\nstall_ms = 20000\n"))
+                .find("faults.event[0].stall_ms: must be in (0, 10000] (got 20000.0)"),
+            std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"ins_stale\"\nduration_s = 1\nage_ms = 600\n"))
+                .find("faults.event[0].age_ms: must be in (0, 500]"),
+            std::string::npos);
+  // A storm of duration 0 is one tick; a bus-off of 0 holds nothing: both are valid.
+  EXPECT_TRUE(load_config_string(event("time_s = 1\nkind = \"can_bus_off\"\nduration_s = 0\n"))
+                  .has_value());
+}
+
+TEST(FaultConfig, AtMostEightFloodsAtOnce) {
+  std::string doc;
+  for (int i = 0; i < 9; ++i) {
+    doc += event("time_s = " + std::to_string(1.0 + 0.01 * i) +
+                 "\nkind = \"can_flood\"\nrate_hz = 100\nduration_s = 1\n");
+  }
+  EXPECT_NE(error_of(doc).find("more than 8 can_flood windows at once (at 1.08 s)"),
+            std::string::npos)
+      << error_of(doc);
+}
+
+TEST(FaultConfig, ValidateConfigChecksAScheduleBuiltInCode) {
+  SimConfig c = default_config();
+  FaultEvent e;
+  e.kind = FaultKind::kCpuStall;
+  e.time_s = 1.0;
+  e.stall_s = std::nan("");
+  c.faults.events.push_back(e);
+  auto ok = validate_config(c);
+  ASSERT_FALSE(ok.has_value());
+  EXPECT_NE(ok.error().find("faults.event[0].stall_ms: must be in (0, 10000] (got nan)"),
+            std::string::npos)
+      << ok.error();
+}
+
+TEST(FaultConfig, DescribeNamesEveryKeyOfTheKind) {
+  FaultEvent e;
+  e.kind = FaultKind::kEncoderGlitch;
+  e.time_s = 1.5;
+  e.joint = FaultJoint::kElevation;
+  EXPECT_EQ(describe(e),
+            "1.5 s encoder_glitch joint=\"elevation\" line=\"a\" count=1 width_us=2.0");
+}
+
+}  // namespace
+}  // namespace gimbal::sim
