@@ -2,22 +2,21 @@
 //
 // Exit status: 0 done, 1 a run failed (diverged), 2 bad command line or config.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <numeric>
-#include <thread>
 #include <unistd.h>
-
-#include <CLI/CLI.hpp>
+#include <variant>
 
 #include "can_companion.hpp"
 #include "gimbal/closed_loop/monte_carlo.hpp"
 #include "gimbal/closed_loop/report.hpp"
+#include "gimbal/platform/linux/run_program.hpp"
 #include "gimbal/scenario/config.hpp"
 #include "record_lockstep.hpp"
+#include "sim_options.hpp"
 
 namespace {
 
@@ -56,58 +55,16 @@ void print_figures(const char* mode, const std::vector<RunSummary>& runs) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{
-      "gimbal-sim: the two-axis gimbal, its gyro-bias estimation filter and its "
-      "stabilization loop in closed loop on the paper's scenario"};
-  std::string config_path;
-  double duration_s = 0.0;
-  std::uint64_t seed = 0;
-  std::string bias_mode = "both";
-  std::size_t runs = 1;
-  unsigned threads = std::max(1U, std::thread::hardware_concurrency());
-  std::string out_dir = "out/gimbal-sim";
-  bool no_plots = false;
-  bool print_config = false;
-  bool quiet = false;
-  gimbal::companion::CompanionOptions can_opts;
-  app.add_option("--config", config_path, "TOML config overlaid on the built-in paper scenario")
-      ->check(CLI::ExistingFile);
-  app.add_option("--duration", duration_s, "simulated time in seconds (overrides the config)")
-      ->check(CLI::PositiveNumber);
-  auto* seed_opt = app.add_option("--seed", seed, "first random seed (overrides the config)");
-  app.add_option("--bias-estimation", bias_mode,
-                 "on: filter fed back; off: not fed back (paper Fig. 4); both: one run of each")
-      ->check(CLI::IsMember({"on", "off", "both"}));
-  app.add_option("--runs", runs, "Monte Carlo runs per mode, seeds seed, seed+1, ...")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
-  app.add_option("--threads", threads, "worker threads for --runs")->check(CLI::Range(1U, 256U));
-  app.add_option("--out", out_dir, "output folder (summary.json, CSV series, plots)");
-  app.add_flag("--no-plots", no_plots, "do not run the plot script");
-  app.add_flag("--print-config", print_config, "print the effective config as TOML and exit");
-  app.add_flag("--quiet", quiet, "no progress line");
-  app.add_option("--can", can_opts.interface,
-                 "real-time companion of gimbal-fw: send the scenario's INS on this CAN "
-                 "interface and read the telemetry back");
-  app.add_option("--start-at", can_opts.start_at_unix_s,
-                 "with --can: scenario t = 0 as a Unix time (give gimbal-fw the same)");
-  app.add_flag("--check", can_opts.check,
-               "with --can: fail unless the telemetry shows the biases converged and the timing");
-  app.add_option("--check-max-sigma", can_opts.max_bias_sigma_deg_h,
-                 "with --check: both bias sigmas must end below this, deg/h")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--check-min-reduction", can_opts.min_reduction,
-                 "with --check: ... and this many times below the first ones reported")
-      ->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--telemetry-json", can_opts.json_path, "with --can: write what was received");
-  std::string record_path;
-  std::string record_iface = "can0";
-  app.add_option("--record", record_path,
-                 "write a CAN capture (candump -l format): with --can, what is sent and "
-                 "received; without, run the scenario through the firmware in lock-step and "
-                 "write every frame on its bus (bias estimation as --bias-estimation on|off)");
-  app.add_option("--record-iface", record_iface,
-                 "interface name written in a lock-step capture's lines");
-  CLI11_PARSE(app, argc, argv);
+  auto parsed = gimbal::simcli::parse_sim_options(argc, argv);
+  if (const int* status = std::get_if<int>(&parsed)) {
+    return *status;
+  }
+  gimbal::simcli::SimOptions& o = std::get<gimbal::simcli::SimOptions>(parsed);
+  const std::string& config_path = o.config_path;
+  const std::string& out_dir = o.out_dir;
+  const std::size_t runs = o.runs;
+  const bool quiet = o.quiet;
+  std::string bias_mode = o.bias_mode;
 
   auto loaded =
       config_path.empty()
@@ -118,33 +75,43 @@ int run(int argc, char** argv) {
     return 2;
   }
   gimbal::sim::SimConfig config = *loaded;
-  if (duration_s > 0.0) {
-    config.scenario.duration_s = duration_s;
+  if (o.duration_s) {
+    config.scenario.duration_s = *o.duration_s;
   }
-  if (*seed_opt) {
-    config.scenario.seed = seed;
+  if (o.seed) {
+    config.scenario.seed = *o.seed;
   }
   if (auto ok = gimbal::sim::validate_config(config); !ok) {
     std::cerr << "gimbal-sim: config refused:\n" << ok.error() << "\n";
     return 2;
   }
-  if (print_config) {
+  // Every seed of a Monte Carlo must be valid before the first run starts.
+  gimbal::sim::SimConfig last_run = config;
+  last_run.scenario.seed = config.scenario.seed + (runs - 1);
+  if (auto ok = gimbal::sim::validate_config(last_run); !ok) {
+    std::cerr << fmt::format(
+        "gimbal-sim: --runs {} from seed {}: the last run's seed is refused:\n{}\n", runs,
+        config.scenario.seed, ok.error());
+    return 2;
+  }
+  if (o.print_config) {
     std::cout << gimbal::sim::to_toml(config);
     return 0;
   }
-  if (!can_opts.interface.empty()) {
-    can_opts.duration_s = config.scenario.duration_s;
-    can_opts.quiet = quiet;
-    can_opts.record_path = record_path;
-    return gimbal::companion::run_can_companion(config, can_opts);
+  if (!o.can.interface.empty()) {
+    o.can.duration_s = config.scenario.duration_s;
+    o.can.quiet = quiet;
+    o.can.record_path = o.record_path;
+    return gimbal::companion::run_can_companion(config, o.can);
   }
-  if (!record_path.empty()) {
+  if (!o.record_path.empty()) {
     if (bias_mode == "both") {
       bias_mode = "on";
     }
     config.scenario.bias_estimation = bias_mode == "on";
     return gimbal::companion::record_lockstep(
-        config, {.path = record_path, .iface = record_iface, .out_dir = out_dir, .quiet = quiet});
+        config,
+        {.path = o.record_path, .iface = o.record_iface, .out_dir = out_dir, .quiet = quiet});
   }
 
   std::error_code ec;
@@ -198,7 +165,7 @@ int run(int argc, char** argv) {
     std::vector<RunSummary> all{first->summary};
     if (runs > 1) {
       gimbal::loop::MonteCarloOptions mc;
-      mc.threads = threads;
+      mc.threads = o.threads;
       if (tty) {
         mc.progress = [&](std::size_t done, std::size_t total) {
           std::cerr << fmt::format("\r  {}: Monte Carlo run {} of {}", label, done + 1, total + 1)
@@ -245,11 +212,15 @@ int run(int argc, char** argv) {
     return 2;
   }
   std::cout << "\nsummary: " << summary_path.string() << "\n" << std::flush;
-  if (!no_plots) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", GIMBAL_PLOT_SCRIPT, out_dir);
-    if (std::system(cmd.c_str()) != 0) {  // NOLINT(cert-env33-c): fixed interpreter and script
-      std::cerr << "gimbal-sim: plotting failed (needs Debian's python3-matplotlib); the CSV "
-                   "series and summary.json are written\n";
+  if (!o.no_plots) {
+    // An argument vector, never a shell: the folder name reaches the script as it was given.
+    const std::vector<std::string> plot{"/usr/bin/python3", GIMBAL_PLOT_SCRIPT, out_dir};
+    const auto rc = gimbal::platform::linux_os::run_program(plot);
+    if (!rc || *rc != 0) {
+      std::cerr << "gimbal-sim: plotting failed ("
+                << (rc ? fmt::format("the plot script exited {}", *rc) : rc.error().message)
+                << "; it needs Debian's python3-matplotlib); the CSV series and summary.json "
+                   "are written\n";
     }
   }
   return 0;

@@ -1,0 +1,12 @@
+# gimbal-sim as a process: its command line (exit statuses, number checks, options that do
+# not go together, the seed range of a Monte Carlo, the --out folder kept from any shell).
+if(NOT TARGET gimbal-sim)
+  return()
+endif()
+foreach(case shell_out numbers exclusive seed_overflow statuses)
+  add_test(NAME gimbal_sim_command_line_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/command_line_test.sh $<TARGET_FILE:gimbal-sim> ${case}
+                   "$<TARGET_PROPERTY:gimbal-sim,CROSSCOMPILING_EMULATOR>"
+           COMMAND_EXPAND_LISTS)
+  set_tests_properties(gimbal_sim_command_line_${case} PROPERTIES TIMEOUT 120)
+endforeach()
