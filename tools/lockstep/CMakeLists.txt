@@ -4,6 +4,7 @@ find_package(fmt REQUIRED)
 add_library(gimbal_lockstep
   src/sim_board.cpp
   src/firmware_loop.cpp
+  src/fault_injector.cpp
 )
 target_include_directories(gimbal_lockstep PUBLIC include)
 target_link_libraries(gimbal_lockstep

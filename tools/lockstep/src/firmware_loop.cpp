@@ -14,16 +14,26 @@
 
 namespace gimbal::lockstep {
 
-namespace {
-
-bool silent_at(const FirmwareFaultPlan& plan, double t_s) {
-  return std::any_of(plan.ins_silences.begin(), plan.ins_silences.end(),
-                     [t_s](const FirmwareFaultPlan::Silence& s) {
-                       return t_s >= s.from_s - 1e-12 && t_s < s.to_s - 1e-12;
-                     });
+sim::FaultSchedule to_schedule(const FirmwareFaultPlan& plan) {
+  sim::FaultSchedule s;
+  for (const double t : plan.dtg_crc_error_s) {
+    s.events.push_back({.time_s = t, .kind = sim::FaultKind::kDtgCrc});
+  }
+  for (const double t : plan.ins_frame_drop_s) {
+    s.events.push_back({.time_s = t,
+                        .kind = sim::FaultKind::kCanDrop,
+                        .can_id = drivers::can::InsAttitude1::kId,
+                        .can_id_mask = 0x7FF});
+  }
+  for (const FirmwareFaultPlan::Silence& q : plan.ins_silences) {
+    if (q.to_s > q.from_s) {
+      s.events.push_back({.time_s = q.from_s,
+                          .kind = sim::FaultKind::kInsSilence,
+                          .duration_s = q.to_s - q.from_s});
+    }
+  }
+  return s;
 }
-
-}  // namespace
 
 fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBoard& board) {
   fw::FirmwareConfig f;
@@ -44,7 +54,7 @@ fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBo
 
 std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const loop::RunOptions& options, const FirmwareFaultPlan& faults,
-    const TickHook& hook, const CanRecording& recording) {
+    const TickHook& hook, const CanRecording& recording, const FaultHook& fault_hook) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto made = SimBoard::create(config);
   if (!made) {
@@ -55,7 +65,14 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   const double T = sim::inner_period_s(sc);
   const auto total_steps = static_cast<std::uint64_t>(std::llround(sc.duration_s / T));
 
-  platform::sim::SimTickWaiter waiter(board.clock(), &board);
+  sim::FaultSchedule schedule = config.faults;
+  const sim::FaultSchedule planned = to_schedule(faults);
+  schedule.events.insert(schedule.events.end(), planned.events.begin(), planned.events.end());
+  auto injector = FaultInjector::create(board, schedule);
+  if (!injector) {
+    return std::unexpected(injector.error());
+  }
+  platform::sim::SimTickWaiter waiter(board.clock(), &board, &board.cpu());
   std::optional<fw::RecordingCanBus> tap;
   if (recording.queue != nullptr) {
     tap.emplace(board.gimbal_can(), board.clock(), *recording.queue);
@@ -81,11 +98,17 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     out.series.reserve(loop::series_capacity(total_steps, sc.output_decimation));
   }
   loop::TruthFigures figures(sc);
-  loop::DueTimes crc_faults(faults.dtg_crc_error_s);
-  loop::DueTimes drop_faults(faults.ins_frame_drop_s);
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
+  // Scenario time of a clock time: k T on the grid (as the loop has always counted), the exact
+  // time off it (a tick woken late by a CPU stall).
+  const auto T_ns = static_cast<std::uint64_t>(std::llround(T * 1e9));
+  auto scenario_s = [&board, T, T_ns](std::uint64_t clock_ns) {
+    const std::uint64_t since = clock_ns - board.epoch_ns();
+    return since % T_ns == 0 ? static_cast<double>(since / T_ns) * T
+                             : static_cast<double>(since) * 1e-9;
+  };
 
-  std::uint64_t k = 0;
+  std::uint64_t k = 0;  ///< scenario ticks run (after a stall fewer than the grid's)
   for (;;) {
     auto tick = firmware.scheduler().run_once(waiter, board.clock());
     if (!tick) {
@@ -108,7 +131,9 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
       }
       board.start_scenario(board.clock().time_ns());
     }
-    const double t = static_cast<double>(k) * T;
+    const std::uint64_t now_ns = board.clock().time_ns();
+    const double t = scenario_s(now_ns);
+    const std::uint64_t grid_k = (now_ns - board.epoch_ns()) / T_ns;
     if (!board.plant_finite()) {
       return std::unexpected(loop::diverged(t, "the plant state"));
     }
@@ -135,22 +160,20 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     if (hook) {
       hook(t, firmware, board);
     }
-    if (k == total_steps) {
+    if (fault_hook) {
+      fault_hook(t, firmware, board, *injector);
+    }
+    if (grid_k >= total_steps) {
       break;
     }
     ++k;
 
-    // Faults due before the next tick.
-    const double t_next = static_cast<double>(k) * T;
-    for (int i = crc_faults.count(t_next); i > 0; --i) {
-      board.dtg_spi().inject(platform::sim::SimDtgInjection::kCorruptCrc, 1);
+    // Faults due before the next tick: at its deadline (after overruns the scheduler may skip
+    // grid ticks).
+    const std::uint64_t next_ns = std::max(firmware.scheduler().next_deadline_ns(), now_ns + 1);
+    if (auto ok = injector->before_tick(scenario_s(next_ns)); !ok) {
+      return std::unexpected(ok.error());
     }
-    for (int i = drop_faults.count(t_next); i > 0; --i) {
-      if (!board.drop_frames(drivers::can::InsAttitude1::kId, 1)) {
-        return std::unexpected("CAN wire: too many fault rules");
-      }
-    }
-    board.set_ins_silent(silent_at(faults, t_next));
     if (options.progress && k % progress_every == 0) {
       options.progress(static_cast<double>(k) / static_cast<double>(total_steps));
     }
@@ -167,6 +190,7 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   result.can_rx = firmware.receiver().counters();
   result.final_mode = firmware.mode();
   result.ins_samples_sent = board.ins_samples_sent();
+  result.faults_applied = injector->applied();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

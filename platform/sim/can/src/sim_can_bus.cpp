@@ -13,10 +13,12 @@ hal::Status SimCanWire::add_fault(const FaultRule& rule) {
 }
 
 hal::Status SimCanWire::start_flood(const Flood& flood) {
+  const std::uint64_t now = clock_.now_ns();
+  deliver_due();  // frames of floods that are over go out first; their places free up
   if (flood_count_ >= kMaxFloods || flood.period_ns == 0 || flood.dlc > 8) {
     return std::unexpected(hal::Error::kInvalidArgument);
   }
-  floods_[flood_count_++] = FloodState{flood, clock_.now_ns()};
+  floods_[flood_count_++] = FloodState{flood, flood.start_ns > now ? flood.start_ns : now};
   return {};
 }
 

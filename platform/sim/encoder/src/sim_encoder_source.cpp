@@ -28,6 +28,8 @@ SimEncoderSource::SimEncoderSource(SimEncoderConfig config)
       phase_(config_.channels.size(), 0.0),
       level_(config_.line_count, false),
       simultaneous_(config_.channels.size(), 0U),
+      holding_(config_.channels.size(), false),
+      held_(config_.channels.size()),
       drop_(config_.channels.size(), 0U),
       index_drop_(config_.channels.size(), 0U) {
   reset(0, std::vector<double>(config_.channels.size(), 0.0));
@@ -52,6 +54,7 @@ void SimEncoderSource::reset(std::uint64_t t_ns, std::span<const double> angles_
   assert(angles_rad.size() == config_.channels.size());
   time_ns_ = t_ns;
   queue_.clear();
+  std::fill(holding_.begin(), holding_.end(), false);  // a held edge went with the queue
   for (std::size_t ch = 0; ch < config_.channels.size(); ++ch) {
     const SimEncoderChannel& c = config_.channels[ch];
     angle_rad_[ch] = angles_rad[ch];
@@ -144,7 +147,6 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   std::stable_sort(step_.begin(), step_.end(), by_time);
 
   // Simultaneous A/B pairs and dropped edges act on the disk's own edges.
-  std::vector<std::ptrdiff_t> first_ab(config_.channels.size(), -1);
   for (std::size_t i = 0; i < step_.size(); ++i) {
     StepEdge& e = step_[i];
     if (!e.ab) {
@@ -162,14 +164,14 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
       continue;
     }
     if (simultaneous_[e.ch] > 0) {
-      const std::ptrdiff_t f = first_ab[e.ch];
-      if (f >= 0 && step_[static_cast<std::size_t>(f)].line != e.line) {
-        e.time_ns = step_[static_cast<std::size_t>(f)].time_ns;
-        --simultaneous_[e.ch];
-        first_ab[e.ch] = -1;  // the next pair starts after this one
-        ++stats_.simultaneous;
+      if (!holding_[e.ch]) {
+        holding_[e.ch] = true;
+        e.hold = true;
       } else {
-        first_ab[e.ch] = static_cast<std::ptrdiff_t>(i);
+        holding_[e.ch] = false;
+        e.release = true;
+        --simultaneous_[e.ch];
+        ++stats_.simultaneous;
       }
     }
   }
@@ -199,8 +201,16 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   for (const StepEdge& e : step_) {
     const bool level = e.toggle ? !level_[e.line] : e.level;
     level_[e.line] = level;
+    const hal::EdgeEvent event{e.time_ns, e.line, level ? hal::Edge::kRising : hal::Edge::kFalling};
+    if (e.hold) {
+      held_[e.ch] = event;
+      continue;
+    }
+    if (e.release) {
+      push(hal::EdgeEvent{e.time_ns, held_[e.ch].line, held_[e.ch].edge});
+    }
     if (!e.dropped) {
-      push(hal::EdgeEvent{e.time_ns, e.line, level ? hal::Edge::kRising : hal::Edge::kFalling});
+      push(event);
     }
   }
   time_ns_ = t_ns;

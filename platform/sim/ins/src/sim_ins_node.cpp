@@ -42,11 +42,20 @@ hal::Status SimInsNode::put(const can::RawFrame& f) {
 
 template <class Msg>
 can::RawFrame SimInsNode::encode_next(const Msg& m, std::size_t i) {
+  auto advance = [this, i] {
+    counters_of_[i] = static_cast<std::uint8_t>((counters_of_[i] + 1U) % can::kCounterModulo);
+  };
+  if (!frozen_ && repeated_[i]) {
+    advance();  // after a freeze: on from the value that was repeated
+    repeated_[i] = false;
+  }
   std::uint8_t saturated = 0;
   const can::RawFrame f = can::encode(m, counters_of_[i], &saturated);
   counters_.saturated += saturated;
-  if (!frozen_) {
-    counters_of_[i] = static_cast<std::uint8_t>((counters_of_[i] + 1U) % can::kCounterModulo);
+  if (frozen_) {
+    repeated_[i] = true;
+  } else {
+    advance();
   }
   return f;
 }

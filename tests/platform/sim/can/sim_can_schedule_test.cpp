@@ -96,6 +96,21 @@ TEST_F(SimCanScheduleTest, AFloodComesFromNoNodeAtItsRateUntilItsEnd) {
   EXPECT_EQ(wire.counters().flood_frames, 10U);  // frames, each heard by every node
 }
 
+TEST_F(SimCanScheduleTest, AFloodStartsAtItsStartTime) {
+  ASSERT_TRUE(wire.start_flood({.id = 0x100, .period_ns = 1000, .start_ns = 5000, .until_ns = 8000})
+                  .has_value());
+  clock.set_ns(4999);
+  EXPECT_EQ(received(gimbal), 0);
+  clock.set_ns(9000);
+  std::uint64_t first = 0;
+  int n = 0;
+  while (auto f = gimbal.receive()) {
+    first = n++ == 0 ? f->rx_time_ns : first;
+  }
+  EXPECT_EQ(n, 3);  // 5, 6, 7 us
+  EXPECT_EQ(first, 5000U);
+}
+
 TEST_F(SimCanScheduleTest, AFloodPassesTheFiltersOfEachNode) {
   const hal::CanFilter only_0x120{0x120, 0x7FF, false};
   ASSERT_TRUE(gimbal.set_filters({&only_0x120, 1}).has_value());
@@ -107,11 +122,10 @@ TEST_F(SimCanScheduleTest, AFloodPassesTheFiltersOfEachNode) {
 
 TEST_F(SimCanScheduleTest, AtMostEightFloodsAndBadFloodsAreRefused) {
   for (std::size_t i = 0; i < SimCanWire::kMaxFloods; ++i) {
-    ASSERT_TRUE(wire.start_flood({.id = 0x300, .period_ns = 1000, .until_ns = 1000}).has_value());
+    ASSERT_TRUE(wire.start_flood({.id = 0x300, .period_ns = 1000, .until_ns = 4000}).has_value());
   }
-  EXPECT_FALSE(wire.start_flood({.id = 0x300, .period_ns = 1000, .until_ns = 1000}).has_value());
-  clock.set_ns(5000);
-  (void)received(gimbal);  // the floods are over: their places are free
+  EXPECT_FALSE(wire.start_flood({.id = 0x300, .period_ns = 1000, .until_ns = 4000}).has_value());
+  clock.set_ns(5000);  // the floods are over: their places are free
   EXPECT_TRUE(wire.start_flood({.id = 0x300, .period_ns = 1000, .until_ns = 9000}).has_value());
   EXPECT_FALSE(wire.start_flood({.id = 0x300, .period_ns = 0, .until_ns = 9000}).has_value());
   EXPECT_FALSE(

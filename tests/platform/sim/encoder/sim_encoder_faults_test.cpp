@@ -45,6 +45,25 @@ TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {
   EXPECT_EQ(s.pending_faults(), 0U);
 }
 
+TEST(SimEncoderFaults, APairSpansStepsWhenTheJointMovesSlowly) {
+  SimEncoderSource s(one_channel(10, false));
+  s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
+  s.inject_simultaneous(0, 1);
+  s.advance(1000, counts_to_rad(1.5, 10));  // one edge (B at 500 ns): held back
+  EXPECT_TRUE(drain(s).empty());
+  EXPECT_TRUE(*s.read_line(1));  // the line did change
+  EXPECT_EQ(s.pending_faults(), 1U);
+  s.advance(2000, counts_to_rad(2.5, 10));  // the A edge at 1500 ns: both go out then
+  const auto ev = drain(s);
+  ASSERT_EQ(ev.size(), 2U);
+  EXPECT_EQ(ev[0].line, 1);
+  EXPECT_EQ(ev[0].edge, hal::Edge::kRising);
+  EXPECT_EQ(ev[0].time_ns, 1500U);
+  EXPECT_EQ(ev[1].line, 0);
+  EXPECT_EQ(ev[1].time_ns, 1500U);
+  EXPECT_EQ(s.pending_faults(), 0U);
+}
+
 TEST(SimEncoderFaults, ASuppressedIndexChangesTheLineButQueuesNothing) {
   SimEncoderSource s(one_channel(10));
   s.reset(0, std::array<double, 1>{counts_to_rad(-0.5, 10)});

@@ -78,10 +78,11 @@ TEST_F(SimInsNodeTest, AFrozenCounterIsARepeatUntilItMovesAgain) {
   EXPECT_EQ(a1().repeated_counter, 2U);
   EXPECT_EQ(rx.counters().repeated_counter, 8U);  // all four messages
   node.freeze_counters(false);
-  send_one();  // counter 1 once more (the frozen value is sent, then it moves)
-  send_one();  // counter 2
-  EXPECT_EQ(a1().repeated_counter, 3U);
-  EXPECT_EQ(a1().accepted, 3U);
+  send_one();  // counter 2: on from the frozen value
+  send_one();  // counter 3
+  EXPECT_EQ(a1().repeated_counter, 2U);
+  EXPECT_EQ(a1().accepted, 4U);
+  EXPECT_EQ(a1().accepted_after_gap, 0U);
 }
 
 }  // namespace

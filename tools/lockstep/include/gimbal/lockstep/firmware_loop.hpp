@@ -9,7 +9,9 @@
 // which it first enables the amplifiers (ALIGN) is scenario t = 0; the first INS message then
 // aligns the estimator and the firmware enters STABILIZE. The run fails when the firmware does
 // not enable the amplifiers within kMaxBootTicks, or when the plant or the estimate diverges.
-// Host-only.
+// Faults: the config's [faults] schedule and the FirmwareFaultPlan (turned into schedule
+// events, after the config's) go to one FaultInjector, applied before every scenario tick;
+// the CPU stalls through the board's SimCpu. Host-only.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +23,7 @@
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/firmware/app/firmware.hpp"
 #include "gimbal/firmware/recording/frame_queue.hpp"
+#include "gimbal/lockstep/fault_injector.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/scenario/config.hpp"
 
@@ -33,7 +36,8 @@ inline constexpr std::uint64_t kMaxBootTicks = 4000;
 [[nodiscard]] fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config,
                                                      const SimBoard& board);
 
-/// Faults at scenario times (each applies before the first tick at or after its time).
+/// Faults at scenario times (each applies before the first tick at or after its time): the
+/// older way to give a few faults in code; the same as these sim::FaultSchedule events.
 struct FirmwareFaultPlan {
   std::vector<double> dtg_crc_error_s;   ///< one DTG frame with a corrupted CRC each
   std::vector<double> ins_frame_drop_s;  ///< the next INS_Attitude1 frame is lost
@@ -44,9 +48,16 @@ struct FirmwareFaultPlan {
   std::vector<Silence> ins_silences;  ///< the INS sends nothing in [from, to)
 };
 
+/// The plan as schedule events: dtg_crc (count 1), can_drop of INS_Attitude1 (count 1),
+/// ins_silence (duration to - from; none for an empty interval).
+[[nodiscard]] sim::FaultSchedule to_schedule(const FirmwareFaultPlan& plan);
+
 /// Called after every scenario tick (t_s, the firmware, the board): tests send commands on
 /// board.host_can() and look at the firmware's state here.
 using TickHook = std::function<void(double, const fw::Firmware&, SimBoard&)>;
+/// As TickHook, with the fault injector (what it applied, whether something is active), after
+/// the TickHook.
+using FaultHook = std::function<void(double, const fw::Firmware&, SimBoard&, const FaultInjector&)>;
 
 /// Records the firmware's CAN traffic (gimbal-sim --record): with a queue, the firmware talks
 /// through a RecordingCanBus that copies every frame into it; after_tick runs after every tick,
@@ -67,12 +78,13 @@ struct FirmwareRunOutput {
   fw::Mode final_mode = fw::Mode::kBoot;
   std::uint64_t boot_ticks = 0;  ///< ticks before scenario t = 0
   std::uint64_t ins_samples_sent = 0;
-  double aligned_at_s = -1.0;  ///< scenario time of the first STABILIZE, -1 if never
+  double aligned_at_s = -1.0;    ///< scenario time of the first STABILIZE, -1 if never
+  FaultCounts faults_applied{};  ///< schedule events applied, by kind
 };
 
 [[nodiscard]] std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const loop::RunOptions& options = {},
     const FirmwareFaultPlan& faults = {}, const TickHook& hook = {},
-    const CanRecording& recording = {});
+    const CanRecording& recording = {}, const FaultHook& fault_hook = {});
 
 }  // namespace gimbal::lockstep

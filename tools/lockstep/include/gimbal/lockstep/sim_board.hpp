@@ -39,6 +39,7 @@
 #include "gimbal/hal/tick_waiter.hpp"
 #include "gimbal/plant/gimbal_dynamics.hpp"
 #include "gimbal/platform/sim/sim_clock.hpp"
+#include "gimbal/platform/sim/sim_cpu.hpp"
 #include "gimbal/platform/sim/sim_dtg_device.hpp"
 #include "gimbal/platform/sim/sim_encoder_source.hpp"
 #include "gimbal/platform/sim/sim_ins_node.hpp"
@@ -108,6 +109,11 @@ class SimBoard final : public platform::sim::SimWorld {
   [[nodiscard]] sim::can::SimCanNode& host_can() { return *host_port_; }
   [[nodiscard]] sim::can::SimCanWire& wire() { return *wire_; }
   [[nodiscard]] bool has_can() const { return wire_ != nullptr; }
+  /// The INS node (null before start_scenario() and with Can::kExternal), for its faults.
+  [[nodiscard]] platform::sim::SimInsNode* ins_node() { return ins_node_ ? &*ins_node_ : nullptr; }
+  /// The processor's stalls (lock-step: the runner's SimTickWaiter consults it).
+  [[nodiscard]] platform::sim::SimCpu& cpu() { return cpu_; }
+  [[nodiscard]] const platform::sim::SimCpu& cpu() const { return cpu_; }
 
   /// Driver settings that match these devices (ODR, filter; encoder lines and offsets).
   [[nodiscard]] const drivers::dtg::DtgDriverConfig& dtg_driver_config() const { return dtg_cfg_; }
@@ -155,6 +161,7 @@ class SimBoard final : public platform::sim::SimWorld {
   EncoderSetup enc_setup_;
 
   platform::sim::SimClock clock_{0};
+  platform::sim::SimCpu cpu_;
   platform::sim::SimDtgDevice dtg_;
   platform::sim::SimEncoderSource encoders_;
   platform::sim::SimTorqueOutput torque_;

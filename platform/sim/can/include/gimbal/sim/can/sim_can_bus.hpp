@@ -18,7 +18,8 @@
 //   time; state() reports, it does not restart); while bus-off the node neither sends nor
 //   receives.
 // - Flood (a babbling node): start_flood() puts a frame of the flood's identifier on the wire
-//   every period_ns from now until until_ns, from no attached node, so every node receives
+//   every period_ns from start_ns (now, if earlier) until until_ns, from no attached node, so
+//   every node receives
 //   them through its filters (in time order with the other frames). The wire models neither
 //   arbitration nor bandwidth: a flood the gimbal's filters refuse does not delay its frames.
 // No heap: fixed-capacity arrays.
@@ -62,6 +63,7 @@ struct Flood {
   std::uint32_t id = 0;
   bool extended = false;
   std::uint64_t period_ns = 1'000'000;  ///< > 0
+  std::uint64_t start_ns = 0;           ///< the first frame's time (now, if earlier)
   std::uint64_t until_ns = 0;           ///< no frame at or after this clock time
   std::uint8_t dlc = 8;
   std::array<std::uint8_t, 8> data{};
@@ -86,7 +88,8 @@ class SimCanWire {
   void clear_faults() { rule_count_ = 0; }
   /// Rules not yet spent.
   [[nodiscard]] std::size_t pending_rules() const { return rule_count_; }
-  /// kInvalidArgument when kMaxFloods floods run, the period is 0 or the DLC above 8.
+  /// kInvalidArgument when kMaxFloods floods run, the period is 0 or the DLC above 8 (floods
+  /// whose end has passed free their places).
   [[nodiscard]] hal::Status start_flood(const Flood& flood);
   /// Floods that still have frames to send (at now_ns()).
   [[nodiscard]] std::size_t floods_active();

@@ -17,8 +17,9 @@
 // Faults (each applies to the next advance() call, then is spent):
 // - inject_glitch(ch, line, width_ns, delay_ns): a spurious pulse (two edges) delay_ns after
 //   the step's start (default: mid-step).
-// - inject_simultaneous(ch, n): the next n pairs of an A edge and a B edge of ch in one step
-//   get one timestamp each (armed until spent, across steps).
+// - inject_simultaneous(ch, n): n times, an A/B edge of ch is held back and queued with the
+//   timestamp of the next A/B edge of ch, just before it (however many steps later): both
+//   lines change at once, an illegal transition (on a reversal, the same line twice at once).
 // - drop_edges(ch, n): the next n A/B edges of ch change the line but queue no event.
 // - inject_storm(ch, line, pulses, period_ns): pulses spurious pulses from the step start.
 // - suppress_index(ch, n): the next n index pulses of ch (rising and falling edge) change the
@@ -113,7 +114,9 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
     bool toggle;  ///< injected: flips the line
     bool dropped;
     std::size_t ch;
-    bool ab;  ///< an A or B edge of the disk
+    bool ab;               ///< an A or B edge of the disk
+    bool hold = false;     ///< held back for a simultaneous pair
+    bool release = false;  ///< the held edge of its channel goes out just before this one
   };
 
   std::expected<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override;
@@ -136,6 +139,8 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   std::vector<StepEdge> step_;
   std::vector<Pulse> pulses_;
   std::vector<std::uint32_t> simultaneous_;  ///< per channel, pairs still to merge
+  std::vector<bool> holding_;                ///< per channel, an edge held back for its pair
+  std::vector<hal::EdgeEvent> held_;         ///< per channel, that edge
   std::vector<std::uint32_t> drop_;          ///< per channel, edges still to drop
   std::vector<std::uint64_t> index_drop_;    ///< per channel, index edges still to suppress
   std::uint32_t storm_run_ = 0;

@@ -12,7 +12,7 @@
 // Faults: on the bus (SimCanWire fault rules: drop, delay, corrupt, duplicate), and in the
 // node itself: set_time_tag_lag_us() tags every frame older than its sample by the lag (stale
 // time tags: the INS clock lags); freeze_counters() makes every message repeat the rolling
-// counter it had when frozen, until unfrozen (then each goes on from there).
+// counter it had when frozen, until unfrozen (then each goes on with the next value).
 #pragma once
 
 #include <array>
@@ -76,7 +76,8 @@ class SimInsNode {
 
   hal::CanBus& bus_;
   SimInsNodeConfig config_;
-  std::array<std::uint8_t, InsMessages::kSize> counters_of_{};  ///< rolling counter per message
+  std::array<std::uint8_t, InsMessages::kSize> counters_of_{};  ///< next rolling counter
+  std::array<bool, InsMessages::kSize> repeated_{};             ///< counter held by a freeze
   std::uint64_t lag_us_ = 0;
   bool frozen_ = false;
   SimInsNodeCounters counters_{};

@@ -1,0 +1,193 @@
+// Every kind of the fault schedule through the whole firmware in lock-step (config [faults] ->
+// FaultInjector -> the simulated devices -> the drivers): each shows in the counters of the
+// part that must see it. And the plan of 100 INS drops that used to stop the run with "too
+// many fault rules" (issue 13) now runs.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/lockstep/firmware_loop.hpp"
+
+namespace gimbal::lockstep {
+namespace {
+
+using sim::FaultEvent;
+using sim::FaultJoint;
+using sim::FaultKind;
+namespace enc = drivers::encoder;
+
+/// What the drivers and the wire counted, at the run's last tick.
+struct Seen {
+  drivers::dtg::DtgHealth dtg{};
+  enc::DriverCounters encoders{};
+  std::array<enc::ChannelCounters, 3> channel{};
+  sim::can::WireCounters wire{};
+  drivers::can::RxCounters rx{};
+};
+
+struct Outcome {
+  FirmwareRunOutput out;
+  Seen seen;
+};
+
+Outcome run_with(const std::vector<FaultEvent>& events, double duration_s = 1.0) {
+  sim::SimConfig c = sim::default_config();
+  c.scenario.duration_s = duration_s;
+  c.faults.events = events;
+  Outcome r;
+  auto hook = [&r](double, const fw::Firmware& f, SimBoard& b, const FaultInjector&) {
+    if (const drivers::dtg::DtgDriver* dtg = f.dtg()) {
+      r.seen.dtg = dtg->health();
+    }
+    if (const enc::EncoderDriver* e = f.encoders()) {
+      r.seen.encoders = e->counters();
+      for (std::size_t j = 0; j < 3; ++j) {
+        r.seen.channel[j] = e->counters(static_cast<enc::Joint>(j));
+      }
+    }
+    r.seen.wire = b.wire().counters();
+    r.seen.rx = f.receiver().counters();
+  };
+  auto out = run_closed_loop_through_firmware(c, {}, {}, {}, {}, hook);
+  EXPECT_TRUE(out.has_value()) << out.error();
+  if (out) {
+    r.out = *out;
+    EXPECT_EQ(r.out.faults_applied[static_cast<std::size_t>(events.front().kind)], events.size());
+  }
+  return r;
+}
+
+const enc::ChannelCounters& channel(const Outcome& r, FaultJoint j) {
+  return r.seen.channel[static_cast<std::size_t>(j)];
+}
+
+TEST(FaultScheduleRun, DtgFramesReachTheDriversChecks) {
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kDtgCrc, .count = 3}}).seen.dtg.crc_errors,
+            3U);
+  const Outcome glitch = run_with({{.time_s = 0.5, .kind = FaultKind::kDtgGlitch, .count = 3}});
+  EXPECT_EQ(glitch.seen.dtg.crc_errors + glitch.seen.dtg.marker_errors, 3U);
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kDtgAllZero, .count = 2}})
+                .seen.dtg.all_zero_frames,
+            2U);
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kDtgAllOne, .count = 2}})
+                .seen.dtg.all_one_frames,
+            2U);
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kDtgRepeat, .count = 2}})
+                .seen.dtg.repeated_samples,
+            2U);
+  EXPECT_EQ(
+      run_with({{.time_s = 0.5, .kind = FaultKind::kDtgDrop, .count = 3}}).seen.dtg.skipped_samples,
+      3U);
+  // Stuck for 2 ms: the transfers at 0.5, 0.5005, 0.501 and 0.5015 s repeat the last frame.
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kDtgStuck, .duration_s = 0.002}})
+                .seen.dtg.repeated_samples,
+            4U);
+}
+
+TEST(FaultScheduleRun, EncoderEdgesReachTheDecoder) {
+  const Outcome glitch = run_with({{.time_s = 0.5,
+                                    .kind = FaultKind::kEncoderGlitch,
+                                    .count = 3,
+                                    .joint = FaultJoint::kAzimuth,
+                                    .width_s = 0.5e-6}});  // inside the 1-us glitch filter
+  EXPECT_EQ(channel(glitch, FaultJoint::kAzimuth).glitches, 3U);
+  const Outcome illegal = run_with(
+      {{.time_s = 0.5, .kind = FaultKind::kEncoderIllegal, .joint = FaultJoint::kElevation}});
+  EXPECT_EQ(channel(illegal, FaultJoint::kElevation).illegal_both_lines, 1U);
+  const Outcome storm = run_with({{.time_s = 0.5, .kind = FaultKind::kEncoderStorm}});
+  EXPECT_EQ(channel(storm, FaultJoint::kBase).storms, 1U);
+  const Outcome lost = run_with(
+      {{.time_s = 0.5, .kind = FaultKind::kEncoderLostEdges, .joint = FaultJoint::kAzimuth}});
+  EXPECT_GE(channel(lost, FaultJoint::kAzimuth).illegal_no_change, 1U);
+  // The simulated board's encoders have no index: a spurious pulse is on a line no encoder
+  // uses (both its edges counted), a missing one changes nothing.
+  EXPECT_EQ(run_with({{.time_s = 0.5, .kind = FaultKind::kEncoderIndexSpurious}})
+                .seen.encoders.unknown_line_events,
+            2U);
+  const Outcome missing = run_with({{.time_s = 0.5, .kind = FaultKind::kEncoderIndexMissing}});
+  EXPECT_EQ(missing.seen.encoders.unknown_line_events, 0U);
+  EXPECT_EQ(missing.out.health.encoder_fault_events, 0U);
+}
+
+TEST(FaultScheduleRun, CanFaultsReachTheReceiver) {
+  const Outcome drop =
+      run_with({{.time_s = 0.2, .kind = FaultKind::kCanDrop, .count = 100, .can_id = 0x100}});
+  EXPECT_EQ(drop.seen.wire.dropped, 100U);
+  const Outcome late = run_with({{.time_s = 0.5,
+                                  .kind = FaultKind::kCanDelay,
+                                  .count = 3,
+                                  .can_id = 0x101,
+                                  .delay_s = 0.08}});
+  // Each late frame is refused: by its counter, which 16 newer frames of its message passed (a
+  // repeat or a jump modulo 15), or by its age, 30 ms over the limit. A jump moves the
+  // receiver's reference, which may cost the next frame in sequence (docs/protocols/can.md).
+  const std::uint32_t late_refused =
+      late.seen.rx.repeated_counter + late.seen.rx.counter_jump + late.seen.rx.stale;
+  EXPECT_EQ(late.seen.rx.rejected(), late_refused);
+  EXPECT_GE(late_refused, 3U);
+  EXPECT_LE(late_refused, 6U);
+  const Outcome bad = run_with({{.time_s = 0.5,
+                                 .kind = FaultKind::kCanCorrupt,
+                                 .count = 2,
+                                 .can_id = 0x102,
+                                 .byte_index = 5,
+                                 .xor_mask = 0x40}});
+  EXPECT_EQ(bad.seen.rx.bad_crc, 2U);
+  const Outcome twice =
+      run_with({{.time_s = 0.5, .kind = FaultKind::kCanDuplicate, .count = 2, .can_id = 0x103}});
+  EXPECT_EQ(twice.seen.rx.repeated_counter, 2U);
+  // 8 kHz of INS_Attitude1 identifiers with a zero payload for 0.1 s: 800 frames, each refused.
+  const Outcome flood = run_with(
+      {{.time_s = 0.5, .kind = FaultKind::kCanFlood, .duration_s = 0.1, .rate_hz = 8000.0}});
+  EXPECT_EQ(flood.seen.wire.flood_frames, 800U);
+  EXPECT_EQ(flood.seen.rx.bad_crc, 800U);
+  const Outcome off = run_with({{.time_s = 0.3, .kind = FaultKind::kCanBusOff, .duration_s = 0.3}});
+  EXPECT_EQ(off.out.health.bus_off_events, 1U);
+  EXPECT_GE(off.out.health.ins_silent_events, 1U);  // 300 ms without INS frames
+  EXPECT_EQ(off.out.final_mode, fw::Mode::kStabilize);
+}
+
+TEST(FaultScheduleRun, InsFaultsReachTheReceiverAndTheHealthMonitor) {
+  const Outcome silent =
+      run_with({{.time_s = 0.3, .kind = FaultKind::kInsSilence, .duration_s = 0.3}});
+  EXPECT_EQ(silent.out.health.ins_silent_events, 1U);
+  // 0.2 s of 200-Hz samples, four time-tagged frames each, 80 ms old: every one stale.
+  const Outcome stale =
+      run_with({{.time_s = 0.5, .kind = FaultKind::kInsStale, .duration_s = 0.2, .age_s = 0.08}});
+  EXPECT_EQ(stale.seen.rx.stale, 160U);
+  // 0.1 s frozen: 20 samples, each message's counter repeated after the first; then on.
+  const Outcome frozen =
+      run_with({{.time_s = 0.5, .kind = FaultKind::kInsFrozenCounter, .duration_s = 0.1}});
+  EXPECT_EQ(frozen.seen.rx.repeated_counter, 4U * 19U);
+  EXPECT_EQ(frozen.seen.rx.counter_jump, 0U);
+  EXPECT_EQ(frozen.seen.rx.accepted_after_gap, 0U);
+}
+
+TEST(FaultScheduleRun, CpuStallsAreMissedDeadlinesForTheScheduler) {
+  const Outcome r =
+      run_with({{.time_s = 0.5, .kind = FaultKind::kCpuStall, .count = 3, .stall_s = 0.002}});
+  // Each stalled tick wakes 2 ms late and overruns; the grid skips 3 ticks after each.
+  EXPECT_EQ(r.out.scheduler.overruns, 3U);
+  EXPECT_EQ(r.out.scheduler.skipped_ticks, 9U);
+  EXPECT_EQ(r.out.scheduler.max_consecutive_overruns, 3U);
+}
+
+TEST(FaultScheduleRun, AHundredInsDropsRunWhereTheyStoppedTheRunBefore) {
+  FirmwareFaultPlan plan;
+  for (int i = 0; i < 100; ++i) {
+    plan.ins_frame_drop_s.push_back(0.1 + 0.05 * i);  // 100 separate drops over 5 s
+  }
+  sim::SimConfig c = sim::default_config();
+  c.scenario.duration_s = 5.5;
+  auto r = run_closed_loop_through_firmware(c, {}, plan);
+  ASSERT_TRUE(r.has_value()) << r.error();
+  EXPECT_EQ(r->can_rx.frames_lost, 100U);
+  EXPECT_EQ(r->faults_applied[static_cast<std::size_t>(FaultKind::kCanDrop)], 100U);
+  EXPECT_EQ(r->final_mode, fw::Mode::kStabilize);
+}
+
+}  // namespace
+}  // namespace gimbal::lockstep
