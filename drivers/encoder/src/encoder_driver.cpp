@@ -202,6 +202,8 @@ void EncoderDriver::update_readings(bool read_ok) {
     r.count = ch.count();
     r.index_seen = ch.index_seen();
     r.fault_since_index = ch.fault_since_index();
+    r.referenced = ch.referenced();
+    r.uncertainty_counts = ch.uncertainty_counts();
     r.valid =
         state_ == State::kRun && read_ok && !r.storm && (!ch.config().has_index || ch.index_seen());
   }

@@ -9,7 +9,7 @@ namespace gimbal::drivers::encoder {
 
 void QuadratureChannel::start(std::uint8_t ab_state) {
   if (started_) {
-    fault();  // a restart means edges may have been missed
+    fault(kCountLost);  // a restart means edges may have been missed
   }
   state_ = ab_state & 3U;
   has_held_ = false;
@@ -73,11 +73,11 @@ void QuadratureChannel::finish_poll(std::uint64_t now_ns) {
   }
 }
 
-void QuadratureChannel::mark_fault() { fault(); }
+void QuadratureChannel::mark_fault() { fault(kCountLost); }
 
 void QuadratureChannel::mark_storm() {
   ++counters_.storms;
-  fault();
+  fault(kCountLost);
 }
 
 std::uint32_t QuadratureChannel::count() const {
@@ -115,13 +115,14 @@ void QuadratureChannel::apply_pair(const LineEdge& first, const LineEdge& second
   const auto changed = static_cast<std::uint8_t>(state_ ^ next);
   if (changed == 3U) {
     ++counters_.illegal_both_lines;
-    fault();
+    fault(kIllegalEdgeCounts);
     state_ = next;  // resynchronize to the lines; the two counts are lost, not guessed
     return;
   }
   // One or both edges left their line unchanged: each such edge is illegal on its own.
-  counters_.illegal_no_change += changed == 0U ? 2U : 1U;
-  fault();
+  const std::uint32_t illegal = changed == 0U ? 2U : 1U;
+  counters_.illegal_no_change += illegal;
+  fault(illegal * kIllegalEdgeCounts);
   if (changed != 0U) {
     count_step(transition(state_, next), second.time_ns);
     state_ = next;
@@ -132,7 +133,7 @@ void QuadratureChannel::apply_ab_state(std::uint8_t new_state, std::uint64_t tim
   const std::int8_t step = transition(state_, new_state);
   if (new_state == state_) {
     ++counters_.illegal_no_change;
-    fault();
+    fault(kIllegalEdgeCounts);
     return;
   }
   count_step(step, time_ns);  // one line changed: always +-1
@@ -167,20 +168,22 @@ void QuadratureChannel::apply_index(const LineEdge& edge) {
   if (!index_seen_) {
     index_seen_ = true;
     shift_position(-position_);
-    fault_since_index_ = false;
+    referenced_again();
     return;
   }
   if (std::llabs(error) > static_cast<std::int64_t>(config_.index_tolerance_counts)) {
     ++counters_.index_mismatches;
     if (config_.reindex_on_mismatch) {
       shift_position(-error);
-      fault_since_index_ = false;
+      referenced_again();
     } else {
+      // The index measured the count's error, and the count is kept: it is off by that much.
       fault_since_index_ = true;
+      uncertainty_counts_ = static_cast<std::uint32_t>(std::llabs(error));
     }
     return;
   }
-  fault_since_index_ = false;  // the count is confirmed by the index
+  referenced_again();  // the count is confirmed by the index
 }
 
 void QuadratureChannel::shift_position(std::int64_t delta) {
@@ -189,9 +192,16 @@ void QuadratureChannel::shift_position(std::int64_t delta) {
   ref_position_ += delta;
 }
 
-void QuadratureChannel::fault() {
+void QuadratureChannel::fault(std::uint32_t counts) {
   ++counters_.faults;
   fault_since_index_ = true;
+  uncertainty_counts_ =
+      counts >= kCountLost - uncertainty_counts_ ? kCountLost : uncertainty_counts_ + counts;
+}
+
+void QuadratureChannel::referenced_again() {
+  fault_since_index_ = false;
+  uncertainty_counts_ = 0;
 }
 
 }  // namespace gimbal::drivers::encoder

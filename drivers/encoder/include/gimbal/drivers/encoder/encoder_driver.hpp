@@ -13,6 +13,10 @@
 // - fault_since_index: a count may have been lost or invented since the last index that
 //   confirmed the count (illegal transition, storm, source overflow, restart). Cleared by the
 //   next consistent (or re-latched) index; without index by clear_fault().
+// - referenced: the count is known exactly (QuadratureChannel::referenced(): no uncertainty
+//   since the last reference and, with an index, the index seen); uncertainty_counts says by
+//   how much it may be off otherwise (kCountLost: unknown). A valid reading that is not
+//   referenced is a measured angle with an unknown offset: the firmware does not align on it.
 // - storm: this poll held more edges than the encoder's max speed allows over the poll window
 //   (plus storm_margin_edges). The edges are still decoded (a real overspeed keeps its count;
 //   noise mostly cancels), the storm is counted and the reading is not valid for this poll.
@@ -37,6 +41,8 @@ struct EncoderReading {
   bool valid = false;
   bool storm = false;
   bool fault_since_index = false;
+  bool referenced = false;
+  std::uint32_t uncertainty_counts = 0;
 };
 
 struct DriverCounters {

@@ -14,6 +14,13 @@
 // - The first index rising edge (in index_ab_state when gated) makes its cell count 0; later
 //   ones check count % counts_per_rev == 0 (within index_tolerance_counts): a mismatch is
 //   counted and, with reindex_on_mismatch, the count is re-latched to the index.
+// - The count's uncertainty (uncertainty_counts()): how far position_counts() may be from the
+//   truth since the last reference. Each illegal edge adds 2 counts (an edge pair missed
+//   between two edges the decoder saw); a storm, lost events (mark_fault()) or a restart make
+//   it kCountLost (unknown). An index that confirms or re-latches the count, or clear_fault(),
+//   sets it to 0; an index that finds the count off and does not re-latch sets it to the error
+//   it measured. referenced() is true while the count is known exactly: uncertainty 0 and,
+//   with an index, the index seen.
 // - finish_poll(now_ns) ends a poll: it applies held edges older than the pairing windows and
 //   updates the rate: counts between the last edge of the previous poll and the last edge of
 //   this one over their time difference; with no new edge the rate is bounded by one count
@@ -49,6 +56,11 @@ struct ChannelCounters {
   bool operator==(const ChannelCounters&) const = default;
 };
 
+/// uncertainty_counts() when the count is unknown (storm, lost events, restart).
+inline constexpr std::uint32_t kCountLost = 0xFFFF'FFFFU;
+/// The uncertainty an illegal edge adds: a pair of edges missed between two that were seen.
+inline constexpr std::uint32_t kIllegalEdgeCounts = 2;
+
 class QuadratureChannel {
  public:
   QuadratureChannel() = default;
@@ -62,8 +74,12 @@ class QuadratureChannel {
   /// Events of this encoder may have been lost (source overflow, storm, re-initialization).
   void mark_fault();
   void mark_storm();
-  /// Clears fault_since_index (for an encoder without index, after the integrator re-zeroed).
-  void clear_fault() { fault_since_index_ = false; }
+  /// Clears fault_since_index and the uncertainty (for an encoder without index, after the
+  /// integrator re-zeroed: the caller vouches for the count).
+  void clear_fault() {
+    fault_since_index_ = false;
+    uncertainty_counts_ = 0;
+  }
 
   [[nodiscard]] bool started() const { return started_; }
   [[nodiscard]] std::uint8_t ab_state() const { return state_; }
@@ -75,6 +91,12 @@ class QuadratureChannel {
   [[nodiscard]] double rate_rad_s() const;
   [[nodiscard]] bool index_seen() const { return index_seen_; }
   [[nodiscard]] bool fault_since_index() const { return fault_since_index_; }
+  /// Counts the count may be off by since the last reference; kCountLost when unknown.
+  [[nodiscard]] std::uint32_t uncertainty_counts() const { return uncertainty_counts_; }
+  /// The count is known exactly: no uncertainty and, with an index, the index seen.
+  [[nodiscard]] bool referenced() const {
+    return uncertainty_counts_ == 0 && (!config_.has_index || index_seen_);
+  }
   [[nodiscard]] const ChannelCounters& counters() const { return counters_; }
   [[nodiscard]] const EncoderConfig& config() const { return config_; }
 
@@ -85,7 +107,9 @@ class QuadratureChannel {
   void count_step(std::int8_t step, std::uint64_t time_ns);
   void apply_index(const LineEdge& edge);
   void shift_position(std::int64_t delta);
-  void fault();
+  /// A fault that leaves the count off by up to `counts` more (kCountLost: unknown).
+  void fault(std::uint32_t counts);
+  void referenced_again();
 
   EncoderConfig config_{};
   bool started_ = false;
@@ -93,6 +117,7 @@ class QuadratureChannel {
   std::int64_t position_ = 0;
   bool index_seen_ = false;
   bool fault_since_index_ = false;
+  std::uint32_t uncertainty_counts_ = 0;
   bool has_held_ = false;
   LineEdge held_{};
   // Rate: the last counted edge, and the reference (last counted edge of an earlier poll).
