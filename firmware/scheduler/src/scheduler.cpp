@@ -81,6 +81,9 @@ void Scheduler::start(std::uint64_t first_deadline_ns) {
 void Scheduler::clear_run_state() {
   counters_ = SchedulerCounters{};
   fatal_ = false;
+  stalled_now_ = false;
+  have_last_index_ = false;
+  last_index_ = 0;
   lateness_.set_bucket_width(config_.lateness_bucket_ns);
   for (std::size_t i = 0; i < task_count_; ++i) {
     slots_[i].exec.set_bucket_width(config_.exec_bucket_ns);
@@ -108,14 +111,24 @@ std::expected<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& 
     return std::unexpected(SchedulerError::kWaitFailed);
   }
   const std::uint64_t wake_ns = *woke;
-  lateness_.add(wake_ns > deadline_ns ? wake_ns - deadline_ns : 0);
+  const std::uint64_t late_ns = wake_ns > deadline_ns ? wake_ns - deadline_ns : 0;
+  lateness_.add(late_ns);
+  // A stall is judged at the wake-up, before the tasks: this tick's tasks see it.
+  stalled_now_ = config_.fatal_lateness_ns != 0 && late_ns > config_.fatal_lateness_ns;
+  if (stalled_now_) {
+    ++counters_.stalls;
+    fatal_ = true;
+  }
 
   const TickInfo tick{index, deadline_ns, wake_ns};
   std::uint64_t t_ns = clock.now_ns();
   for (std::size_t i = 0; i < task_count_; ++i) {
     Slot& slot = slots_[i];
-    if (index % slot.divider != slot.phase) {
+    if (!due(slot, index)) {
       continue;
+    }
+    if (index % slot.divider != slot.phase) {
+      ++counters_.late_task_runs;
     }
     slot.task->run(tick);
     const std::uint64_t end_ns = clock.now_ns();
@@ -126,6 +139,8 @@ std::expected<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& 
   const std::uint64_t finish_ns = t_ns;  // the clock read after the last task
   const std::uint64_t period = config_.base_period_ns;
   ++counters_.ticks;
+  last_index_ = index;
+  have_last_index_ = true;
 
   TickOutcome outcome{index, false, 0};
   if (finish_ns <= deadline_ns + period) {
@@ -143,8 +158,7 @@ std::expected<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& 
   if (counters_.consecutive_overruns > counters_.max_consecutive_overruns) {
     counters_.max_consecutive_overruns = counters_.consecutive_overruns;
   }
-  if (config_.fatal_consecutive_overruns != 0 &&
-      counters_.consecutive_overruns >= config_.fatal_consecutive_overruns) {
+  if (consecutive_fatal()) {
     fatal_ = true;
   }
 
@@ -181,6 +195,16 @@ std::expected<void, SchedulerError> Scheduler::run(hal::TickWaiter& waiter,
     }
   }
   return {};
+}
+
+bool Scheduler::due(const Slot& slot, std::uint64_t index) const {
+  if (!have_last_index_ || index <= last_index_) {
+    return index % slot.divider == slot.phase;
+  }
+  // Slot numbers of index and of the last tick (shifted by divider - phase so that no index
+  // below the phase goes negative): a new slot number means a slot lies in between.
+  const std::uint64_t shift = slot.divider - slot.phase;
+  return (index + shift) / slot.divider != (last_index_ + shift) / slot.divider;
 }
 
 const char* Scheduler::task_name(std::size_t i) const {

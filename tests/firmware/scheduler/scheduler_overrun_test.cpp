@@ -69,8 +69,10 @@ TEST(SchedulerOverrun, SkipDropsTheMissedDeadlinesAndStaysOnTheGrid) {
   EXPECT_TRUE(outcomes[2].overrun);
   EXPECT_EQ(outcomes[2].skipped, 3U);
   EXPECT_FALSE(outcomes[3].overrun);
-  // The 4-tick task keeps its place on the time grid: tick 4 was lost, tick 8 was not.
-  EXPECT_EQ(rig.slow.indices(), (U64s{0, 8}));
+  // The 4-tick task's slot 4 was skipped: it runs at the next tick (6), once, and then on its
+  // own grid again (8). A slot the grid will never reach again is not waited for.
+  EXPECT_EQ(rig.slow.indices(), (U64s{0, 6, 8}));
+  EXPECT_EQ(rig.sched.counters().late_task_runs, 1U);
   const auto& c = rig.sched.counters();
   EXPECT_EQ(c.ticks, 6U);
   EXPECT_EQ(c.overruns, 1U);
@@ -164,6 +166,61 @@ TEST(SchedulerOverrun, OverrunsThatAreNotConsecutiveDoNotLatch) {
   EXPECT_GT(rig.sched.counters().overruns, 5U);
   EXPECT_EQ(rig.sched.counters().max_consecutive_overruns, 1U);
   EXPECT_FALSE(rig.sched.fatal_overrun());
+}
+
+TEST(SchedulerOverrun, ManySkippedSlotsRunTheSlowTaskOnce) {
+  Rig rig(OverrunPolicy::kSkip);
+  rig.make_tick_cost(1, 10'500);  // tick 1 ends at 11500: slots 4 and 8 of the slow task skipped
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(rig.sched.run_once(rig.waiter, rig.clock).has_value());
+  }
+  EXPECT_EQ(rig.task.indices(), (U64s{0, 1, 12}));
+  EXPECT_EQ(rig.slow.indices(), (U64s{0, 12}));  // 12 is its own slot: no late run needed
+  EXPECT_EQ(rig.sched.counters().late_task_runs, 0U);
+}
+
+TEST(SchedulerStall, AWakeUpLaterThanTheLimitIsAStallSeenByThatTicksTasks) {
+  FakeClock clock;
+  FakeWaiter waiter{clock};
+  Scheduler sched;
+  SchedulerConfig c;
+  c.base_period_ns = 1000;
+  c.fatal_lateness_ns = 5000;
+  ASSERT_TRUE(sched.configure(c, waiter.min_period_ns()).has_value());
+  bool seen_in_task = false;
+  struct Probe final : gimbal::fw::Task {
+    Scheduler* s = nullptr;
+    bool* seen = nullptr;
+    void run(const TickInfo&) override { *seen = *seen || s->stalled(); }
+  } probe;
+  probe.s = &sched;
+  probe.seen = &seen_in_task;
+  ASSERT_TRUE(sched.add_task(probe, TaskSpec{"probe"}).has_value());
+  sched.start(0);
+  waiter.latency_ns = 5000;  // at the limit: not a stall
+  ASSERT_TRUE(sched.run_once(waiter, clock).has_value());
+  EXPECT_FALSE(sched.stalled());
+  EXPECT_FALSE(seen_in_task);
+  waiter.latency_ns = 5001;
+  ASSERT_TRUE(sched.run_once(waiter, clock).has_value());
+  EXPECT_TRUE(seen_in_task);
+  EXPECT_TRUE(sched.fatal_overrun());
+  EXPECT_EQ(sched.counters().stalls, 1U);
+  waiter.latency_ns = 0;
+  ASSERT_TRUE(sched.run_once(waiter, clock).has_value());
+  EXPECT_FALSE(sched.stalled());       // live: the loop keeps time again
+  EXPECT_TRUE(sched.fatal_overrun());  // latched until start()
+}
+
+TEST(SchedulerStall, TheConsecutiveVerdictIsLiveToo) {
+  Rig rig(OverrunPolicy::kSkip, 3);
+  rig.task.cost_of = [](const TickInfo& t) -> std::uint64_t { return t.index < 8 ? 1500 : 100; };
+  std::vector<bool> stalled;
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_TRUE(rig.sched.run_once(rig.waiter, rig.clock).has_value());
+    stalled.push_back(rig.sched.stalled());
+  }
+  EXPECT_EQ(stalled, (std::vector<bool>{false, false, true, true, false, false}));
 }
 
 }  // namespace

@@ -2,13 +2,18 @@
 // (docs/firmware/scheduler.md).
 //
 // - One base period; tick k's deadline is first_deadline_ns + k * base_period_ns (the grid).
-// - A task runs at the ticks whose index satisfies index % divider == phase; in a tick the
-//   tasks run in registration order.
+// - A task's slots are the indices with index % divider == phase. A task runs at a tick whose
+//   index is one of its slots, or, after the policy skipped ticks, at the first tick after a
+//   skipped slot (once, however many of its slots were skipped): a slow task (health, the
+//   estimator) never waits for a slot the grid will not reach. In a tick the tasks run in
+//   registration order.
 // - Each tick: wait for the deadline (hal::TickWaiter), record the lateness (wake - deadline),
 //   run the due tasks, timing each with the injected clock. The tick overruns when the clock
 //   read after its last task is later than the next tick's deadline; OverrunPolicy says what
-//   happens next. fatal_overrun() latches once fatal_consecutive_overruns overruns happen in a
-//   row (the firmware turns it into SAFE).
+//   happens next. The stall verdict is live (stalled()): true while the last
+//   fatal_consecutive_overruns ticks all overran, and during a tick that woke more than
+//   fatal_lateness_ns after its deadline (set before its tasks run, so they see it); the
+//   firmware turns it into SAFE. fatal_overrun() latches the first verdict until start().
 // Portable core: no heap, no exceptions, no clock reads other than the injected clock.
 #pragma once
 
@@ -38,6 +43,7 @@ struct SchedulerConfig {
   std::uint64_t base_period_ns = 500'000;
   OverrunPolicy policy = OverrunPolicy::kSkip;
   std::uint32_t fatal_consecutive_overruns = 10;  ///< 0 = never fatal
+  std::uint64_t fatal_lateness_ns = 0;            ///< a wake-up this late is a stall; 0 = never
   std::uint64_t exec_bucket_ns = 100;             ///< histogram bucket of the task times
   std::uint64_t lateness_bucket_ns = 1000;        ///< histogram bucket of the lateness
 };
@@ -74,9 +80,11 @@ enum class SchedulerError : std::uint8_t {
 [[nodiscard]] const char* to_string(SchedulerError e);
 
 struct SchedulerCounters {
-  std::uint64_t ticks = 0;          ///< ticks run
-  std::uint64_t overruns = 0;       ///< ticks that finished after the next deadline
-  std::uint64_t skipped_ticks = 0;  ///< grid ticks dropped by kSkip
+  std::uint64_t ticks = 0;           ///< ticks run
+  std::uint64_t overruns = 0;        ///< ticks that finished after the next deadline
+  std::uint64_t skipped_ticks = 0;   ///< grid ticks dropped by kSkip
+  std::uint64_t stalls = 0;          ///< ticks that woke more than fatal_lateness_ns late
+  std::uint64_t late_task_runs = 0;  ///< task runs moved to the tick after a skipped slot
   std::uint32_t consecutive_overruns = 0;
   std::uint32_t max_consecutive_overruns = 0;
 };
@@ -119,7 +127,10 @@ class Scheduler {
   /// wake_ns - deadline_ns of every tick (0 if the waiter woke early).
   [[nodiscard]] const TimingStats& lateness() const { return lateness_; }
   [[nodiscard]] const SchedulerCounters& counters() const { return counters_; }
-  /// Latched once consecutive_overruns reached fatal_consecutive_overruns (cleared by start()).
+  /// The live verdict: the last fatal_consecutive_overruns ticks all overran, or the current
+  /// (or last) tick woke more than fatal_lateness_ns late. Clears once a tick keeps time.
+  [[nodiscard]] bool stalled() const { return stalled_now_ || consecutive_fatal(); }
+  /// Latched at the first stalled() verdict (cleared by start()).
   [[nodiscard]] bool fatal_overrun() const { return fatal_; }
 
   /// Clears the timing statistics (lateness, task times, task run counts); keeps the counters,
@@ -142,11 +153,20 @@ class Scheduler {
   };
 
   void clear_run_state();
+  [[nodiscard]] bool consecutive_fatal() const {
+    return config_.fatal_consecutive_overruns != 0 &&
+           counters_.consecutive_overruns >= config_.fatal_consecutive_overruns;
+  }
+  /// A slot of the task (index % divider == phase) in (last_index_, index].
+  [[nodiscard]] bool due(const Slot& slot, std::uint64_t index) const;
 
   SchedulerConfig config_{};
   bool configured_ = false;
   bool started_ = false;
   bool fatal_ = false;
+  bool stalled_now_ = false;
+  bool have_last_index_ = false;
+  std::uint64_t last_index_ = 0;  ///< the index of the last tick run
   std::array<Slot, kMaxTasks> slots_{};
   std::size_t task_count_ = 0;
   TimingStats lateness_{};
