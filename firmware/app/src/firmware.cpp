@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "gimbal/control/linear_model.hpp"
@@ -118,6 +119,7 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   sc.base_period_ns = inner_period_ns_;
   sc.policy = config_.overrun_policy;
   sc.fatal_consecutive_overruns = config_.fatal_consecutive_overruns;
+  sc.fatal_lateness_ns = config_.fatal_tick_lateness_ns;
   scheduler_ = Scheduler{};
   if (!scheduler_.configure(sc, min_period_ns)) {
     return std::unexpected(StartError::kScheduler);
@@ -190,9 +192,12 @@ void Firmware::inner_task(const TickInfo& tick) {
                     .encoders_valid = inner_.encoders_valid,
                     .torque_sat_az = inner_.saturated_a,
                     .torque_sat_el = inner_.saturated_e,
-                    .drivers_ready = drivers_up_});
+                    .drivers_ready = drivers_up_,
+                    .encoders_referenced = inner_.encoders_referenced,
+                    .encoder_uncertainty_rad = inner_.encoder_uncertainty_rad,
+                    .loop_stalled = scheduler_.stalled()});
   modes_.step(mode_conditions(), now_ns);
-  apply_mode_outputs(now_ns);
+  apply_mode_outputs();
 }
 
 void Firmware::read_can() {
@@ -294,6 +299,20 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
     const enc::EncoderReading& ra = encoders_->reading(enc::Joint::kAzimuth);
     const enc::EncoderReading& re = encoders_->reading(enc::Joint::kElevation);
     valid = rt.valid && ra.valid && re.valid;
+    bool referenced = true;
+    double uncertainty_rad = 0.0;
+    for (std::size_t i = 0; i < enc::kEncoderCount; ++i) {
+      const enc::EncoderReading& r = encoders_->reading(static_cast<enc::Joint>(i));
+      referenced = referenced && r.referenced;
+      const double count_rad = 2.0 * std::numbers::pi /
+                               static_cast<double>(config_.encoders.encoders[i].counts_per_rev());
+      uncertainty_rad =
+          std::max(uncertainty_rad, r.uncertainty_counts == enc::kCountLost
+                                        ? std::numeric_limits<double>::infinity()
+                                        : static_cast<double>(r.uncertainty_counts) * count_rad);
+    }
+    inner_.encoders_referenced = referenced;
+    inner_.encoder_uncertainty_rad = uncertainty_rad;
     if (valid) {
       const std::array<double, 3> wrapped = {rt.angle_rad, ra.angle_rad, re.angle_rad};
       std::array<double, 3> cont{};
@@ -422,13 +441,13 @@ ModeConditions Firmware::mode_conditions() const {
   c.drivers_ready =
       dtg_ && dtg_->running() && encoders_ && encoders_->initialized() && have_encoders_;
   c.ins_healthy = have_ins_ && !health_.reactions().estimator_coast;  // live, not the held flag
-  c.encoders_healthy = inner_.encoders_valid;
+  c.encoders_healthy = inner_.encoders_valid && inner_.encoders_referenced;
   c.estimator_aligned = estimator_.aligned() && !align_requested_;
   c.fatal_fault = health_.reactions().fatal;
   return c;
 }
 
-void Firmware::apply_mode_outputs(std::uint64_t now_ns) {
+void Firmware::apply_mode_outputs() {
   const ModeOutputs out = modes_.outputs();
   if (out.request_align) {
     align_requested_ = true;
@@ -438,15 +457,16 @@ void Firmware::apply_mode_outputs(std::uint64_t now_ns) {
     ++counters_.bias_resets;
   }
   if (out.request_driver_restart) {
-    restart_drivers(now_ns);
+    restart_drivers();
   }
 }
 
-void Firmware::restart_drivers(std::uint64_t now_ns) {
+void Firmware::restart_drivers() {
+  // The DTG starts again from reset. The encoder driver is never rebuilt after start(): it
+  // re-initializes itself after read errors, and a new one would count from the power-on
+  // offset, wherever the joints are now (incremental encoders; without an index nothing would
+  // ever correct it). Its counts, and their uncertainty, go on.
   dtg_.emplace(dev_.dtg_spi, config_.dtg);
-  encoders_.emplace(dev_.encoder_edges, config_.encoders);
-  (void)encoders_->init(now_ns);  // a failure shows as invalid readings, then SAFE again
-  have_encoders_ = false;
   drivers_up_ = false;
   inner_.dtg_consecutive_invalid = 0;
   inner_.encoder_consecutive_invalid = 0;
@@ -474,7 +494,7 @@ void Firmware::estimator_task(const TickInfo& tick) {
 
   if (align_requested_ || !estimator_.aligned()) {
     // ALIGN: the newest usable sample and the encoders of now.
-    if (ins_queue_size_ > 0 && inner_.encoders_valid && !coast) {
+    if (ins_queue_size_ > 0 && inner_.encoders_valid && inner_.encoders_referenced && !coast) {
       const can::InsSample& s = ins_queue_[ins_queue_size_ - 1];
       if (estimator_.align(now_ns, {s.roll_rad, s.pitch_rad, s.heading_rad}, inner_.encoders) ==
           est::EkfStatus::kOk) {
@@ -485,6 +505,11 @@ void Firmware::estimator_task(const TickInfo& tick) {
         fused_rx_ns = s.rx_time_us * 1000U;
       }
     }
+    ins_queue_size_ = 0;
+  } else if (!inner_.encoders_referenced) {
+    // A joint angle that may be off: the measurement (INS and encoders) would pull the attitude
+    // by it. Start again once the counts are referenced (an index), never fuse on them.
+    align_requested_ = true;
     ins_queue_size_ = 0;
   } else {
     est::RateIncrement inc{increment_rad_, dt_s, inner_.encoders.theta_m_rad};
@@ -596,6 +621,7 @@ void Firmware::telemetry_task(const TickInfo& tick) {
   st.ins_invalid = f.ins_invalid;
   st.dtg_fault = f.dtg_fault;
   st.encoder_fault = f.encoder_fault;
+  st.encoder_unreferenced = f.encoder_unreferenced;
   st.overrun = f.overrun;
   st.can_bus_off = f.can_bus_off;
   st.torque_sat_az = f.torque_sat_az;
@@ -677,7 +703,6 @@ void Firmware::health_task(const TickInfo& tick) {
   s.bus_state = dev_.can.state();
   s.bus_off_events = bus.bus_off_events;
   s.overruns_total = scheduler_.counters().overruns;
-  s.overrun_fatal = scheduler_.fatal_overrun();
   s.dtg_faults_total = dtg_faults;
   s.encoder_faults_total = enc_faults;
   s.commands_rejected_total = counters_.commands_rejected;

@@ -26,6 +26,11 @@ void apply_derived(FirmwareConfig& config) {
   if (config.rates.estimator_hz > 0) {
     config.fusion.step_period_ns = kNsPerS / config.rates.estimator_hz;
   }
+  // The DTG driver resets itself only where the loop is already SAFE: its reset (1 ms wait,
+  // the register set-up, a self-test of up to 20 ms) blinds the loop for longer than the
+  // health monitor's DTG threshold allows, so a reset below it would make fewer bad frames
+  // than dtg_fatal_consecutive fatal.
+  config.dtg.max_consecutive_faults = config.health.dtg_fatal_consecutive;
   config.guidance.latitude_rad = config.estimator.latitude_rad;
   // Guidance's earth rate (earth-fixed feed-forward, the inertial HOLD reference) follows the
   // estimator's switch, so the two never disagree about the frame the loop holds.
@@ -67,6 +72,10 @@ std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
       config.estimator.rate_hz != static_cast<double>(r.estimator_hz)) {
     return problem("rates", "controller or estimator rate differs (call apply_derived)");
   }
+  if (config.dtg.max_consecutive_faults != config.health.dtg_fatal_consecutive) {
+    return problem("dtg.max_consecutive_faults",
+                   "must equal health.dtg_fatal_consecutive (call apply_derived)");
+  }
   if (!drivers::dtg::DtgDriver::valid_config(config.dtg)) {
     return problem("dtg", "DTG driver settings out of range (docs/drivers/dtg.md)");
   }
@@ -104,6 +113,12 @@ std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
   }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
+  }
+  // Below two periods ordinary jitter would be fatal; above 10 s it never protects anything.
+  if (config.fatal_tick_lateness_ns != 0 && (config.fatal_tick_lateness_ns < 2 * period_ns ||
+                                             config.fatal_tick_lateness_ns > 10 * kNsPerS)) {
+    return problem("fatal_tick_lateness_ns",
+                   "must be 0 (never fatal) or between two inner periods and 10 s");
   }
   return {};
 }

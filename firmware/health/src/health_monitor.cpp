@@ -23,7 +23,8 @@ void inc(std::uint32_t& counter) {
 bool valid(const HealthConfig& c) {
   return c.ins_timeout_ns > 0 && c.dtg_fatal_consecutive > 0 && c.encoder_fatal_consecutive > 0 &&
          positive_finite(c.divergence_nis) && c.divergence_consecutive > 0 &&
-         positive_finite(c.max_attitude_sigma_rad);
+         positive_finite(c.max_attitude_sigma_rad) &&
+         positive_finite(c.encoder_fatal_uncertainty_rad);
 }
 
 bool HealthMonitor::Fault::update(bool now_active, std::uint64_t now_ns) {
@@ -57,7 +58,7 @@ void HealthMonitor::reset() {
 
 std::uint64_t HealthMonitor::clamp_time(std::uint64_t& last_ns, std::uint64_t now_ns) {
   if (now_ns < last_ns) {
-    inc(time_regressions_);
+    inc(counters_.time_regressions);
     return last_ns;
   }
   last_ns = now_ns;
@@ -86,8 +87,10 @@ void HealthMonitor::on_inner(const InnerHealthSample& s) {
     encoder_armed_ = false;
     dtg_fatal_cause_ = false;
     encoder_fatal_cause_ = false;
+    reference_fatal_cause_ = false;
     static_cast<void>(dtg_.update(false, t));
     static_cast<void>(encoder_.update(false, t));
+    static_cast<void>(encoder_reference_.update(false, t));
   } else {
     // DTG: the driver's run of rejected frames, or ours if the caller passes none.
     if (s.dtg_valid) {
@@ -131,7 +134,29 @@ void HealthMonitor::on_inner(const InnerHealthSample& s) {
       latch_fatal(kFatalEncoder);
     }
     encoder_fatal_cause_ = encoder_fatal;
+
+    // The encoders' reference: a count that may be off is never an angle to align on; one off
+    // by more than the limit (or unknown) is no angle to control with either.
+    const bool unreferenced = encoder_armed_ && !s.encoders_referenced;
+    if (encoder_reference_.update(unreferenced, t)) {
+      inc(counters_.encoder_unreferenced_events);
+    }
+    // NaN counts as lost (the comparison is false).
+    const bool lost =
+        encoder_armed_ && !(s.encoder_uncertainty_rad <= config_.encoder_fatal_uncertainty_rad);
+    if (lost && !reference_fatal_cause_) {
+      inc(counters_.encoder_reference_fatal_events);
+      latch_fatal(kFatalEncoderReference);
+    }
+    reference_fatal_cause_ = lost;
   }
+
+  // The scheduler's stall verdict, every tick: a stalled loop is SAFE at its next tick.
+  if (s.loop_stalled && !overrun_fatal_cause_) {
+    inc(counters_.overrun_fatal_events);
+    latch_fatal(kFatalOverrun);
+  }
+  overrun_fatal_cause_ = s.loop_stalled;
 
   static_cast<void>(sat_az_.update(s.torque_sat_az, t));
   static_cast<void>(sat_el_.update(s.torque_sat_el, t));
@@ -202,11 +227,6 @@ void HealthMonitor::on_slow(const SlowHealthSample& s) {
   if (overrun_.update(overruns, t)) {
     inc(counters_.overrun_events);
   }
-  if (s.overrun_fatal && !overrun_fatal_cause_) {
-    inc(counters_.overrun_fatal_events);
-    latch_fatal(kFatalOverrun);
-  }
-  overrun_fatal_cause_ = s.overrun_fatal;
 
   // Bus-off: the state now, or a bus-off the hal counted since the last sample.
   const bool off_now = s.bus_state == hal::BusState::kBusOff;
@@ -252,6 +272,7 @@ void HealthMonitor::refresh_flags(std::uint64_t now_ns) {
   flags_.ins_invalid = ins_invalid_.flag(now_ns, hold);
   flags_.dtg_fault = dtg_.flag(now_ns, hold);
   flags_.encoder_fault = encoder_.flag(now_ns, hold);
+  flags_.encoder_unreferenced = encoder_reference_.flag(now_ns, hold);
   flags_.overrun = overrun_.flag(now_ns, hold);
   flags_.can_bus_off = bus_off_.flag(now_ns, hold);
   flags_.torque_sat_az = sat_az_.flag(now_ns, hold);
@@ -262,7 +283,7 @@ void HealthMonitor::refresh_flags(std::uint64_t now_ns) {
 }
 
 bool HealthMonitor::fatal_cause_active() const {
-  return dtg_fatal_cause_ || encoder_fatal_cause_ || overrun_fatal_cause_;
+  return dtg_fatal_cause_ || encoder_fatal_cause_ || reference_fatal_cause_ || overrun_fatal_cause_;
 }
 
 void HealthMonitor::acknowledge_fatal() {

@@ -67,6 +67,9 @@ struct FirmwareOnBoard {
     }
     return firmware->mode() == m;
   }
+  /// The CPU is away for ns before the next tick: the world (and the clock) move on while no
+  /// task runs, so the next tick wakes that late.
+  void stall(std::uint64_t ns) { board->advance_to(board->clock().time_ns() + ns); }
   template <class Msg>
   void send_from_host(const Msg& m) {
     ASSERT_TRUE(board->host_can().send(drivers::can::to_hal(host_tx.encode_next(m))).has_value());

@@ -151,9 +151,9 @@ TEST(HealthEncoder, NotJudgedUntilValidOnceThenTwentyConsecutiveAreFatal) {
 
 TEST(HealthFatal, TheFirstCauseIsTheReason) {
   HealthMonitor h;
-  SlowHealthSample s = good_slow(100 * kMs);
-  s.overrun_fatal = true;
-  h.on_slow(s);
+  InnerHealthSample stalled = good_inner(100 * kMs);
+  stalled.loop_stalled = true;
+  h.on_inner(stalled);
   for (std::uint64_t i = 1; i <= 10; ++i) {
     h.on_inner(dtg_bad(100 * kMs + i));
   }
@@ -185,16 +185,25 @@ TEST(HealthOverrun, AGrowingTotalIsOneEventPerEpisodeAndTheVerdictIsFatal) {
   s.overruns_total += 1;
   h.on_slow(s);
   EXPECT_EQ(h.counters().overrun_events, 2U);
-  s.now_ns = 1600 * kMs;
-  s.overrun_fatal = true;
-  h.on_slow(s);
+  EXPECT_FALSE(h.reactions().fatal);  // overruns alone are not fatal
+}
+
+TEST(HealthOverrun, TheStallVerdictIsFatalAtTheInnerTickThatSeesItAndClearsWithIt) {
+  HealthMonitor h;
+  InnerHealthSample s = good_inner(1600 * kMs);
+  s.loop_stalled = true;
+  h.on_inner(s);  // no slow sample needed: a stalled loop may never reach the health task
   EXPECT_TRUE(h.reactions().fatal);
+  EXPECT_STREQ(h.reactions().fatal_reason, kFatalOverrun);
   EXPECT_EQ(h.counters().overrun_fatal_events, 1U);
   h.acknowledge_fatal();
   EXPECT_TRUE(h.reactions().fatal);  // the scheduler still says so
-  s.now_ns = 1700 * kMs;
-  s.overrun_fatal = false;
-  h.on_slow(s);
+  s.now_ns = 1601 * kMs;
+  h.on_inner(s);
+  EXPECT_EQ(h.counters().overrun_fatal_events, 1U);  // one episode
+  s.now_ns = 1602 * kMs;
+  s.loop_stalled = false;
+  h.on_inner(s);
   h.acknowledge_fatal();
   EXPECT_FALSE(h.reactions().fatal);
 }

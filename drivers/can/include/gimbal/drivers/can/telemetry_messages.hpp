@@ -98,6 +98,7 @@ struct TlmStatus {
                                        spec::flag("FlagAligned", 27),
                                        spec::flag("FlagHoldActive", 28),
                                        spec::flag("FlagEarthFixed", 29),
+                                       spec::flag("FlagEncoderUnreferenced", 30),
                                        spec::integer("LastCmdResult", 32, 4, 4.0),
                                        spec::integer("CmdRejectCount", 36, 8, 255.0),
                                        spec::integer("Uptime", 44, 20, 1048575.0)};
@@ -116,13 +117,15 @@ struct TlmStatus {
   bool aligned = false;
   bool hold_active = false;
   bool earth_fixed = false;
+  bool encoder_unreferenced = false;   ///< a joint count may be off: not aligned on, see health
   std::uint32_t last_cmd_result = 0;   ///< CmdResult value
   std::uint32_t cmd_reject_count = 0;  ///< modulo 256
   std::uint32_t uptime_s = 0;
   auto fields() {
     return std::tie(mode, ins_silent, ins_invalid, dtg_fault, encoder_fault, overrun, can_bus_off,
                     torque_sat_az, torque_sat_el, est_divergence, can_rx_errors, cmd_rejected,
-                    aligned, hold_active, earth_fixed, last_cmd_result, cmd_reject_count, uptime_s);
+                    aligned, hold_active, earth_fixed, encoder_unreferenced, last_cmd_result,
+                    cmd_reject_count, uptime_s);
   }
 };
 

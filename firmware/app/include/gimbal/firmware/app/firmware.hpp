@@ -68,6 +68,10 @@ enum class StartError : std::uint8_t {
 struct InnerState {
   est::JointAngles encoders{};  ///< unwrapped, continuous angles
   bool encoders_valid = false;
+  /// Every count known exactly (no fault since the reference): the angles are the truth within
+  /// the encoders' resolution. The estimator aligns only on referenced encoders.
+  bool encoders_referenced = false;
+  double encoder_uncertainty_rad = 0.0;  ///< the largest; +inf when a count is lost
   ctl::JointRateEstimate joint_rates{};
   double psi_t_rate_rad_s = 0.0;
   est::Vec3 raw_w_m_0_m_rad_s = est::Vec3::Zero();   ///< [p_m eq. 4, q_m, r_m] before correction
@@ -169,7 +173,7 @@ class Firmware {
   void read_dtg(const TickInfo& tick, std::uint64_t now_ns);
   void read_encoders(std::uint64_t now_ns);
   void run_loop(std::uint64_t now_ns, double dt_s);
-  void apply_mode_outputs(std::uint64_t now_ns);
+  void apply_mode_outputs();
   [[nodiscard]] ModeConditions mode_conditions() const;
   [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
   [[nodiscard]] bool ins_fresh(std::uint64_t now_ns) const;
@@ -179,7 +183,7 @@ class Firmware {
                                 std::uint64_t validity_ns, std::uint64_t rx_ns);
   template <class Msg>
   void send(const Msg& m);
-  void restart_drivers(std::uint64_t now_ns);
+  void restart_drivers();
 
   FirmwareDevices dev_;
   FirmwareConfig config_{};

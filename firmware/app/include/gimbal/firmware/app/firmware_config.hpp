@@ -33,6 +33,9 @@ struct FirmwareConfig {
   TaskRates rates;
   OverrunPolicy overrun_policy = OverrunPolicy::kSkip;
   std::uint32_t fatal_consecutive_overruns = 10;  ///< 0: never fatal
+  /// A tick that wakes this late after its deadline is a stalled loop: fatal at once (0: never).
+  /// 100 ms: the torques were held for 200 periods at 2 kHz, as long as the INS timeout.
+  std::uint64_t fatal_tick_lateness_ns = 100'000'000;
 
   ctl::GimbalParams model;           ///< the firmware's model of the gimbal (eq. 29-31)
   ctl::StabilizerConfig controller;  ///< rate_hz is set from rates.inner_hz

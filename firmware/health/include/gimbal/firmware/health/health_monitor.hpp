@@ -20,6 +20,7 @@
 //   is a failed fusion, a NaN or negative sigma is divergence).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "gimbal/estimator/rotation.hpp"
@@ -31,6 +32,10 @@ struct HealthConfig {
   std::uint64_t ins_timeout_ns = 100'000'000;
   std::uint32_t dtg_fatal_consecutive = 10;
   std::uint32_t encoder_fatal_consecutive = 20;
+  /// An encoder count that may be off by more than this (a storm, lost events: unknown) is a
+  /// joint angle the loop cannot use: fatal until a reference (the index) confirms the count.
+  /// 0.5 deg: the dynamic inversion and the joint limits are still right within it.
+  double encoder_fatal_uncertainty_rad = 0.008726646259971648;
   double divergence_nis = 30.0;
   std::uint32_t divergence_consecutive = 10;
   double max_attitude_sigma_rad = 0.05;
@@ -38,8 +43,8 @@ struct HealthConfig {
   std::uint64_t bus_off_retry_ns = 100'000'000;
 };
 
-/// False for a zero consecutive count, a non-positive or non-finite NIS or sigma limit, a zero
-/// INS timeout.
+/// False for a zero consecutive count, a non-positive or non-finite NIS, sigma or encoder
+/// uncertainty limit, a zero INS timeout.
 [[nodiscard]] bool valid(const HealthConfig& c);
 
 /// Every inner tick.
@@ -54,6 +59,13 @@ struct InnerHealthSample {
   /// not judged and their consecutive counts restart. Encoder counting is further armed only
   /// by the first valid encoder sample after that (ALIGN legitimately waits for the index).
   bool drivers_ready = true;
+  /// Every encoder's count is known exactly (EncoderReading::referenced).
+  bool encoders_referenced = true;
+  /// The largest angle any encoder's count may be off by (+inf: unknown).
+  double encoder_uncertainty_rad = 0.0;
+  /// The scheduler's live stall verdict (Scheduler::stalled()): consecutive overruns, or this
+  /// tick woke later than the lateness limit.
+  bool loop_stalled = false;
 };
 
 /// Every estimator tick; fused or gated tells whether an INS fusion was attempted.
@@ -78,7 +90,6 @@ struct SlowHealthSample {
   hal::BusState bus_state = hal::BusState::kErrorActive;
   std::uint64_t bus_off_events = 0;  ///< hal::CanCounters::bus_off_events
   std::uint64_t overruns_total = 0;
-  bool overrun_fatal = false;  ///< the scheduler's consecutive-overrun verdict
   std::uint64_t dtg_faults_total = 0;
   std::uint64_t encoder_faults_total = 0;
   std::uint64_t commands_rejected_total = 0;
@@ -90,6 +101,7 @@ struct HealthFlags {
   bool ins_invalid = false;
   bool dtg_fault = false;
   bool encoder_fault = false;
+  bool encoder_unreferenced = false;
   bool overrun = false;
   bool can_bus_off = false;
   bool torque_sat_az = false;
@@ -114,6 +126,8 @@ struct HealthCounters {
   std::uint32_t dtg_fatal_events = 0;
   std::uint32_t encoder_fault_events = 0;
   std::uint32_t encoder_fatal_events = 0;
+  std::uint32_t encoder_unreferenced_events = 0;  ///< a count became uncertain (episodes)
+  std::uint32_t encoder_reference_fatal_events = 0;
   std::uint32_t overrun_events = 0;
   std::uint32_t overrun_fatal_events = 0;
   std::uint32_t bus_off_events = 0;
@@ -124,11 +138,44 @@ struct HealthCounters {
   std::uint32_t can_rx_error_events = 0;
   std::uint32_t cmd_rejected_events = 0;
   std::uint32_t fatal_acknowledged = 0;
+  std::uint32_t time_regressions = 0;  ///< samples whose now_ns was below the previous one
 };
+
+/// Every counter of HealthCounters, in declaration order.
+inline constexpr std::size_t kHealthCounterCount = 19;
+static_assert(sizeof(HealthCounters) == kHealthCounterCount * sizeof(std::uint32_t),
+              "a counter was added to HealthCounters: add it to for_each_counter() too");
+
+/// Calls f(name, value) for every counter in declaration order, so a report or a log carries
+/// them all (tests/firmware/health checks that none is left out).
+template <class F>
+void for_each_counter(const HealthCounters& c, F&& f) {
+  f("ins_silent_events", c.ins_silent_events);
+  f("ins_invalid_events", c.ins_invalid_events);
+  f("dtg_fault_events", c.dtg_fault_events);
+  f("dtg_fatal_events", c.dtg_fatal_events);
+  f("encoder_fault_events", c.encoder_fault_events);
+  f("encoder_fatal_events", c.encoder_fatal_events);
+  f("encoder_unreferenced_events", c.encoder_unreferenced_events);
+  f("encoder_reference_fatal_events", c.encoder_reference_fatal_events);
+  f("overrun_events", c.overrun_events);
+  f("overrun_fatal_events", c.overrun_fatal_events);
+  f("bus_off_events", c.bus_off_events);
+  f("bus_recover_requests", c.bus_recover_requests);
+  f("torque_sat_az_ticks", c.torque_sat_az_ticks);
+  f("torque_sat_el_ticks", c.torque_sat_el_ticks);
+  f("divergence_events", c.divergence_events);
+  f("can_rx_error_events", c.can_rx_error_events);
+  f("cmd_rejected_events", c.cmd_rejected_events);
+  f("fatal_acknowledged", c.fatal_acknowledged);
+  f("time_regressions", c.time_regressions);
+}
 
 inline constexpr const char* kFatalDtg = "DTG: consecutive invalid samples";
 inline constexpr const char* kFatalEncoder = "encoders: consecutive invalid samples";
-inline constexpr const char* kFatalOverrun = "scheduler: consecutive overruns";
+inline constexpr const char* kFatalEncoderReference =
+    "encoders: count lost, no reference to restore it";
+inline constexpr const char* kFatalOverrun = "scheduler: the loop stalled or overran repeatedly";
 
 class HealthMonitor {
  public:
@@ -140,7 +187,8 @@ class HealthMonitor {
   /// Everything cleared (flags, counters, latch); the INS timeout restarts at the next on_slow.
   void reset();
 
-  void on_inner(const InnerHealthSample& s);  ///< DTG N consecutive -> fatal, at once
+  /// DTG, encoders (validity, reference) and the scheduler's stall verdict: fatal at once.
+  void on_inner(const InnerHealthSample& s);
   void on_estimator(const EstimatorHealthSample& s);
   void on_slow(const SlowHealthSample& s);
 
@@ -148,14 +196,14 @@ class HealthMonitor {
   [[nodiscard]] const HealthReactions& reactions() const { return reactions_; }
   [[nodiscard]] const HealthCounters& counters() const { return counters_; }
 
-  /// True while a fatal cause is present now (DTG or encoder consecutive count at its limit,
-  /// the scheduler's overrun verdict set), latched or not.
+  /// True while a fatal cause is present now (DTG or encoder consecutive count at its limit, an
+  /// encoder count lost, the scheduler's stall verdict set), latched or not.
   [[nodiscard]] bool fatal_cause_active() const;
   /// Clears the fatal latch if its cause is gone (else keeps it). Call it when the operator
   /// asks to leave SAFE, before ModeMachine::command() (which refuses while fatal is set).
   void acknowledge_fatal();
   /// Samples whose now_ns was below the previous one of the same entry point.
-  [[nodiscard]] std::uint32_t time_regressions() const { return time_regressions_; }
+  [[nodiscard]] std::uint32_t time_regressions() const { return counters_.time_regressions; }
 
  private:
   /// One fault: live condition, the time it was last active, the event counter's edge.
@@ -178,8 +226,8 @@ class HealthMonitor {
   HealthReactions reactions_{};
   HealthCounters counters_{};
 
-  Fault ins_silent_, ins_invalid_, dtg_, encoder_, overrun_, bus_off_, sat_az_, sat_el_,
-      divergence_, can_rx_, cmd_rejected_;
+  Fault ins_silent_, ins_invalid_, dtg_, encoder_, encoder_reference_, overrun_, bus_off_, sat_az_,
+      sat_el_, divergence_, can_rx_, cmd_rejected_;
 
   std::uint64_t last_inner_ns_ = 0, last_est_ns_ = 0, last_slow_ns_ = 0;
   std::uint64_t slow_start_ns_ = 0;
@@ -188,7 +236,8 @@ class HealthMonitor {
   std::uint32_t encoder_consecutive_ = 0;
   bool encoder_armed_ = false;
   bool inner_drivers_ready_ = false;
-  bool dtg_fatal_cause_ = false, encoder_fatal_cause_ = false, overrun_fatal_cause_ = false;
+  bool dtg_fatal_cause_ = false, encoder_fatal_cause_ = false, reference_fatal_cause_ = false,
+       overrun_fatal_cause_ = false;
   bool dtg_seen_since_slow_ = false, encoder_seen_since_slow_ = false;
   std::uint32_t bad_fusions_ = 0;
   bool have_recover_ = false;
@@ -196,7 +245,6 @@ class HealthMonitor {
   std::uint64_t last_ins_rejected_ = 0, last_can_rejected_ = 0, last_bus_off_ = 0,
                 last_overruns_ = 0, last_dtg_faults_ = 0, last_encoder_faults_ = 0,
                 last_cmd_rejected_ = 0;
-  std::uint32_t time_regressions_ = 0;
 };
 
 }  // namespace gimbal::fw
