@@ -5,6 +5,7 @@ add_library(gimbal_lockstep
   src/sim_board.cpp
   src/firmware_loop.cpp
   src/fault_injector.cpp
+  src/real_time_world_waiter.cpp
 )
 target_include_directories(gimbal_lockstep PUBLIC include)
 target_link_libraries(gimbal_lockstep

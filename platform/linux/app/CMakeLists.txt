@@ -15,7 +15,7 @@ add_executable(gimbal-fw main.cpp)
 target_link_libraries(gimbal-fw PRIVATE
   gimbal_fw_app gimbal_fw_config gimbal_lockstep gimbal_closed_loop gimbal_capture_recorder
   gimbal_platform_clock gimbal_platform_socketcan gimbal_platform_spidev gimbal_platform_gpiod
-  gimbal_platform_pwm gimbal_linux_realtime
+  gimbal_platform_pwm gimbal_linux_realtime gimbal_platform_cli
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt gimbal_warnings)
 # [board] devices opened together (every missing one named), systemd notify + watchdog.
 target_sources(gimbal-fw PRIVATE board_devices.cpp service.cpp)

@@ -10,8 +10,11 @@
 //
 // Both run the same firmware/app on the same scheduler, with the real-time set-up of
 // [realtime] (a warning, not a failure, where the process lacks the rights). The run ends
-// after --duration seconds or on SIGINT/SIGTERM, and prints (and with --stats-json writes) the
-// loop timing, the estimator's state and the health counters.
+// --duration seconds of CLOCK_MONOTONIC after the firmware started, or on SIGINT/SIGTERM,
+// however slow the ticks are (the simulated world is moved in slices that look at both), and
+// prints (and with --stats-json writes) the loop timing, the estimator's state, every health
+// counter, and how long the stop took. Exit status: 0 done, 1 a run-time failure (a device, a
+// file), 2 a bad command line or config (refused before anything runs), 3 a --check failed.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -33,9 +36,12 @@
 #include "gimbal/firmware/app/firmware.hpp"
 #include "gimbal/fw_config/host_config.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
+#include "gimbal/lockstep/real_time_world_waiter.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
+#include "gimbal/platform/linux/command_line.hpp"
 #include "gimbal/platform/linux/gpiod_edge_source.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
+#include "gimbal/platform/linux/number_checks.hpp"
 #include "gimbal/platform/linux/pwm_torque_output.hpp"
 #include "gimbal/platform/linux/realtime.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
@@ -48,8 +54,17 @@ namespace {
 using namespace gimbal;  // NOLINT(google-build-using-namespace): a main file
 namespace lx = platform::linux_os;
 
+constexpr double kMaxDurationS = 366.0 * 86400.0;
+
 std::atomic<bool> g_stop{false};
-void on_signal(int /*sig*/) { g_stop.store(true); }
+/// CLOCK_MONOTONIC when the stop was asked for (a signal, or the duration's end), for the
+/// report's stop latency. clock_gettime is async-signal-safe.
+std::atomic<std::uint64_t> g_stop_asked_ns{0};
+void on_signal(int /*sig*/) {
+  if (!g_stop.exchange(true)) {
+    g_stop_asked_ns.store(lx::monotonic_ns());
+  }
+}
 
 struct Options {
   std::string config_path;
@@ -65,6 +80,28 @@ struct Options {
   unsigned trace_ins = 0;                ///< sim: print the first N INS samples against the truth
   std::string record;                    ///< capture file for the CAN traffic ("" = none)
 };
+
+/// The run's end: the stop request, or stop_at_ns on the platform clock (0: none).
+struct RunEnd {
+  std::uint64_t stop_at_ns = 0;
+  [[nodiscard]] bool reached(std::uint64_t now_ns) const {
+    if (g_stop.load()) {
+      return true;
+    }
+    if (stop_at_ns != 0 && now_ns >= stop_at_ns) {
+      std::uint64_t none = 0;
+      (void)g_stop_asked_ns.compare_exchange_strong(none, stop_at_ns);
+      return true;
+    }
+    return false;
+  }
+};
+
+/// The stop's latency: from the request (or the duration's end) to the loop's exit, in s.
+double stop_latency_s(std::uint64_t exit_ns) {
+  const std::uint64_t asked = g_stop_asked_ns.load();
+  return asked != 0 && exit_ns >= asked ? static_cast<double>(exit_ns - asked) * 1e-9 : 0.0;
+}
 
 double us(double ns) { return ns * 1e-3; }
 
@@ -96,7 +133,11 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep
                  {"telemetry_exec", timing_json(s.task_exec(fw::Firmware::kTelemetryTask))},
                  {"health_exec", timing_json(s.task_exec(fw::Firmware::kHealthTask))},
                  {"overruns", s.counters().overruns},
-                 {"skipped_ticks", s.counters().skipped_ticks}};
+                 {"skipped_ticks", s.counters().skipped_ticks},
+                 {"max_consecutive_overruns", s.counters().max_consecutive_overruns},
+                 {"stalls", s.counters().stalls},
+                 {"late_task_runs", s.counters().late_task_runs},
+                 {"fatal_overrun", s.fatal_overrun()}};
   const est::Vec3 b = ekf.bias_rad_s() / est::units::kDegPerHour;
   const est::Vec3 bs = ekf.bias_sigma_rad_s() / est::units::kDegPerHour;
   j["estimator"] = {
@@ -109,12 +150,24 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep
               {"rx_rejected", rx.rejected()},     {"rx_stale", rx.stale},
               {"rx_future", rx.future},           {"rx_counter_jumps", rx.counter_jump},
               {"rx_frames_lost", rx.frames_lost}, {"ins_unusable", c.ins_unusable}};
-  j["health"] = {{"ins_silent_events", h.ins_silent_events},
-                 {"dtg_fault_events", h.dtg_fault_events},
-                 {"encoder_fault_events", h.encoder_fault_events},
-                 {"overrun_events", h.overrun_events},
-                 {"bus_off_events", h.bus_off_events},
-                 {"divergence_events", h.divergence_events}};
+  nlohmann::json health = nlohmann::json::object();
+  fw::for_each_counter(h, [&](const char* name, std::uint32_t v) { health[name] = v; });
+  j["health"] = health;
+  j["firmware"] = {{"inner_runs", c.inner_runs},
+                   {"estimator_runs", c.estimator_runs},
+                   {"telemetry_runs", c.telemetry_runs},
+                   {"health_runs", c.health_runs},
+                   {"can_budget_exhausted", c.can_budget_exhausted},
+                   {"ins_queue_overflows", c.ins_queue_overflows},
+                   {"commands_accepted", c.commands_accepted},
+                   {"commands_rejected", c.commands_rejected},
+                   {"bias_resets", c.bias_resets},
+                   {"driver_restarts", c.driver_restarts},
+                   {"can_recoveries", c.can_recoveries},
+                   {"torque_failures", c.torque_failures},
+                   {"dtg_held_ticks", c.dtg_held_ticks},
+                   {"encoder_held_ticks", c.encoder_held_ticks},
+                   {"stabilizer_bad_input", c.stabilizer_bad_input}};
   if (board != nullptr) {
     const Eigen::Vector2d bt = board->dtg_bias_rad_s() / est::units::kDegPerHour;
     j["truth"] = {{"dtg_bias_deg_h", {bt.x(), bt.y()}},
@@ -158,15 +211,20 @@ void print_report(const nlohmann::json& j) {
       cj["frames_read"].get<double>(), cj["rx_rejected"].get<double>(),
       cj["rx_stale"].get<double>(), cj["rx_future"].get<double>(),
       cj["rx_counter_jumps"].get<double>(), cj["rx_frames_lost"].get<double>());
-  const auto& h = j["health"];
-  std::printf(
-      "  health events: INS silent %llu, DTG %llu, encoders %llu, overrun %llu, "
-      "divergence %llu\n",
-      h["ins_silent_events"].get<unsigned long long>(),
-      h["dtg_fault_events"].get<unsigned long long>(),
-      h["encoder_fault_events"].get<unsigned long long>(),
-      h["overrun_events"].get<unsigned long long>(),
-      h["divergence_events"].get<unsigned long long>());
+  // Every health counter that is not zero, on as few lines as fit.
+  std::string health;
+  for (const auto& [name, value] : j["health"].items()) {
+    if (value.get<unsigned long long>() == 0) {
+      continue;
+    }
+    const std::string item = fmt::format("{} {}", name, value.get<unsigned long long>());
+    if (!health.empty() && health.size() - health.rfind('\n') + item.size() > 90) {
+      health += "\n   ";
+    }
+    health += " " + item;
+  }
+  std::printf("  health counters:%s\n", health.empty() ? " all zero" : health.c_str());
+  std::printf("  stop: %.1f ms after it was asked for\n", j["stop_latency_s"].get<double>() * 1e3);
   if (j.contains("truth")) {
     std::printf("  true DTG bias [deg/h] y %.2f z %.2f: error y %.2f z %.2f\n",
                 j["truth"]["dtg_bias_deg_h"][0].get<double>(),
@@ -176,26 +234,35 @@ void print_report(const nlohmann::json& j) {
   }
 }
 
-/// Ticks the firmware until the duration or a signal; true when it ran to the end.
+/// Ticks the firmware until the run's end (the duration on the clock, or a signal); the
+/// waiter may end a wait early for the same reasons. exit_ns: the clock when the loop ended.
 template <class AfterTick>
 int run_loop(fw::Firmware& f, hal::TickWaiter& waiter, hal::MonotonicClock& clock,
-             std::uint64_t max_ticks, std::uint64_t& ticks, AfterTick&& after_tick) {
-  while (!g_stop.load() && (max_ticks == 0 || ticks < max_ticks)) {
+             const RunEnd& end, std::uint64_t& ticks, std::uint64_t& exit_ns,
+             AfterTick&& after_tick) {
+  int rc = 0;
+  while (!end.reached(clock.now_ns())) {
     auto r = f.scheduler().run_once(waiter, clock);
     if (!r) {
+      if (end.reached(clock.now_ns())) {
+        break;  // the waiter gave up its wait for the run's end
+      }
       std::fprintf(stderr, "gimbal-fw: scheduler: %s\n", fw::to_string(r.error()));
-      return 1;
+      rc = 1;
+      break;
     }
     ++ticks;
     after_tick();
   }
-  return 0;
+  exit_ns = clock.now_ns();
+  return rc;
 }
 
-int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks,
+int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks, std::uint64_t exit_ns,
            const lockstep::SimBoard* board, capture::FileRecording& rec) {
   const bool recorded = rec.close();
   nlohmann::json j = report(f, ticks, board);
+  j["stop_latency_s"] = stop_latency_s(exit_ns);
   if (rec.active()) {
     const capture::RecorderStats c = rec.stats();
     j["capture"] = {{"path", rec.path()},
@@ -229,10 +296,13 @@ int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks,
   return 0;
 }
 
-std::uint64_t ticks_for(const Options& o, const fw::FirmwareConfig& c) {
-  return o.duration_s > 0.0
-             ? static_cast<std::uint64_t>(std::llround(o.duration_s * c.rates.inner_hz))
-             : 0;
+/// The run's end: --duration seconds after now on the platform clock (none for 0).
+RunEnd run_end(const Options& o, hal::MonotonicClock& clock) {
+  RunEnd e;
+  if (o.duration_s > 0.0) {
+    e.stop_at_ns = clock.now_ns() + static_cast<std::uint64_t>(std::llround(o.duration_s * 1e9));
+  }
+  return e;
 }
 
 int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t min_period_ns) {
@@ -241,7 +311,8 @@ int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t m
     std::fprintf(stderr, "gimbal-fw: start refused: %s%s%s%s%s\n", fw::to_string(ok.error()),
                  *p.field != '\0' ? " (" : "", p.field, *p.field != '\0' ? ": " : "",
                  *p.field != '\0' ? (std::string(p.message) + ")").c_str() : "");
-    return 1;
+    // A config the firmware refuses is bad input; a device that refused its set-up is not.
+    return ok.error() == fw::StartError::kBadConfig ? lx::kExitBadCommandLine : 1;
   }
   return 0;
 }
@@ -252,7 +323,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
       hc.sim, external ? lockstep::SimBoard::Can::kExternal : lockstep::SimBoard::Can::kSimulated);
   if (!made) {
     std::fprintf(stderr, "gimbal-fw: %s\n", made.error().c_str());
-    return 1;
+    return lx::kExitBadCommandLine;  // the scenario's config cannot make a board
   }
   lockstep::SimBoard& board = **made;
   lx::LinuxMonotonicClock clock;
@@ -272,7 +343,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
         o.start_at_unix_s > 0.0 ? lx::monotonic_ns_of_unix_s(o.start_at_unix_s) : clock.now_ns();
     board.start_scenario(epoch);
   }
-  lockstep::RealTimeWorldWaiter waiter(linux_waiter, board);
+  lockstep::RealTimeWorldWaiter waiter(linux_waiter, clock, board, {.stop = &g_stop});
   capture::FileRecording rec;
   auto can = rec.open(o.record, external ? o.can : "sim0",
                       external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(), clock);
@@ -292,19 +363,23 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
                   .clock = clock});
   fw::FirmwareConfig fc = lockstep::firmware_config_for(hc.sim, board);
   hostcfg::apply_firmware_settings(hc.firmware, fc);
-  if (start_firmware(f, fc, waiter.min_period_ns()) != 0) {
-    return 1;
+  if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
+    return rc;
   }
+  const RunEnd end = run_end(o, clock);
+  waiter.set_stop_at_ns(end.stop_at_ns);
   if (!o.quiet) {
     std::printf("gimbal-fw: platform sim, CAN %s, inner %u Hz, estimator %u Hz\n",
                 external ? o.can.c_str() : "simulated in process", fc.rates.inner_hz,
                 fc.rates.estimator_hz);
+    std::fflush(stdout);  // a pipe reader (a test, a supervisor) sees the start at once
   }
   app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
   service.ready("sim", fc);
   std::uint64_t ticks = 0;
   std::uint64_t traced = 0;
-  const int rc = run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] {
+  std::uint64_t exit_ns = 0;
+  const int rc = run_loop(f, waiter, clock, end, ticks, exit_ns, [&] {
     service.after_tick(f, clock);
     if (!board.started() && board.torque().enabled()) {
       board.start_scenario(board.clock().time_ns());
@@ -328,7 +403,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     }
   });
   service.stopping();
-  const int rc2 = finish(o, f, ticks, &board, rec);
+  const int rc2 = finish(o, f, ticks, exit_ns, &board, rec);
   if (rc != 0 || rc2 != 0) {
     return rc != 0 ? rc : rc2;
   }
@@ -384,17 +459,19 @@ int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
   fw::Firmware f(
       {.dtg_spi = spi, .encoder_edges = gpio, .can = **can, .torque = pwm, .clock = clock});
   const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
-  if (start_firmware(f, fc, waiter.min_period_ns()) != 0) {
-    return 1;
+  if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
+    return rc;
   }
+  const RunEnd end = run_end(o, clock);
   app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
   service.ready("linux", fc);
   std::uint64_t ticks = 0;
+  std::uint64_t exit_ns = 0;
   const int rc =
-      run_loop(f, waiter, clock, ticks_for(o, fc), ticks, [&] { service.after_tick(f, clock); });
+      run_loop(f, waiter, clock, end, ticks, exit_ns, [&] { service.after_tick(f, clock); });
   service.stopping();
   (void)pwm.enable(false);
-  const int rc2 = finish(o, f, ticks, nullptr, rec);
+  const int rc2 = finish(o, f, ticks, exit_ns, nullptr, rec);
   return rc != 0 ? rc : rc2;
 }
 
@@ -410,27 +487,40 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sim", "linux"}));
   app.add_option("--can", o.can,
                  "CAN interface (sim: the INS and host bus; linux: overrides [board])");
-  app.add_option("--duration", o.duration_s, "seconds to run (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", o.duration_s,
+                 "seconds of CLOCK_MONOTONIC to run, from the firmware's start (0: until "
+                 "SIGINT/SIGTERM); at most a year")
+      ->check(lx::finite_in(0.0, kMaxDurationS));
   app.add_option("--start-at", o.start_at_unix_s,
-                 "sim with --can: the scenario's t = 0 as a Unix time (as given to gimbal-sim)");
+                 "sim with --can: the scenario's t = 0 as a Unix time (as given to gimbal-sim)")
+      ->check(lx::finite_positive());
   app.add_flag("--print-config", o.print_config, "print the effective config and exit");
   app.add_flag("--quiet", o.quiet, "no report on stdout");
   app.add_option("--stats-json", o.stats_json, "write the end-of-run report as JSON");
   app.add_option("--check-bias-error-deg-h", o.check_bias_error_deg_h,
                  "sim: exit 3 unless the run ends aligned in STABILIZE with the DTG bias "
                  "estimate within this of the truth")
-      ->check(CLI::PositiveNumber);
+      ->check(lx::finite_positive());
   app.add_option("--check-bias-error-sigmas", o.check_bias_error_sigmas,
                  "sim: exit 3 unless the run ends aligned in STABILIZE with each DTG axis's bias "
                  "error within this many of the filter's own sigmas (with the option above: both)")
-      ->check(CLI::PositiveNumber);
+      ->check(lx::finite_positive());
   app.add_option("--record", o.record,
                  "write every CAN frame sent and received to this capture file (candump -l "
                  "format; docs/protocols/capture.md)");
   app.add_option("--trace-ins", o.trace_ins,
-                 "sim: print the first N INS samples against the simulated truth");
-  CLI11_PARSE(app, argc, argv);
+                 "sim: print the first N INS samples against the simulated truth")
+      ->check(lx::decimal_in(0, 1'000'000));
+  if (const auto rc = lx::parse_command_line(app, argc, argv)) {
+    return *rc;
+  }
+  if (o.platform == "linux" &&
+      (o.check_bias_error_deg_h > 0.0 || o.check_bias_error_sigmas > 0.0 || o.trace_ins > 0)) {
+    std::fprintf(stderr,
+                 "gimbal-fw: --check-* and --trace-ins need the simulated truth "
+                 "(--platform sim)\n");
+    return lx::kExitBadCommandLine;
+  }
 
   std::expected<hostcfg::HostConfig, std::string> hc =
       o.config_path.empty() ? hostcfg::default_host_config()

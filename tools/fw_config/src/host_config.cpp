@@ -201,6 +201,7 @@ void read_firmware(Section& s, FirmwareSettings& f, const std::string& source, s
     }
   }
   s.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
+  s.number("fatal_tick_lateness_ms", f.fatal_tick_lateness_ms, 1.0, 0.0, 10'000.0);
   s.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
   s.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
   s.number("ins_max_age_ms", f.ins_max_age_ms, 1.0, 1.0, 1000.0);
@@ -211,6 +212,9 @@ void read_firmware(Section& s, FirmwareSettings& f, const std::string& source, s
   f.health.ins_timeout_ns = static_cast<std::uint64_t>(std::llround(ins_timeout_ms * 1e6));
   h.integer("dtg_fatal_consecutive", f.health.dtg_fatal_consecutive, 1, 100'000);
   h.integer("encoder_fatal_consecutive", f.health.encoder_fatal_consecutive, 1, 100'000);
+  double uncertainty_deg = f.health.encoder_fatal_uncertainty_rad / kDeg;
+  h.number("encoder_fatal_uncertainty_deg", uncertainty_deg, 1.0, 1e-6, 180.0);
+  f.health.encoder_fatal_uncertainty_rad = uncertainty_deg * kDeg;
   h.number("divergence_nis", f.health.divergence_nis, 1.0, 1.0, 1e6);
   h.integer("divergence_consecutive", f.health.divergence_consecutive, 1, 100'000);
   double sigma_deg = f.health.max_attitude_sigma_rad / kDeg;
@@ -364,6 +368,8 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
   f.rates.health_hz = s.health_hz;
   f.overrun_policy = s.overrun_policy;
   f.fatal_consecutive_overruns = s.fatal_consecutive_overruns;
+  f.fatal_tick_lateness_ns =
+      static_cast<std::uint64_t>(std::llround(s.fatal_tick_lateness_ms * 1e6));
   f.can_rx_budget_per_tick = s.can_rx_budget_per_tick;
   f.publish_estimator_inputs = s.publish_estimator_inputs;
   f.can_rx.max_age_us = static_cast<std::uint32_t>(std::llround(s.ins_max_age_ms * 1e3));
@@ -415,12 +421,15 @@ std::string host_sections_to_toml(const HostConfig& c) {
                    f.overrun_policy == fw::OverrunPolicy::kSkip ? "skip" : "catch_up");
   s += fmt::format("fatal_consecutive_overruns = {}\ncan_rx_budget_per_tick = {}\n",
                    f.fatal_consecutive_overruns, f.can_rx_budget_per_tick);
+  s += fmt::format("fatal_tick_lateness_ms = {}\n", f.fatal_tick_lateness_ms);
   s += fmt::format("publish_estimator_inputs = {}\n", f.publish_estimator_inputs);
   s += fmt::format("ins_max_age_ms = {}\n", f.ins_max_age_ms);
   s += "\n[firmware.health]\n";
   s += fmt::format("ins_timeout_ms = {}\n", static_cast<double>(f.health.ins_timeout_ns) * 1e-6);
   s += fmt::format("dtg_fatal_consecutive = {}\nencoder_fatal_consecutive = {}\n",
                    f.health.dtg_fatal_consecutive, f.health.encoder_fatal_consecutive);
+  s += fmt::format("encoder_fatal_uncertainty_deg = {}\n",
+                   f.health.encoder_fatal_uncertainty_rad / kDeg);
   s += fmt::format("divergence_nis = {}\ndivergence_consecutive = {}\n", f.health.divergence_nis,
                    f.health.divergence_consecutive);
   s += fmt::format("max_attitude_sigma_deg = {}\n", f.health.max_attitude_sigma_rad / kDeg);

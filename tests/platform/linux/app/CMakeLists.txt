@@ -18,3 +18,10 @@ add_test(NAME gimbal_fw_sd_notify
                  "$<TARGET_PROPERTY:gimbal-fw,CROSSCOMPILING_EMULATOR>"
          COMMAND_EXPAND_LISTS)
 set_tests_properties(gimbal_fw_sd_notify PROPERTIES TIMEOUT 60)
+# --duration and SIGINT honoured within 100 ms on a host too slow for the loop (which must be
+# SAFE), every health counter in the report, bad numbers refused with exit 2.
+add_test(NAME gimbal_fw_run_end
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_end_test.py $<TARGET_FILE:gimbal-fw>
+                 "$<TARGET_PROPERTY:gimbal-fw,CROSSCOMPILING_EMULATOR>"
+         COMMAND_EXPAND_LISTS)
+set_tests_properties(gimbal_fw_run_end PROPERTIES TIMEOUT 180)

@@ -17,7 +17,8 @@ FW = [a for a in sys.argv[2:] if a] + [sys.argv[1]]
 # qemu) overruns and late DTG samples must not latch a fatal fault, which ends the feeding
 # (that path is tested in linux_sd_notify_tests).
 CONFIG = tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
-CONFIG.write("[firmware]\nfatal_consecutive_overruns = 0\n[firmware.health]\n"
+CONFIG.write("[firmware]\nfatal_consecutive_overruns = 0\nfatal_tick_lateness_ms = 0\n"
+             "[firmware.health]\n"
              "dtg_fatal_consecutive = 100000\nencoder_fatal_consecutive = 100000\n")
 CONFIG.close()
 

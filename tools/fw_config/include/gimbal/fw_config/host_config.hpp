@@ -34,6 +34,8 @@ struct FirmwareSettings {
   std::uint32_t health_hz = 10;
   fw::OverrunPolicy overrun_policy = fw::OverrunPolicy::kSkip;
   std::uint32_t fatal_consecutive_overruns = 10;
+  /// A tick that wakes this late is a stalled loop, fatal at once (ms; 0: never).
+  double fatal_tick_lateness_ms = 100.0;
   std::uint32_t can_rx_budget_per_tick = 16;
   bool publish_estimator_inputs = true;
   /// The oldest INS validity time the receiver accepts, before its receive time (ms): the

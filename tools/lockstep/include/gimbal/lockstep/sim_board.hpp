@@ -54,30 +54,6 @@ namespace gimbal::lockstep {
 
 inline constexpr std::uint32_t kEncoderLines = 10000;  ///< per simulated encoder disk
 
-/// A tick waiter for real time on a simulated board: waits on the platform's waiter, then
-/// moves the world to the tick's deadline. The DTG samples are thus on the tick grid, as on a
-/// board whose inner loop is paced by the DTG's output data rate; the firmware stamps its
-/// estimator steps with the deadline (the time its samples stand for), on the same clock as
-/// the CAN receive times.
-class RealTimeWorldWaiter final : public hal::TickWaiter {
- public:
-  RealTimeWorldWaiter(hal::TickWaiter& real, platform::sim::SimWorld& world)
-      : real_(real), world_(world) {}
-
- private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
-    auto woke = real_.wait_until(deadline_ns);
-    if (woke) {
-      world_.advance_to(deadline_ns);
-    }
-    return woke;
-  }
-  [[nodiscard]] std::uint64_t DoMinPeriodNs() const override { return real_.min_period_ns(); }
-
-  hal::TickWaiter& real_;
-  platform::sim::SimWorld& world_;
-};
-
 class SimBoard final : public platform::sim::SimWorld {
  public:
   enum class Can : std::uint8_t { kSimulated, kExternal };

@@ -1,0 +1,58 @@
+// RealTimeWorldWaiter: the tick waiter of a simulated board in real time (gimbal-fw --platform
+// sim). It waits on the platform's waiter, then moves the board's world to the tick's deadline,
+// so the DTG samples are on the tick grid, as on a board whose inner loop is paced by the DTG's
+// output data rate; the firmware stamps its estimator steps with the deadline (the time its
+// samples stand for), on the same clock as the CAN receive times. The wake time it returns is
+// read after the world got to the deadline: the firmware's devices have the tick's data only
+// then, so a world slower than real time shows in the lateness.
+//
+// A host too slow for the world (a large plant_substeps, an emulated CPU) makes the world fall
+// behind: each wait then simulates all the time since the last one, which may take seconds.
+// The world is therefore moved in slices of at most slice_ns, and between two slices the
+// waiter looks at the stop request and at the run's end on the platform clock: either ends
+// the wait at once with hal::Error::kTimeout (the world stays where it got to), so a stop is
+// honoured within one slice's computation however far behind the world is.
+// Host-only.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <expected>
+
+#include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/tick_waiter.hpp"
+#include "gimbal/lockstep/sim_board.hpp"
+
+namespace gimbal::lockstep {
+
+struct WorldWaitLimits {
+  const std::atomic<bool>* stop = nullptr;  ///< a stop request (a signal handler's flag)
+  std::uint64_t stop_at_ns = 0;             ///< the run's end on the platform clock; 0: none
+  std::uint64_t slice_ns = 1'000'000;       ///< world time moved between two checks
+};
+
+class RealTimeWorldWaiter final : public hal::TickWaiter {
+ public:
+  /// real: the platform's waiter; clock: the platform's clock (the one stop_at_ns is on).
+  RealTimeWorldWaiter(hal::TickWaiter& real, hal::MonotonicClock& clock, SimBoard& board,
+                      const WorldWaitLimits& limits = {})
+      : real_(real), clock_(clock), board_(board), limits_(limits) {}
+
+  /// The run's end on the platform clock (0: none), once it is known.
+  void set_stop_at_ns(std::uint64_t t_ns) { limits_.stop_at_ns = t_ns; }
+  /// True once a wait ended because of the stop request or the run's end.
+  [[nodiscard]] bool stopped() const { return stopped_; }
+
+ private:
+  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
+  [[nodiscard]] std::uint64_t DoMinPeriodNs() const override { return real_.min_period_ns(); }
+  [[nodiscard]] bool stop_now();
+
+  hal::TickWaiter& real_;
+  hal::MonotonicClock& clock_;
+  SimBoard& board_;
+  WorldWaitLimits limits_;
+  bool stopped_ = false;
+};
+
+}  // namespace gimbal::lockstep
