@@ -13,6 +13,9 @@ bool all_finite_nonneg(const Vec3& v) { return v.allFinite() && (v.array() >= 0.
 
 void symmetrize(Mat6& p) { p = 0.5 * (p + p.transpose()).eval(); }
 
+/// Every variance finite and positive (the cheap part of covariance_healthy()).
+bool variances_valid(const Mat6& p) { return p.allFinite() && (p.diagonal().array() > 0.0).all(); }
+
 }  // namespace
 
 EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
@@ -78,6 +81,9 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
       (inc.extra_rate_psd_rad2_s.array() < 0.0).any()) {
     return EkfStatus::kBadInput;
   }
+  if (std::abs(std::cos(inc.theta_m_rad)) < kMinCosElevation) {
+    return EkfStatus::kSingularGeometry;  // eq. (4) and T: tan(theta_m) at +-90 deg
+  }
   const double dt = inc.dt_s;
   const Mat3 t = coupling(inc.theta_m_rad);
 
@@ -102,8 +108,7 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   const Vec3 b_int = g.cwiseProduct(b_rad_s_);
   const Vec3 dtheta_m_n = inc.dtheta_m_rad - t * b_int - c_n_m_.transpose() * w_ie_n_rad_s_ * dt;
   const Mat3 c_mid = c_n_m_ * exp_so3(0.5 * dtheta_m_n);
-  c_n_m_ = orthonormalize(c_n_m_ * exp_so3(dtheta_m_n));
-  b_rad_s_ = phi.cwiseProduct(b_rad_s_);
+  const Mat3 c_next = orthonormalize(c_n_m_ * exp_so3(dtheta_m_n));
 
   // Covariance: Phi = [I A; 0 D], A = C T diag(g), D = diag(phi); Q from discretization.hpp.
   const Mat3 ct = c_mid * t;
@@ -118,12 +123,19 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   const Mat3 q_pb = ct * q_b_.cwiseProduct(i_ge).asDiagonal();
   const Mat3 q_bb = q_b_.cwiseProduct(i_e2).asDiagonal();
   const Mat3 pb_a = p_pb * a.transpose();
-  p_.topLeftCorner<3, 3>() = p_pp + pb_a + pb_a.transpose() + a_pbb * a.transpose() + q_pp;
+  Mat6 p_next;
+  p_next.topLeftCorner<3, 3>() = p_pp + pb_a + pb_a.transpose() + a_pbb * a.transpose() + q_pp;
   const Mat3 new_pb = (p_pb + a_pbb) * phi.asDiagonal() + q_pb;
-  p_.topRightCorner<3, 3>() = new_pb;
-  p_.bottomLeftCorner<3, 3>() = new_pb.transpose();
-  p_.bottomRightCorner<3, 3>() = phi.asDiagonal() * p_bb * phi.asDiagonal() + q_bb;
-  symmetrize(p_);
+  p_next.topRightCorner<3, 3>() = new_pb;
+  p_next.bottomLeftCorner<3, 3>() = new_pb.transpose();
+  p_next.bottomRightCorner<3, 3>() = phi.asDiagonal() * p_bb * phi.asDiagonal() + q_bb;
+  symmetrize(p_next);
+  if (!c_next.allFinite() || !variances_valid(p_next)) {
+    return EkfStatus::kBadInput;  // finite inputs, a result that is not: nothing changed
+  }
+  c_n_m_ = c_next;
+  b_rad_s_ = phi.cwiseProduct(b_rad_s_);
+  p_ = p_next;
   return EkfStatus::kOk;
 }
 
@@ -176,18 +188,23 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T.
   Mat6 i_kh = Mat6::Identity();
   i_kh.leftCols<3>() -= k;
-  p_ = i_kh * p_ * i_kh.transpose() + k * r_n * k.transpose();
+  Mat6 p = i_kh * p_ * i_kh.transpose() + k * r_n * k.transpose();
 
   // Error-state reset: C_hat <- exp(-[dpsi x]) C_hat, b_hat <- b_hat + db, and the covariance
   // through the reset Jacobian G = diag(I - [dpsi/2 x], I).
   const Vec3 dpsi = dx.head<3>();
-  c_n_m_ = orthonormalize(exp_so3(-dpsi) * c_n_m_);
-  b_rad_s_ += dx.tail<3>();
+  const Mat3 c_next = orthonormalize(exp_so3(-dpsi) * c_n_m_);
   const Mat3 g = Mat3::Identity() - 0.5 * skew(dpsi);
-  p_.topLeftCorner<3, 3>() = g * p_.topLeftCorner<3, 3>() * g.transpose();
-  p_.topRightCorner<3, 3>() = g * p_.topRightCorner<3, 3>();
-  p_.bottomLeftCorner<3, 3>() = p_.topRightCorner<3, 3>().transpose();
-  symmetrize(p_);
+  p.topLeftCorner<3, 3>() = g * p.topLeftCorner<3, 3>() * g.transpose();
+  p.topRightCorner<3, 3>() = g * p.topRightCorner<3, 3>();
+  p.bottomLeftCorner<3, 3>() = p.topRightCorner<3, 3>().transpose();
+  symmetrize(p);
+  if (!dx.allFinite() || !c_next.allFinite() || !variances_valid(p)) {
+    return r;  // not accepted: a result that is not finite, or a variance not positive
+  }
+  c_n_m_ = c_next;
+  b_rad_s_ += dx.tail<3>();
+  p_ = p;
   r.accepted = true;
   return r;
 }

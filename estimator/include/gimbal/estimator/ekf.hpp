@@ -39,11 +39,26 @@ struct RateIncrement {
 struct UpdateResult {
   Vec3 innovation_rad = Vec3::Zero();  ///< z = vee(log(C_hat C_mea^T)), in n
   Mat3 innovation_cov_rad2 = Mat3::Zero();
-  double nis = 0.0;       ///< innovation' S^-1 innovation (chi-square, 3 dof)
-  bool accepted = false;  ///< false: gated out (nis above the gate) or S not invertible
+  double nis = 0.0;  ///< innovation' S^-1 innovation (chi-square, 3 dof)
+  /// false: gated out (nis above the gate), S not invertible, or a result that would not be
+  /// finite or would leave a variance not positive (the state then unchanged)
+  bool accepted = false;
 };
 
-enum class EkfStatus { kOk, kBadConfig, kNotInitialized, kBadInput };
+/// kSingularGeometry: a propagation at an elevation where eq. (4) and the coupling T are
+/// singular (|cos(theta_m)| < kMinCosElevation): refused, the state unchanged.
+enum class EkfStatus { kOk, kBadConfig, kNotInitialized, kBadInput, kSingularGeometry };
+
+/// Eq. (4) divides by cos(theta_m) and T holds tan(theta_m): at +-90 deg elevation both are
+/// singular (in double, tan(pi/2) = 1.6e16, and one step then grows P by 1e21 until an update's
+/// cancellation leaves a negative variance). A propagation with |cos(theta_m)| below this is
+/// refused. The band is |theta_m| > 89.99943 deg, where eq. (4) multiplies the INS rate errors
+/// by more than 1e5: narrower than one LSB of the DBC's elevation encoder signal (0.0055 deg), so
+/// +-90 deg itself is the only encoder value on the bus inside it; just outside (89.99 deg, one
+/// LSB below 90) the model holds and the covariance stays positive definite (tests/estimator,
+/// ekf_elevation_singularity_test). The measurement (22)-(26) has no such singularity: an
+/// update at 90 deg is fused as any other.
+inline constexpr double kMinCosElevation = 1e-5;
 
 class AttitudeBiasEkf {
  public:
@@ -51,7 +66,9 @@ class AttitudeBiasEkf {
   /// Initial attitude from one measurement (eq. 22), bias b0, covariance from the priors.
   [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z,
                                      const Vec3& b0_rad_s = Vec3::Zero());
-  /// DCM step (12)-(13) with the bias-corrected increment and the covariance step.
+  /// DCM step (12)-(13) with the bias-corrected increment and the covariance step. kBadInput
+  /// (a non-finite input, dt <= 0, or a result that is not finite) and kSingularGeometry
+  /// (|cos(inc.theta_m_rad)| < kMinCosElevation) leave the state as it was.
   [[nodiscard]] EkfStatus propagate(const RateIncrement& inc);
   /// Measurement update (22)-(26), Joseph form, then the error-state reset.
   [[nodiscard]] UpdateResult update(const AttitudeMeasurement& z);
