@@ -36,14 +36,18 @@ std::int64_t realtime_minus_monotonic_ns() {
 }
 
 std::uint64_t monotonic_ns_of_unix_s(double unix_s) {
-  if (!(unix_s > 0.0)) {
+  // NaN, infinities, <= 0, and from kMaxUnixS on (int64 nanoseconds end in 2262): no time.
+  if (!(unix_s > 0.0) || !(unix_s < kMaxUnixS)) {
     return 0U;
   }
   // Whole seconds and the fraction apart: unix_s * 1e9 as a double would keep only 256 ns.
   const double whole = std::floor(unix_s);
   const std::int64_t unix_ns =
       static_cast<std::int64_t>(whole) * 1'000'000'000LL + std::llround((unix_s - whole) * 1e9);
-  const std::int64_t t = unix_ns - realtime_minus_monotonic_ns();
+  std::int64_t t = 0;
+  if (__builtin_sub_overflow(unix_ns, realtime_minus_monotonic_ns(), &t)) {
+    return 0U;  // a realtime clock set before 1970: no time of this boot
+  }
   return t <= 0 ? 0U : static_cast<std::uint64_t>(t);
 }
 

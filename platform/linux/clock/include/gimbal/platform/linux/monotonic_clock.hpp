@@ -22,8 +22,13 @@ class LinuxMonotonicClock final : public hal::MonotonicClock {
 /// to 16 times, keeping the narrowest window; the error is at most half of it.
 [[nodiscard]] std::int64_t realtime_minus_monotonic_ns();
 
+/// Unix seconds from which a time has no int64 nanosecond form (2^63 ns is in 2262).
+inline constexpr double kMaxUnixS = 9.2e9;
+
 /// The CLOCK_MONOTONIC time of a CLOCK_REALTIME instant given as Unix seconds (both clocks read
-/// now): how two processes agree on a start time (gimbal-fw and gimbal-sim --start-at).
+/// now): how two processes agree on a start time (gimbal-fw and gimbal-sim --start-at). 0 when
+/// the instant has none: unix_s not finite, <= 0 or >= kMaxUnixS, or before this boot (the
+/// monotonic time would be <= 0). Never undefined behaviour, whatever the double.
 [[nodiscard]] std::uint64_t monotonic_ns_of_unix_s(double unix_s);
 
 }  // namespace gimbal::platform::linux_os
