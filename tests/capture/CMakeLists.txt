@@ -4,7 +4,7 @@
 # asc2log writes and log2asc reads what the project writes. A missing tool skips its test
 # (GTEST_SKIP with the reason).
 gimbal_add_test(capture_tests SOURCES capture_reader_test.cpp capture_writer_test.cpp
-  LIBS gimbal_capture)
+  capture_metadata_test.cpp LIBS gimbal_capture gimbal_capture_recorder)
 gimbal_add_test(capture_interop_tests SOURCES capture_interop_test.cpp LIBS gimbal_capture)
 find_program(GIMBAL_ASC2LOG asc2log)
 find_program(GIMBAL_LOG2ASC log2asc)

@@ -1,7 +1,7 @@
 # tools/capture: the CAN capture format (can-utils candump log files): reader and writer.
 # Host-only (docs/protocols/capture.md). frame.cpp and reader.cpp do not include the hal, so
 # the fuzzer (fuzz/capture) compiles them alone.
-add_library(gimbal_capture src/frame.cpp src/reader.cpp src/writer.cpp)
+add_library(gimbal_capture src/frame.cpp src/reader.cpp src/writer.cpp src/metadata.cpp)
 target_include_directories(gimbal_capture PUBLIC include)
 target_link_libraries(gimbal_capture PUBLIC gimbal_hal PRIVATE gimbal_warnings)
 

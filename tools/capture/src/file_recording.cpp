@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "gimbal/capture/metadata.hpp"
+
 namespace gimbal::capture {
 
 std::expected<hal::CanBus*, std::string> FileRecording::open(const std::string& path,
@@ -15,9 +17,13 @@ std::expected<hal::CanBus*, std::string> FileRecording::open(const std::string& 
   if (!file_) {
     return std::unexpected("cannot write the capture file " + path);
   }
+  metadata_.open(metadata_path(path), std::ios::binary | std::ios::trunc);
+  if (!metadata_) {
+    return std::unexpected("cannot write the capture's metadata file " + metadata_path(path));
+  }
   path_ = path;
   queue_ = std::make_unique<fw::RecordQueue>();
-  recorder_.emplace(file_, iface, *queue_);
+  recorder_.emplace(file_, iface, *queue_, &metadata_);
   tap_.emplace(bus, clock, *queue_);
   recorder_->start(std::chrono::milliseconds(10));
   return &*tap_;
@@ -35,7 +41,9 @@ bool FileRecording::close() {
   }
   recorder_->stop();
   file_.flush();
-  return static_cast<bool>(file_) && recorder_->stats().refused == 0;
+  metadata_.flush();
+  return static_cast<bool>(file_) && static_cast<bool>(metadata_) &&
+         recorder_->stats().refused == 0;
 }
 
 RecorderStats FileRecording::stats() const {

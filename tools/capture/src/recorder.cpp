@@ -4,10 +4,13 @@
 #include <fmt/format.h>
 #include <utility>
 
+#include "gimbal/capture/metadata.hpp"
+
 namespace gimbal::capture {
 
-CaptureRecorder::CaptureRecorder(std::ostream& out, std::string iface, fw::RecordQueue& queue)
-    : out_(out), writer_(out, std::move(iface)), queue_(queue) {}
+CaptureRecorder::CaptureRecorder(std::ostream& out, std::string iface, fw::RecordQueue& queue,
+                                 std::ostream* metadata)
+    : out_(out), metadata_(metadata), writer_(out, std::move(iface)), queue_(queue) {}
 
 CaptureRecorder::~CaptureRecorder() { stop(); }
 
@@ -42,12 +45,20 @@ std::size_t CaptureRecorder::drain_locked() {
 }
 
 void CaptureRecorder::comment(std::string_view text) {
-  std::string line = "# ";
-  line += text;
-  std::replace(line.begin(), line.end(), '\n', ' ');
-  line.push_back('\n');
   const std::lock_guard<std::mutex> lock(mutex_);
-  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
+  if (metadata_ != nullptr) {
+    if (stats_.comments == 0) {
+      *metadata_ << kMetadataBanner;
+    }
+    *metadata_ << metadata_line(text);
+    metadata_->flush();  // a run cut short keeps what it knew
+  } else {
+    std::string line = "# ";
+    line += text;
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    line.push_back('\n');
+    out_.write(line.data(), static_cast<std::streamsize>(line.size()));
+  }
   ++stats_.comments;
 }
 

@@ -8,8 +8,11 @@
 // monotonic: a frame read after a later one was sent (a receive time a few microseconds before
 // the previous line's send time) is written at the previous line's time and counted in
 // clamped(), so that the capture reads back without a "timestamp backwards" rejection.
-// Comment lines (`# ...`, which canplayer and the reader skip) carry what a replay needs to know
-// of the run (the scenario epoch, the tool and its config).
+// Metadata (what a replay needs to know of the run: the scenario epoch, the tool, its config)
+// goes through comment() into the capture's sidecar (metadata.hpp: `run.log.meta`), so that
+// the capture holds only candump lines and python-can reads it. A recorder built without a
+// sidecar stream writes it as `# ...` comment lines into the capture instead (the legacy form:
+// canplayer, log2asc and the project's reader skip them, python-can 4.1 stops on them).
 #pragma once
 
 #include <atomic>
@@ -37,14 +40,19 @@ struct RecorderStats {
 
 class CaptureRecorder {
  public:
-  CaptureRecorder(std::ostream& out, std::string iface, fw::RecordQueue& queue);
+  /// `metadata`: the sidecar stream (metadata_path() of the capture's); nullptr: the legacy
+  /// comment lines in `out`.
+  CaptureRecorder(std::ostream& out, std::string iface, fw::RecordQueue& queue,
+                  std::ostream* metadata = nullptr);
   ~CaptureRecorder();
   CaptureRecorder(const CaptureRecorder&) = delete;
   CaptureRecorder& operator=(const CaptureRecorder&) = delete;
 
   /// Writes every frame queued now; returns how many. Not to be called while the thread runs.
   std::size_t drain();
-  /// Writes `# text` (one line; newlines in text become spaces). Thread-safe.
+  /// With a sidecar: "gimbal: k=v ..." as the sidecar line "k=v ...", other text as a "# text"
+  /// comment there (metadata_line()), flushed at once. Without: `# text` into the capture. One
+  /// line either way (newlines in text become spaces). Thread-safe.
   void comment(std::string_view text);
   /// Starts a thread that drains every `period` until stop().
   void start(std::chrono::milliseconds period = std::chrono::milliseconds(10));
@@ -59,6 +67,7 @@ class CaptureRecorder {
   std::size_t drain_locked();
 
   std::ostream& out_;
+  std::ostream* metadata_;
   CaptureWriter writer_;
   fw::RecordQueue& queue_;
   mutable std::mutex mutex_;  ///< the stream: drains and comments
