@@ -18,6 +18,7 @@
 #include "gimbal/capture/frame.hpp"
 #include "gimbal/capture/reader.hpp"
 #include "gimbal/capture/writer.hpp"
+#include "python_can_output.hpp"
 
 namespace gimbal::capture {
 namespace {
@@ -34,19 +35,6 @@ int run(const std::string& cmd) {
 }
 
 bool python_can_available() { return run(kPython + " -c 'import can' >/dev/null 2>&1") == 0; }
-
-std::string hex(const CaptureFrame& f) {
-  if (f.remote || f.dlc == 0) {
-    return "-";
-  }
-  static const char* digits = "0123456789ABCDEF";
-  std::string s;
-  for (std::size_t i = 0; i < f.dlc; ++i) {
-    s.push_back(digits[f.data[i] >> 4]);
-    s.push_back(digits[f.data[i] & 0xF]);
-  }
-  return s;
-}
 
 /// A classic-CAN test set: every length, standard and extended ids at their limits, remote
 /// requests, directions, a bus error frame; timestamps in the present with odd micros.
@@ -119,29 +107,9 @@ TEST(CaptureInterop, PythonCanReadsWhatTheProjectWrites) {
   const auto got = lines_of(out);
   ASSERT_EQ(got.size(), frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    const CaptureFrame& f = frames[i];
-    std::istringstream in(got[i]);
-    std::uint64_t t = 0;
-    std::uint32_t id = 0;
-    int ext = 0;
-    int remote = 0;
-    int error = 0;
-    int dlc = 0;
-    std::string data;
-    std::string dir;
-    ASSERT_TRUE(in >> t >> id >> ext >> remote >> error >> dlc >> data >> dir) << got[i];
-    const std::string where = "frame " + std::to_string(i) + ": " + format_frame(f);
-    EXPECT_EQ(t, f.time_us) << where;
-    EXPECT_EQ(error, f.error ? 1 : 0) << where;
-    if (f.error) {
-      continue;  // python-can keeps only "error frame" (no class, no data)
-    }
-    EXPECT_EQ(id, f.id) << where;
-    EXPECT_EQ(ext, f.extended ? 1 : 0) << where;
-    EXPECT_EQ(remote, f.remote ? 1 : 0) << where;
-    EXPECT_EQ(dlc, f.dlc) << where;
-    EXPECT_EQ(data, hex(f)) << where;
-    EXPECT_EQ(dir, f.direction == Direction::kTx ? "T" : "R") << where;  // none reads as rx
+    const auto m = test::parse_python_can_line(got[i]);
+    ASSERT_TRUE(m) << got[i];
+    test::expect_same(*m, frames[i], "frame " + std::to_string(i) + ": " + format_frame(frames[i]));
   }
 }
 
@@ -156,7 +124,7 @@ TEST(CaptureInterop, ProjectReadsWhatPythonCanWrites) {
     std::ofstream s(spec);
     for (const auto& f : frames) {
       s << f.time_us << ' ' << f.id << ' ' << (f.extended ? 1 : 0) << ' ' << (f.remote ? 1 : 0)
-        << ' ' << (f.error ? 1 : 0) << ' ' << int{f.dlc} << ' ' << hex(f) << ' '
+        << ' ' << (f.error ? 1 : 0) << ' ' << int{f.dlc} << ' ' << test::data_hex(f) << ' '
         << (f.direction == Direction::kTx ? "T" : "R") << '\n';
     }
   }
@@ -341,7 +309,7 @@ TEST(CaptureInterop, CanUtilsLog2ascReadsWhatTheProjectWrites) {
     EXPECT_EQ(got.extended, want.extended) << "line " << l->line;
     EXPECT_EQ(got.remote, want.remote) << "line " << l->line;
     EXPECT_EQ(got.dlc, want.dlc) << "line " << l->line;
-    EXPECT_EQ(hex(got), hex(want)) << "line " << l->line;
+    EXPECT_EQ(test::data_hex(got), test::data_hex(want)) << "line " << l->line;
     EXPECT_EQ(got.direction, want.direction) << "line " << l->line;
     ++i;
   }

@@ -19,7 +19,14 @@ def t_of(line: str) -> float:
 
 
 lines = src.read_text().splitlines()
+# The damaged capture keeps the legacy header form, "# gimbal: key=value ..." lines in the
+# capture itself, made from the source's metadata sidecar (SOURCE.meta, one line each): the
+# reader must still take it (docs/protocols/capture.md, "Metadata"), and the damaged capture is
+# no python-can input anyway. A source with the legacy lines gives them as they are.
+meta = Path(str(src) + ".meta")
 header = [l for l in lines if l.startswith("#")]
+if meta.exists():
+    header += [f"# gimbal: {l}" for l in meta.read_text().splitlines() if l and not l.startswith("#")]
 frames = [l for l in lines if l.startswith("(") and t_of(l) <= 4.0]
 
 damaged = []

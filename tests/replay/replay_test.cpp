@@ -28,11 +28,10 @@ namespace {
 const std::string kData = GIMBAL_TEST_DATA;
 
 LoadedCapture load_file(const std::string& name) {
-  std::ifstream in(kData + "/" + name, std::ios::binary);
-  EXPECT_TRUE(in) << name;
-  LoadedCapture c = load_capture(in);
-  find_clock_offset(c);
-  return c;
+  auto c = load_capture_file(kData + "/" + name);  // with its metadata sidecar
+  EXPECT_TRUE(c) << c.error();
+  find_clock_offset(*c);
+  return std::move(*c);
 }
 
 LoadedCapture load_text(const std::string& text) {

@@ -6,6 +6,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(gimbal_replay
   src/capture_input.cpp
+  src/clock_offset.cpp
   src/estimator_replay.cpp
   src/state_history.cpp
   src/telemetry.cpp
@@ -18,8 +19,9 @@ target_link_libraries(gimbal_replay
          gimbal_closed_loop gimbal_scenario
   PRIVATE fmt::fmt gimbal_warnings)
 
-add_executable(gimbal-replay src/main.cpp)
-target_link_libraries(gimbal-replay PRIVATE gimbal_replay gimbal_fw_config gimbal_platform_clock CLI11::CLI11
-  nlohmann_json::nlohmann_json fmt::fmt gimbal_warnings)
+add_executable(gimbal-replay src/main.cpp src/replay_options.cpp)
+target_link_libraries(gimbal-replay PRIVATE gimbal_replay gimbal_fw_config gimbal_platform_clock
+  gimbal_platform_cli gimbal_platform_process CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+  gimbal_warnings)
 target_compile_definitions(gimbal-replay PRIVATE
   GIMBAL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/gimbal-plot")

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <fmt/format.h>
-#include <limits>
-#include <sstream>
+#include <fstream>
 
+#include "gimbal/capture/metadata.hpp"
 #include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/drivers/can/messages.hpp"
 
@@ -29,22 +29,7 @@ std::optional<double> CaptureHeader::number(const std::string& key) const {
 }
 
 void parse_header_comment(const std::string& line, CaptureHeader& header) {
-  std::string_view s(line);
-  while (!s.empty() && (s.front() == '#' || s.front() == ' ')) {
-    s.remove_prefix(1);
-  }
-  constexpr std::string_view kTag = "gimbal:";
-  if (!s.starts_with(kTag)) {
-    return;
-  }
-  std::istringstream words{std::string(s.substr(kTag.size()))};
-  std::string w;
-  while (words >> w) {
-    const auto eq = w.find('=');
-    if (eq != std::string::npos && eq > 0) {
-      header.values[w.substr(0, eq)] = w.substr(eq + 1);
-    }
-  }
+  (void)capture::parse_legacy_header(line, header.values);
 }
 
 bool is_gimbal_rx_id(std::uint32_t id) {
@@ -62,7 +47,9 @@ LoadedCapture load_capture(std::istream& in, const capture::ReaderOptions& optio
   capture::CaptureReader reader(in, options);
   while (auto line = reader.next()) {
     if (line->kind == capture::LineKind::kComment) {
-      parse_header_comment(std::string(reader.text()), c.header);
+      if (capture::parse_legacy_header(reader.text(), c.header.values)) {
+        c.report.metadata_source = "capture comments (legacy)";
+      }
       continue;
     }
     if (line->kind == capture::LineKind::kDataFrame) {
@@ -73,6 +60,7 @@ LoadedCapture load_capture(std::istream& in, const capture::ReaderOptions& optio
       }
       LoadedCapture::Frame out;
       out.time_us = f.time_us;
+      out.line = line->line;
       out.id = f.id;
       out.dlc = f.dlc;
       std::copy_n(f.data.begin(), 8, out.data.begin());
@@ -86,55 +74,27 @@ LoadedCapture load_capture(std::istream& in, const capture::ReaderOptions& optio
   return c;
 }
 
-namespace {
-
-template <class Msg>
-bool unpack_checked(const LoadedCapture::Frame& f, Msg& out) {
-  if (f.dlc != can::kFrameDlc) {
-    return false;
+std::expected<LoadedCapture, std::string> load_capture_file(const std::string& path,
+                                                            const capture::ReaderOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::unexpected("cannot read " + path);
   }
-  can::Payload p{};
-  std::copy_n(f.data.begin(), p.size(), p.begin());
-  return can::check_e2e_crc(Msg::kId, p) && can::unpack(p, out) == can::DecodeStatus::kOk;
-}
-
-}  // namespace
-
-void find_clock_offset(LoadedCapture& c) {
-  // The gimbal's step times: the smallest (capture - step) is the send delay of the fastest
-  // step, i.e. the clock offset plus a few microseconds at most.
-  std::optional<std::int64_t> best;
-  for (const LoadedCapture::Frame& f : c.frames) {
-    can::EstTime t;
-    if (f.id == can::EstTime::kId && unpack_checked(f, t)) {
-      const auto d = static_cast<std::int32_t>(
-          static_cast<std::uint32_t>(f.time_us & 0xFFFF'FFFFU) - t.step_time_us);
-      best = best ? std::min<std::int64_t>(*best, d) : d;
+  LoadedCapture c = load_capture(in, options);
+  const std::string meta_path = capture::metadata_path(path);
+  std::ifstream meta(meta_path, std::ios::binary);
+  if (meta) {
+    const capture::CaptureMetadata m = capture::read_metadata(meta);
+    for (const auto& [k, v] : m.values) {
+      c.header.values[k] = v;
     }
+    c.report.metadata_source = c.report.metadata_source == "none"
+                                   ? meta_path
+                                   : meta_path + " and " + c.report.metadata_source;
+    c.report.metadata_bad_lines = m.bad_lines;
+    c.report.metadata_first_bad_line = m.first_bad_line;
   }
-  if (best) {
-    c.report.clock_offset_us = *best;
-    c.report.clock_source = "GMB_EstTime";
-    return;
-  }
-  for (const LoadedCapture::Frame& f : c.frames) {
-    can::InsAttitude1 a;
-    if (f.id == can::InsAttitude1::kId && unpack_checked(f, a)) {
-      const std::int32_t age = can::time_tag_age_us(f.time_us, a.time_tag_us);
-      const can::RxConfig rx;
-      if (age <= static_cast<std::int32_t>(rx.max_age_us) &&
-          age >= -static_cast<std::int32_t>(rx.max_future_us)) {
-        c.report.clock_offset_us = 0;
-        c.report.clock_source = "capture (INS time tags agree)";
-      } else {
-        c.report.clock_offset_us = age;  // the first INS frame taken as received on time
-        c.report.clock_source = "INS time tag";
-      }
-      return;
-    }
-  }
-  c.report.clock_offset_us = 0;
-  c.report.clock_source = "capture";
+  return c;
 }
 
 std::string InputReport::text() const {
@@ -150,7 +110,23 @@ std::string InputReport::text() const {
   };
   rx("INS and command frames", ins_rx);
   rx("gimbal frames", host_rx);
+  s += fmt::format("  metadata: {}", metadata_source);
+  s += metadata_bad_lines == 0 ? std::string("\n")
+                               : fmt::format(" ({} lines not key=value pairs, first at line {})\n",
+                                             metadata_bad_lines, metadata_first_bad_line);
   s += fmt::format("  clock: capture - gimbal = {} us ({})\n", clock_offset_us, clock_source);
+  for (std::size_t i = 1; i < clock_segments.size(); ++i) {
+    const ClockSegment& g = clock_segments[i];
+    s += fmt::format("  clock step at line {}: capture - gimbal = {} us from there ({:+.6f} s)\n",
+                     g.first_line, g.offset_us,
+                     static_cast<double>(g.offset_us - clock_segments[i - 1].offset_us) * 1e-6);
+  }
+  if (clock_outliers > 0) {
+    s += fmt::format(
+        "  clock outliers: {} GMB_EstTime frames (first at line {}) agree with no clock segment: "
+        "not used\n",
+        clock_outliers, clock_outlier_first_line);
+  }
   return s;
 }
 

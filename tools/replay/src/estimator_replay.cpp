@@ -30,6 +30,7 @@ struct StepGroup {
   can::EstTime time;
   can::EstIns ins;
   std::uint64_t last_frame_us = 0;  ///< gimbal time of the last frame of the group
+  std::uint64_t line = 0;           ///< capture line of the last frame of the group
   [[nodiscard]] bool any() const { return have_dtg || have_enc || have_time || have_ins; }
   [[nodiscard]] bool complete() const { return have_dtg && have_enc && have_time && have_ins; }
 };
@@ -81,16 +82,16 @@ class Replayer {
     }
     switch (f.id) {
       case can::EstDtg::kId:
-        add(host_rx_.latest<can::EstDtg>().value, t_us);
+        add(host_rx_.latest<can::EstDtg>().value, t_us, f.line);
         break;
       case can::EstEncoders::kId:
-        add(host_rx_.latest<can::EstEncoders>().value, t_us);
+        add(host_rx_.latest<can::EstEncoders>().value, t_us, f.line);
         break;
       case can::EstTime::kId:
-        add(host_rx_.latest<can::EstTime>().value, t_us);
+        add(host_rx_.latest<can::EstTime>().value, t_us, f.line);
         break;
       case can::EstIns::kId:
-        add(host_rx_.latest<can::EstIns>().value, t_us);
+        add(host_rx_.latest<can::EstIns>().value, t_us, f.line);
         break;
       case can::TlmBias::kId:
         recorded_bias(host_rx_.latest<can::TlmBias>().value, t_us);
@@ -124,7 +125,7 @@ class Replayer {
   }
 
  private:
-  void begin(std::uint32_t step, std::uint64_t t_us) {
+  void begin(std::uint32_t step, std::uint64_t t_us, std::uint64_t line) {
     if (group_.step != static_cast<std::int32_t>(step)) {
       if (group_.any()) {
         ++out_.incomplete_steps;
@@ -133,27 +134,28 @@ class Replayer {
       group_.step = static_cast<std::int32_t>(step);
     }
     group_.last_frame_us = t_us;
+    group_.line = line;
   }
-  void add(const can::EstDtg& m, std::uint64_t t) {
-    begin(m.step, t);
+  void add(const can::EstDtg& m, std::uint64_t t, std::uint64_t line) {
+    begin(m.step, t, line);
     group_.dtg = m;
     group_.have_dtg = true;
     maybe_step();
   }
-  void add(const can::EstEncoders& m, std::uint64_t t) {
-    begin(m.step, t);
+  void add(const can::EstEncoders& m, std::uint64_t t, std::uint64_t line) {
+    begin(m.step, t, line);
     group_.enc = m;
     group_.have_enc = true;
     maybe_step();
   }
-  void add(const can::EstTime& m, std::uint64_t t) {
-    begin(m.step, t);
+  void add(const can::EstTime& m, std::uint64_t t, std::uint64_t line) {
+    begin(m.step, t, line);
     group_.time = m;
     group_.have_time = true;
     maybe_step();
   }
-  void add(const can::EstIns& m, std::uint64_t t) {
-    begin(m.step, t);
+  void add(const can::EstIns& m, std::uint64_t t, std::uint64_t line) {
+    begin(m.step, t, line);
     group_.ins = m;
     group_.have_ins = true;
     maybe_step();
@@ -188,12 +190,19 @@ class Replayer {
     const std::uint64_t step_us = unwrap32(g.last_frame_us, g.time.step_time_us);
     if (have_step_ && step_us <= last_step_us_) {
       ++out_.step_time_gaps;  // not after the previous step: the estimator cannot take it
+      if (out_.steps_not_after++ == 0) {
+        out_.steps_not_after_first_line = g.line;
+      }
       pending_.clear();
       return;
     }
     const std::uint64_t period_us = config_.fusion.step_period_ns / 1000U;
+    const double step_dt_s = static_cast<double>(g.time.step_dt_us) * 1e-6;
+    double lost_s = 0.0;  // time of the steps lost before this one (their frames are missing)
     if (have_step_ && step_us - last_step_us_ > period_us + period_us / 2) {
       ++out_.step_time_gaps;  // a hole (lost steps): the increments of the lost steps too
+      lost_s = std::max(0.0, static_cast<double>(step_us - last_step_us_) * 1e-6 - step_dt_s);
+      out_.lost_steps += (step_us - last_step_us_ + period_us / 2) / period_us - 1U;
     }
     if (!have_step_) {
       first_step_us_ = step_us;
@@ -201,8 +210,15 @@ class Replayer {
     have_step_ = true;
     last_step_us_ = step_us;
     const std::uint64_t step_ns = step_us * 1000U;
-    const double dt_s = static_cast<double>(g.time.step_dt_us) * 1e-6;
+    // Propagate over the time that passed, the lost steps' too (docs/tools/replay.md, "Lost
+    // steps"): eq. (4) rebuilds their roll rate as this step's, and their DTG increments are
+    // taken as the bias the loop held (it holds the bias-corrected rate at zero).
+    const double dt_s = step_dt_s + lost_s;
     const est::JointAngles enc = continuous(g.enc);
+    if (std::abs(enc.theta_m_rad) > config_.controller.max_elevation_rad &&
+        out_.beyond_elevation_limit++ == 0) {
+      out_.beyond_elevation_first_line = g.line;
+    }
 
     std::uint32_t fused = 0;
     std::uint32_t gated = 0;
@@ -218,20 +234,37 @@ class Replayer {
         }
       }
     } else {
-      const double r_m = dt_s > 0.0 ? g.dtg.dtheta_r_rad / dt_s : 0.0;
+      const double r_m = step_dt_s > 0.0 ? g.dtg.dtheta_r_rad / step_dt_s : 0.0;
       const bool fresh =
           have_ins_ && latest_ins_.rates_valid && step_us >= latest_ins_.rx_time_us &&
           (step_us - latest_ins_.rx_time_us) * 1000U <= config_.health.ins_timeout_ns;
       const double p = fresh ? latest_ins_.p_rad_s : 0.0;
       const double q = fresh ? latest_ins_.q_rad_s : 0.0;
       const double p_m = est::roll_rate_from_kinematics(p, q, r_m, enc);
-      est::RateIncrement inc{est::Vec3(p_m * dt_s, g.dtg.dtheta_q_rad, g.dtg.dtheta_r_rad), dt_s,
-                             enc.theta_m_rad};
+      // Over lost steps: eq. (4)'s roll rate is held from this step's INS for as long as the
+      // firmware holds INS rates fresh (health.ins_timeout_ns); past that, as in an INS
+      // silence, without p, q and with the outage noise. The DTG axes: the bias the loop held.
+      const double hold_s =
+          fresh ? std::min(lost_s, static_cast<double>(config_.health.ins_timeout_ns) * 1e-9) : 0.0;
+      const double blind_s = dt_s - step_dt_s - hold_s;
+      const double p_m_blind = est::roll_rate_from_kinematics(0.0, 0.0, r_m, enc);
+      const est::Vec3 held =
+          est_->ekf().coupling(enc.theta_m_rad) * est_->ekf().bias_rad_s() * lost_s;
+      est::RateIncrement inc{
+          est::Vec3(lost_s > 0.0 ? p_m * (step_dt_s + hold_s) + p_m_blind * blind_s : p_m * dt_s,
+                    g.dtg.dtheta_q_rad + held.y(), g.dtg.dtheta_r_rad + held.z()),
+          dt_s, enc.theta_m_rad};
       if (!fresh) {
         inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s;
+      } else if (blind_s > 0.0) {
+        inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s * blind_s / dt_s;
       }
-      if (est_->propagate(step_ns, inc, enc) != est::EkfStatus::kOk) {
-        align_requested_ = true;
+      const est::EkfStatus st = est_->propagate(step_ns, inc, enc);
+      if (st != est::EkfStatus::kOk) {
+        align_requested_ = true;  // as the firmware does (firmware/app: estimator_task)
+        if (st == est::EkfStatus::kSingularGeometry && out_.singular_steps++ == 0) {
+          out_.singular_first_line = g.line;
+        }
       }
       for (const can::InsSample& s : pending_) {
         const fw::FuseOutcome r =
@@ -314,6 +347,53 @@ class Replayer {
   double sum_sq_[3] = {0, 0, 0};
 };
 
+/// Why the replay has no estimate at all (empty: it has one).
+std::string unusable(const EstimatorReplayResult& r) {
+  if (r.steps == 0) {
+    return "the capture has no complete estimator step (GMB_EstDtg, GMB_EstEncoders, GMB_EstTime "
+           "and GMB_EstIns with one step index): record it with [firmware] "
+           "publish_estimator_inputs = true";
+  }
+  if (r.ins_samples == r.ins_unusable) {
+    return fmt::format(
+        "the capture has no usable INS sample ({} complete, {} of them unusable; {} INS frames "
+        "accepted, {} rejected): the estimator never aligned",
+        r.ins_samples, r.ins_unusable, r.input.ins_rx.accepted, r.input.ins_rx.rejected());
+  }
+  if (r.aligns == 0) {
+    return fmt::format("the estimator never aligned in {} steps ({} usable INS samples)", r.steps,
+                       r.ins_samples - r.ins_unusable);
+  }
+  if (r.fused == 0) {
+    return fmt::format(
+        "no INS attitude was fused after the alignment ({} gated, {} too old): the bias "
+        "estimate is the prior",
+        r.gated, r.too_old);
+  }
+  return {};
+}
+
+/// What makes the final estimate not the whole capture's (empty: nothing).
+std::vector<std::string> problems(const EstimatorReplayResult& r) {
+  std::vector<std::string> p;
+  if (r.steps_not_after > 0) {
+    p.push_back(fmt::format(
+        "{} estimator steps, from line {} on, have a step time not after the previous step's "
+        "(the gimbal's clock went back): not replayed",
+        r.steps_not_after, r.steps_not_after_first_line));
+  }
+  if (r.singular_steps > 0) {
+    p.push_back(fmt::format(
+        "{} estimator steps, from line {} on, at an elevation where eq. (4) is singular (|cos "
+        "theta_m| < {:g}): refused by the estimator, which re-aligned",
+        r.singular_steps, r.singular_first_line, est::kMinCosElevation));
+  }
+  if (r.states.empty() || !r.states.back().aligned) {
+    p.push_back("the estimator is not aligned at the end of the capture");
+  }
+  return p;
+}
+
 }  // namespace
 
 std::expected<EstimatorReplayResult, std::string> replay_estimator(
@@ -329,16 +409,20 @@ std::expected<EstimatorReplayResult, std::string> replay_estimator(
     return std::unexpected(ok.error());
   }
   out.states.reserve(capture.frames.size() / 8 + 16);
-  for (const LoadedCapture::Frame& f : capture.frames) {
-    r.frame(f, capture.report.clock_offset_us);
+  for (std::size_t i = 0; i < capture.frames.size(); ++i) {
+    const LoadedCapture::Frame& f = capture.frames[i];
+    if (f.clock_outlier) {
+      continue;  // counted in the input report: on no segment's clock
+    }
+    r.frame(f, clock_offset_at(capture.report, i));
   }
   r.finish();
-  if (out.steps == 0) {
-    return std::unexpected(
-        "the capture has no complete estimator step (GMB_EstDtg, GMB_EstEncoders, GMB_EstTime "
-        "and GMB_EstIns with one step index): record it with [firmware] "
-        "publish_estimator_inputs = true");
+  // The receivers' verdicts belong to the capture's report, also when the replay fails.
+  capture.report = out.input;
+  if (auto bad = unusable(out); !bad.empty()) {
+    return std::unexpected(bad);
   }
+  out.problems = problems(out);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

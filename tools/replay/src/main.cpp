@@ -9,8 +9,10 @@
 //   gimbal-replay retime CAPTURE --start-at UNIX_S --out FILE
 //       the capture moved to a new scenario epoch on this machine's clock, for canplayer
 //
-// Exit status: 0 done, 1 the replay failed, 2 bad command line, config or capture file,
-// 3 the replay differs from the golden file.
+// Exit status: 0 done; 1 the replay failed (a file it could not write, a plot that failed is
+// only reported); 2 bad command line, config or capture (a capture that gives no estimate or
+// that the replay could not follow to its end); 3 a check failed (golden file, convergence).
+// The command line: replay_options.hpp.
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -19,34 +21,32 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <variant>
+#include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "gimbal/capture/metadata.hpp"
 #include "gimbal/capture/writer.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/fw_config/host_config.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
+#include "gimbal/platform/linux/run_program.hpp"
 #include "gimbal/replay/capture_input.hpp"
 #include "gimbal/replay/estimator_replay.hpp"
 #include "gimbal/replay/motion_replay.hpp"
 #include "gimbal/replay/retime.hpp"
 #include "gimbal/replay/state_history.hpp"
 #include "gimbal/replay/telemetry.hpp"
+#include "replay_options.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace gimbal;  // NOLINT(google-build-using-namespace): a main file
 
-struct Common {
-  std::string capture;
-  std::string config;
-  std::string out_dir;
-  bool quiet = false;
-  bool plots = false;
-};
+using Common = replaycli::ReplayOptions;
 
 bool write_file(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
@@ -69,12 +69,10 @@ std::expected<hostcfg::HostConfig, std::string> load_config(const std::string& p
 }
 
 std::expected<replay::LoadedCapture, std::string> load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return std::unexpected("cannot read " + path);
+  auto c = replay::load_capture_file(path);
+  if (c) {
+    replay::find_clock_offset(*c);
   }
-  replay::LoadedCapture c = replay::load_capture(in);
-  replay::find_clock_offset(c);
   return c;
 }
 
@@ -106,8 +104,12 @@ nlohmann::json input_json(const replay::InputReport& r) {
           {"remote_error_fd_frames", r.not_classic},
           {"ins_frames", rx(r.ins_rx)},
           {"gimbal_frames", rx(r.host_rx)},
+          {"metadata", r.metadata_source},
+          {"metadata_bad_lines", r.metadata_bad_lines},
           {"clock_offset_us", r.clock_offset_us},
-          {"clock_source", r.clock_source}};
+          {"clock_source", r.clock_source},
+          {"clock_steps", r.clock_segments.empty() ? 0 : r.clock_segments.size() - 1},
+          {"clock_outliers", r.clock_outliers}};
 }
 
 std::string recorded_csv(const std::vector<replay::RecordedEstimate>& rec) {
@@ -143,17 +145,24 @@ bool write_outputs(const Common& o,
     std::cout << "\n";
   }
   if (o.plots) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' --out '{}'", GIMBAL_PLOT_SCRIPT,
-                                        o.out_dir, o.out_dir);
-    if (std::system(cmd.c_str()) != 0) {  // NOLINT(cert-env33-c): fixed interpreter and script
-      std::cerr << "gimbal-replay: plotting failed (needs python3-matplotlib)\n";
+    // An argument vector, no shell: the folder name reaches the script as it is.
+    const std::vector<std::string> args = {"/usr/bin/python3", GIMBAL_PLOT_SCRIPT, o.out_dir,
+                                           "--out", o.out_dir};
+    const auto rc = platform::linux_os::run_program(args);
+    if (!rc) {
+      std::cerr << "gimbal-replay: plotting failed: " << rc.error().message << "\n";
+    } else if (*rc != 0) {
+      std::cerr << "gimbal-replay: plotting failed (exit " << *rc
+                << "; needs python3-matplotlib)\n";
     }
   }
   return true;
 }
 
-int run_estimator(const Common& o, const std::string& golden, const std::string& write_golden,
-                  double interval_s) {
+int run_estimator(const Common& o) {
+  const std::string& golden = o.golden;
+  const std::string& write_golden = o.write_golden;
+  const double interval_s = o.interval_s;
   auto hc = load_config(o.config);
   if (!hc) {
     std::cerr << "gimbal-replay: " << hc.error() << "\n";
@@ -168,9 +177,10 @@ int run_estimator(const Common& o, const std::string& golden, const std::string&
   }
   auto res = replay::replay_estimator(*cap, fc);
   if (!res) {
+    // The capture cannot give an estimate: bad input (docs/tools/replay.md, "Exit status").
     std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
               << cap->report.text();
-    return 1;
+    return 2;
   }
   const replay::EstimatorReplayResult& r = *res;
   const replay::StateRecord* last = r.states.empty() ? nullptr : &r.states.back();
@@ -193,6 +203,10 @@ int run_estimator(const Common& o, const std::string& golden, const std::string&
   j["too_old"] = r.too_old;
   j["fused_agree_steps"] = r.fused_agree;
   j["fused_disagree_steps"] = r.fused_disagree;
+  j["steps_not_after"] = r.steps_not_after;
+  j["singular_elevation_steps"] = r.singular_steps;
+  j["beyond_elevation_limit_steps"] = r.beyond_elevation_limit;
+  j["problems"] = r.problems;
   if (last != nullptr) {
     j["final"] = {
         {"aligned", last->aligned},
@@ -229,11 +243,19 @@ int run_estimator(const Common& o, const std::string& golden, const std::string&
         "GMB_EstIns in {} of {} steps\n",
         r.steps, span_s, r.incomplete_steps, r.step_time_gaps, r.ins_samples, r.ins_unusable,
         r.aligns, r.fused, r.gated, r.too_old, r.fused_agree, r.fused_agree + r.fused_disagree);
+    if (r.beyond_elevation_limit > 0) {
+      std::cout << fmt::format(
+          "  {} steps with the elevation beyond controller.max_elevation_deg ({:.1f} deg), "
+          "first at line {}\n",
+          r.beyond_elevation_limit, fc.controller.max_elevation_rad / est::units::kDeg,
+          r.beyond_elevation_first_line);
+    }
     if (last != nullptr) {
       std::cout << fmt::format(
-          "  final bias [deg/h] x {:.3f} y {:.3f} z {:.3f} (sigma y {:.3f} z {:.3f})\n",
+          "  final bias [deg/h] x {:.3f} y {:.3f} z {:.3f} (sigma y {:.3f} z {:.3f}){}\n",
           last->bias_deg_h[0], last->bias_deg_h[1], last->bias_deg_h[2], last->bias_sigma_deg_h[1],
-          last->bias_sigma_deg_h[2]);
+          last->bias_sigma_deg_h[2],
+          r.problems.empty() ? "" : " - NOT the whole capture's: see the problems below");
     }
     if (r.vs_recorded_count > 0) {
       std::cout << fmt::format(
@@ -250,6 +272,9 @@ int run_estimator(const Common& o, const std::string& golden, const std::string&
           j["truth"]["bias_error_deg_h"][1].get<double>());
     }
     std::cout << fmt::format("  wall time {:.3f} s\n", r.wall_s);
+  }
+  for (const std::string& p : r.problems) {
+    std::cerr << "gimbal-replay: " << o.capture << ": " << p << "\n";
   }
 
   const std::string history = replay::history_csv(r.states, interval_s);
@@ -286,10 +311,13 @@ int run_estimator(const Common& o, const std::string& golden, const std::string&
                          {"summary.json", j.dump(2) + "\n"}})) {
     return 2;
   }
-  return rc;
+  // A capture the replay could not follow to its end is bad input, whatever the golden file.
+  return r.problems.empty() ? rc : 2;
 }
 
-int run_motion(const Common& o, double duration_s, double window_s) {
+int run_motion(const Common& o) {
+  const double duration_s = o.duration_s;
+  const double window_s = o.window_s;
   auto hc = load_config(o.config);
   if (!hc) {
     std::cerr << "gimbal-replay: " << hc.error() << "\n";
@@ -308,7 +336,7 @@ int run_motion(const Common& o, double duration_s, double window_s) {
   if (!res) {
     std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
               << cap->report.text();
-    return 1;
+    return 2;  // no track in the capture: bad input
   }
   const replay::MotionReplayResult& r = *res;
   const sim::TrackFit& fit = r.track->fit();
@@ -362,8 +390,11 @@ int run_motion(const Common& o, double duration_s, double window_s) {
   return 0;
 }
 
-int run_telemetry(const Common& o, double check_sigma, double min_reduction, bool check_running,
-                  bool realtime_capture) {
+int run_telemetry(const Common& o) {
+  const double check_sigma = o.check_sigma;
+  const double min_reduction = o.min_reduction;
+  const bool check_running = o.check_running;
+  const bool realtime_capture = o.realtime_capture;
   auto cap = load(o.capture);
   if (!cap) {
     std::cerr << "gimbal-replay: " << cap.error() << "\n";
@@ -377,6 +408,12 @@ int run_telemetry(const Common& o, double check_sigma, double min_reduction, boo
     }
   }
   const replay::TelemetryResult t = replay::decode_telemetry(*cap);
+  if (t.rows.empty()) {
+    std::cerr << "gimbal-replay: " << o.capture
+              << ": no GMB_TlmStatus frame passed the receiver's checks: no telemetry to decode\n"
+              << t.input.text();
+    return 2;
+  }
   nlohmann::json j;
   j["capture"] = o.capture;
   j["input"] = input_json(t.input);
@@ -449,8 +486,13 @@ int run_telemetry(const Common& o, double check_sigma, double min_reduction, boo
   return rc;
 }
 
-int run_retime(const std::string& capture_path, const std::string& out_path, double start_at,
-               bool keep_all, double lead_s, const std::string& iface) {
+int run_retime(const Common& o) {
+  const std::string& capture_path = o.capture;
+  const std::string& out_path = o.out_dir;
+  const double start_at = o.start_at_unix_s;
+  const bool keep_all = o.keep_all;
+  const double lead_s = o.lead_s;
+  const std::string& iface = o.iface;
   auto cap = load(capture_path);
   if (!cap) {
     std::cerr << "gimbal-replay: " << cap.error() << "\n";
@@ -458,19 +500,49 @@ int run_retime(const std::string& capture_path, const std::string& out_path, dou
   }
   const std::optional<double> old_epoch = cap->header.number("scenario_epoch_us");
   if (!old_epoch || *old_epoch < 0.0) {
-    std::cerr << "gimbal-replay: " << capture_path
-              << " has no '# gimbal: scenario_epoch_us=' header line (recorded by gimbal-sim or "
-                 "gimbal-fw --record)\n";
+    std::cerr
+        << "gimbal-replay: " << capture_path << " has no scenario_epoch_us in its metadata ("
+        << capture::metadata_path(capture_path)
+        << ", or a legacy '# gimbal:' line): record it with gimbal-sim or gimbal-fw --record\n";
     return 2;
   }
   replay::RetimeOptions ro;
   ro.old_epoch_us = static_cast<std::uint64_t>(*old_epoch);
   ro.new_epoch_us = platform::linux_os::monotonic_ns_of_unix_s(start_at) / 1000U;
+  if (ro.new_epoch_us == 0) {
+    std::cerr << fmt::format(
+        "gimbal-replay: --start-at {}: not a time of this machine's boot (CLOCK_MONOTONIC "
+        "started at Unix {:.0f}); canplayer plays on this boot's clock\n",
+        start_at, 1e-9 * static_cast<double>(platform::linux_os::realtime_minus_monotonic_ns()));
+    return 2;
+  }
+  if (lead_s >= 0.0 && !cap->frames.empty()) {
+    // The lead-in is stamped now + lead_s and canplayer plays every frame at its distance from
+    // it: a first frame before the lead-in would make the file go back in time.
+    const std::int64_t first_us = static_cast<std::int64_t>(cap->frames.front().time_us) +
+                                  static_cast<std::int64_t>(ro.new_epoch_us) -
+                                  static_cast<std::int64_t>(ro.old_epoch_us);
+    const auto lead_us = static_cast<std::int64_t>(
+        (platform::linux_os::monotonic_ns() + static_cast<std::uint64_t>(lead_s * 1e9)) / 1000U);
+    if (first_us < lead_us) {
+      std::cerr << fmt::format(
+          "gimbal-replay: --start-at {}: the capture's first frame would be {:.3f} s before the "
+          "lead-in frame (now + --lead-in {} s): give a start time at least that much later\n",
+          start_at, 1e-6 * static_cast<double>(lead_us - first_us), lead_s);
+      return 2;
+    }
+  }
   ro.keep_all = keep_all;
   ro.iface = iface;
   const replay::RetimeResult r = replay::retime(*cap, ro);
   std::ofstream out(out_path, std::ios::binary | std::ios::trunc);
-  out << "# gimbal: source=gimbal-replay-retime scenario_epoch_us=" << ro.new_epoch_us << "\n";
+  std::ofstream meta(capture::metadata_path(out_path), std::ios::binary | std::ios::trunc);
+  meta << capture::kMetadataBanner
+       << "source=gimbal-replay-retime scenario_epoch_us=" << ro.new_epoch_us << "\n";
+  if (!meta) {
+    std::cerr << "gimbal-replay: cannot write " << capture::metadata_path(out_path) << "\n";
+    return 2;
+  }
   if (lead_s >= 0.0) {
     // canplayer sends the lead-in at once and every other frame at its distance from it. The
     // lead-in is stamped now, as late as possible (the retimed lines are ready), plus the time
@@ -492,99 +564,32 @@ int run_retime(const std::string& capture_path, const std::string& out_path, dou
       r.frames, r.retagged,
       (static_cast<double>(ro.new_epoch_us) - static_cast<double>(ro.old_epoch_us)) * 1e-6,
       r.dropped, r.refused, out_path);
-  return r.frames > 0 ? 0 : 1;
-}
-
-void add_common(CLI::App& sub, Common& o) {
-  sub.add_option("capture", o.capture, "candump log file (docs/protocols/capture.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sub.add_option("--config", o.config, "TOML config (as gimbal-fw takes; default: built-in)")
-      ->check(CLI::ExistingFile);
-  sub.add_option("--out", o.out_dir, "output folder (summary.json, CSV)");
-  sub.add_flag("--plots", o.plots, "with --out: also the PNGs (tools/plot/gimbal-plot)");
-  sub.add_flag("--quiet", o.quiet, "no summary on stdout");
+  if (r.frames == 0) {
+    std::cerr << "gimbal-replay: " << capture_path << ": no frame to retime\n"
+              << cap->report.text();
+    return 2;
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gimbal-replay: lock-step replay of CAN captures"};
-  app.require_subcommand(1);
-  Common o;
-  std::string golden;
-  std::string write_golden;
-  double interval_s = 0.1;
-  CLI::App* est = app.add_subcommand(
-      "estimator", "the firmware's estimator again on a capture's INS frames and estimator inputs");
-  add_common(*est, o);
-  est->add_option("--golden", golden, "compare the state history with this golden file (exit 3)")
-      ->check(CLI::ExistingFile);
-  est->add_option("--write-golden", write_golden, "write the state history as a golden file");
-  est->add_option("--golden-interval", interval_s, "seconds between golden rows")
-      ->check(CLI::PositiveNumber);
-  CLI::App* mot = app.add_subcommand(
-      "motion", "the capture's INS frames as the simulated vehicle motion, in closed loop");
-  add_common(*mot, o);
-  double mot_duration = 0.0;
-  double window_s = -1.0;
-  mot->add_option("--duration", mot_duration, "at most this many seconds (default: the track)")
-      ->check(CLI::PositiveNumber);
-  mot->add_option("--smoothing-window", window_s,
-                  "seconds of the attitude smoothing (default 0.15; docs/config.md)");
-  CLI::App* tlm = app.add_subcommand("telemetry", "the gimbal's telemetry in a capture, decoded");
-  add_common(*tlm, o);
-  double check_sigma = 0.0;
-  tlm->add_option("--check-converged", check_sigma,
-                  "exit 3 unless the telemetry ends in STABILIZE, aligned, with the DTG-axis bias "
-                  "sigmas below this (deg/h) and --min-reduction times below the first reported")
-      ->check(CLI::PositiveNumber);
-  double min_reduction = 5.0;
-  tlm->add_option("--min-reduction", min_reduction,
-                  "with --check-converged: the end sigmas at least this many times below the "
-                  "first reported after alignment (default 5)")
-      ->check(CLI::Range(1.0, 1e6));
-  bool check_running = false;
-  tlm->add_flag("--check-running", check_running,
-                "exit 3 unless the telemetry ends in STABILIZE, aligned, for at least 1 s");
-  bool realtime_capture = false;
-  tlm->add_flag("--realtime-capture", realtime_capture,
-                "the capture was stamped with CLOCK_REALTIME (candump) on this machine since its "
-                "boot: move it to CLOCK_MONOTONIC, so that the INS frames' delays are true");
-  CLI::App* rt = app.add_subcommand(
-      "retime", "move a capture to a new scenario epoch for real-time replay with canplayer");
-  std::string rt_capture;
-  std::string rt_out;
-  double start_at = 0.0;
-  bool keep_all = false;
-  double lead_s = 0.0;
-  std::string rt_iface = "can0";
-  rt->add_option("capture", rt_capture, "capture with a scenario_epoch_us header")
-      ->required()
-      ->check(CLI::ExistingFile);
-  rt->add_option("--out", rt_out, "the retimed capture")->required();
-  rt->add_option("--start-at", start_at,
-                 "scenario t = 0 as a Unix time (as given to gimbal-fw --start-at)")
-      ->required()
-      ->check(CLI::PositiveNumber);
-  rt->add_flag("--keep-all", keep_all, "keep the gimbal's own frames too");
-  rt->add_option("--lead-in", lead_s,
-                 "seconds after now for the lead-in frame that starts canplayer's clock "
-                 "(negative: none)");
-  rt->add_option("--iface", rt_iface, "interface name written in the lines");
-  CLI11_PARSE(app, argc, argv);
+  auto parsed = replaycli::parse_replay_options(argc, argv);
+  if (const int* status = std::get_if<int>(&parsed)) {
+    return *status;
+  }
+  const replaycli::ReplayOptions& o = std::get<replaycli::ReplayOptions>(parsed);
   try {
-    if (est->parsed()) {
-      return run_estimator(o, golden, write_golden, interval_s);
-    }
-    if (mot->parsed()) {
-      return run_motion(o, mot_duration, window_s);
-    }
-    if (tlm->parsed()) {
-      return run_telemetry(o, check_sigma, min_reduction, check_running, realtime_capture);
-    }
-    if (rt->parsed()) {
-      return run_retime(rt_capture, rt_out, start_at, keep_all, lead_s, rt_iface);
+    switch (o.command) {
+      case replaycli::Command::kEstimator:
+        return run_estimator(o);
+      case replaycli::Command::kMotion:
+        return run_motion(o);
+      case replaycli::Command::kTelemetry:
+        return run_telemetry(o);
+      case replaycli::Command::kRetime:
+        return run_retime(o);
     }
   } catch (const std::exception& e) {
     std::cerr << "gimbal-replay: " << e.what() << "\n";

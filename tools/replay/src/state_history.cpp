@@ -73,8 +73,18 @@ std::string history_csv(const std::vector<StateRecord>& states, double interval_
     if (r.t_s + 1e-9 < next) {
       continue;
     }
-    while (next <= r.t_s + 1e-9) {
+    // The next row is due at the first multiple of the interval after this one: added one
+    // interval at a time, as the golden files were written, while that takes a few steps;
+    // after a hole in the steps, or with an interval too small to move `next` by addition
+    // (1e-300), computed (no loop runs for ever).
+    int n = 0;
+    while (next <= r.t_s + 1e-9 && n++ < 16) {
       next += interval_s;
+    }
+    if (next <= r.t_s + 1e-9) {
+      const double grid = (std::floor((r.t_s + 1e-9) / interval_s) + 1.0) * interval_s;
+      next = std::isfinite(grid) && grid > r.t_s + 1e-9 ? grid
+                                                        : std::nextafter(r.t_s + 1e-9, HUGE_VAL);
     }
     s += fmt::format("{:.6f},{:.9f},{:.9f},{:.9f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n", r.t_s,
                      r.roll_deg, r.pitch_deg, r.yaw_deg, r.bias_deg_h[0], r.bias_deg_h[1],

@@ -9,10 +9,16 @@
 // gimbal-sim --record) is on it already. A capture from candump is on the wall clock: the
 // offset is taken from the gimbal's GMB_EstTime frames (their step time is the gimbal clock)
 // or, without them, from the first INS frame's time tag (docs/tools/replay.md, "Time").
+// The GMB_EstTime frames are untrusted like every other: one frame does not set the offset.
+// find_clock_offset() splits the capture into clock segments, each a run of GMB_EstTime frames
+// that agree on capture - gimbal time, and flags the frames that agree with no segment as
+// clock outliers (counted; the estimator replay skips them). A clock that steps (the capture's
+// wall clock set back or forward, an NTP step) starts a new segment: the replay follows it.
 // Host-only.
 #pragma once
 
 #include <cstdint>
+#include <expected>
 #include <istream>
 #include <map>
 #include <optional>
@@ -25,14 +31,38 @@
 
 namespace gimbal::replay {
 
-/// `# gimbal: key=value ...` comment lines of a capture recorded by the project.
+/// What the project recorded of the run (capture/metadata.hpp): the sidecar's pairs, or the
+/// legacy `# gimbal: key=value ...` comment lines of the capture.
 struct CaptureHeader {
   std::map<std::string, std::string> values;
   [[nodiscard]] std::optional<double> number(const std::string& key) const;
 };
 
-/// Parses the key=value pairs of one comment line into `header` (other comments: ignored).
+/// Parses the key=value pairs of one legacy comment line into `header` (other comments:
+/// ignored).
 void parse_header_comment(const std::string& line, CaptureHeader& header);
+
+/// A stretch of the capture on one clock offset (see the file comment).
+struct ClockSegment {
+  std::size_t first_frame = 0;   ///< index in LoadedCapture::frames where it starts
+  std::uint64_t first_line = 0;  ///< its line in the capture file
+  std::int64_t offset_us = 0;    ///< capture time - gimbal time, from first_frame on
+  std::uint64_t est_frames = 0;  ///< the GMB_EstTime frames that agree with it
+};
+
+/// The clock rules of find_clock_offset() (docs/tools/replay.md, "Time").
+struct ClockRules {
+  /// A GMB_EstTime frame belongs to a segment when its capture - step time lies between the
+  /// segment's offset (its fastest frame) minus early_us and plus late_us: a frame is sent at
+  /// or after its step, so late is the send delay (a stalled sender: up to late_us) and early
+  /// the little a frame may beat the fastest one seen so far.
+  std::int64_t early_us = 20'000;
+  std::int64_t late_us = 1'000'000;
+  /// A new offset (a clock step) needs this many GMB_EstTime frames that agree with it before
+  /// any that agrees with the old one again (or all of the rest, when fewer remain); fewer are
+  /// clock outliers.
+  std::size_t confirm_frames = 8;
+};
 
 /// What one pass over a capture found, besides the frames.
 struct InputReport {
@@ -42,8 +72,16 @@ struct InputReport {
   std::uint64_t not_classic = 0;     ///< remote, error and CAN FD frames (carried, not used)
   drivers::can::RxCounters ins_rx;   ///< the INS and command frames, by verdict
   drivers::can::RxCounters host_rx;  ///< the telemetry and estimator-input frames, by verdict
-  std::int64_t clock_offset_us = 0;  ///< capture time - gimbal time
+  std::int64_t clock_offset_us = 0;  ///< capture time - gimbal time (the first segment's)
   std::string clock_source;          ///< "capture" (none), "GMB_EstTime" or "INS time tag"
+  /// Where the header came from: "<path>.meta" (the sidecar), "capture comments (legacy)",
+  /// both, or "none"; the sidecar's lines that are not key=value pairs.
+  std::string metadata_source = "none";
+  std::uint64_t metadata_bad_lines = 0;
+  std::uint64_t metadata_first_bad_line = 0;
+  std::vector<ClockSegment> clock_segments;  ///< GMB_EstTime: one per clock step, in order
+  std::uint64_t clock_outliers = 0;          ///< GMB_EstTime frames on no segment's clock
+  std::uint64_t clock_outlier_first_line = 0;
   /// The report's lines: line kinds, frame verdicts, the clock; for a summary.
   [[nodiscard]] std::string text() const;
 };
@@ -52,7 +90,9 @@ struct InputReport {
 /// header. Lines that carry no usable frame are counted in report.lines.
 struct LoadedCapture {
   struct Frame {
-    std::uint64_t time_us = 0;  ///< capture time
+    std::uint64_t time_us = 0;   ///< capture time
+    std::uint64_t line = 0;      ///< line in the capture file
+    bool clock_outlier = false;  ///< a GMB_EstTime frame on no segment's clock
     std::uint32_t id = 0;
     std::uint8_t dlc = 0;
     std::array<std::uint8_t, 8> data{};
@@ -65,8 +105,18 @@ struct LoadedCapture {
 [[nodiscard]] LoadedCapture load_capture(std::istream& in,
                                          const capture::ReaderOptions& options = {});
 
-/// The capture-minus-gimbal clock offset (see the file comment), also set in report.
-void find_clock_offset(LoadedCapture& c);
+/// The capture file at `path` (load_capture) with its metadata sidecar
+/// (capture::metadata_path(path)) when there is one: the sidecar's keys replace those of
+/// legacy comment lines. An error message when the capture cannot be opened.
+[[nodiscard]] std::expected<LoadedCapture, std::string> load_capture_file(
+    const std::string& path, const capture::ReaderOptions& options = {});
+
+/// The capture-minus-gimbal clock offset (see the file comment): report.clock_offset_us,
+/// clock_source, clock_segments, clock_outliers, and Frame::clock_outlier.
+void find_clock_offset(LoadedCapture& c, const ClockRules& rules = {});
+
+/// The offset that applies to frame `index` (its segment's; clock_offset_us without segments).
+[[nodiscard]] std::int64_t clock_offset_at(const InputReport& report, std::size_t index);
 
 /// Routes a frame to the receiver that knows its identifier; false for an unknown identifier.
 [[nodiscard]] bool is_gimbal_rx_id(std::uint32_t id);

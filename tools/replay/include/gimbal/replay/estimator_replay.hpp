@@ -57,8 +57,19 @@ struct EstimatorReplayResult {
   std::vector<RecordedEstimate> recorded;  ///< GMB_TlmBias frames, if any
   InputReport input;
   std::uint64_t steps = 0;
-  std::uint64_t incomplete_steps = 0;    ///< a step whose four frames did not all arrive
-  std::uint64_t step_time_gaps = 0;      ///< a step time not after the previous one, or a hole
+  std::uint64_t incomplete_steps = 0;  ///< a step whose four frames did not all arrive
+  std::uint64_t step_time_gaps = 0;    ///< a step time not after the previous one, or a hole
+  std::uint64_t lost_steps = 0;        ///< steps missing in the holes (their frames lost)
+  std::uint64_t steps_not_after = 0;   ///< of those, not after the previous: not replayed
+  std::uint64_t steps_not_after_first_line = 0;
+  /// Steps whose propagation the estimator refused at a singular elevation (+-90 deg:
+  /// est::kMinCosElevation); as the firmware, the replay then re-aligns.
+  std::uint64_t singular_steps = 0;
+  std::uint64_t singular_first_line = 0;
+  /// Steps with |theta_m| beyond the config's controller.max_elevation_deg: counted and
+  /// reported, replayed as the firmware ran them (it only clamps its controller there).
+  std::uint64_t beyond_elevation_limit = 0;
+  std::uint64_t beyond_elevation_first_line = 0;
   std::uint64_t frames_before_zero = 0;  ///< placed before the gimbal clock's zero: skipped
   std::uint64_t ins_samples = 0;
   std::uint64_t ins_unusable = 0;  ///< attitude/heading invalid or not time-synced
@@ -74,9 +85,15 @@ struct EstimatorReplayResult {
   double vs_recorded_max_deg_h[3] = {0, 0, 0};
   std::uint64_t vs_recorded_count = 0;
   double wall_s = 0.0;
+  /// Why the final estimate is not the whole capture's, one sentence each (empty: it is);
+  /// gimbal-replay exits 2 when there is any.
+  std::vector<std::string> problems;
 };
 
-/// Replays `capture` (find_clock_offset() already applied or applied here).
+/// Replays `capture` (find_clock_offset() already applied or applied here). The receivers'
+/// counters go into capture.report too, also when the replay fails. Fails (a sentence saying
+/// why, nothing to report as an estimate) when the capture has no complete estimator step, no
+/// usable INS sample, never aligns, or fuses no INS attitude after the alignment.
 [[nodiscard]] std::expected<EstimatorReplayResult, std::string> replay_estimator(
     LoadedCapture& capture, const fw::FirmwareConfig& config);
 
