@@ -55,7 +55,11 @@ TEST(ClosedLoopRunner, InvalidConfigIsRefusedBeforeRunning) {
 
 TEST(ClosedLoopRunner, DivergingSimulationStopsWithTheTimeItHappened) {
   sim::SimConfig c = short_config();
-  c.scenario.initial_psi_m_rate_rad_s = 1e200;  // finite, but squares overflow at once
+  // Every key in its range, but the damping over the elevation's inertia, 1e4 / 0.18 /s, times
+  // the 0.5 ms step is 28: far outside RK4's stability region, the state grows until it
+  // overflows. (An initial rate of 1e200 rad/s, once used here, is refused as a config now.)
+  c.plant.b_a_N_m_s_rad = 1e4;
+  c.plant.b_e_N_m_s_rad = 1e4;
   auto r = run_closed_loop(c);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().find("diverged at t = "), std::string::npos) << r.error();

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "config_compare.hpp"
+#include "config_expect.hpp"
 
 namespace gimbal::sim {
 namespace {
@@ -18,33 +19,8 @@ namespace {
 using est::units::kDeg;
 using est::units::kDegPerHour;
 
-// The error of loading `doc`, which must fail.
-std::string error_of(const std::string& doc) {
-  const auto r = load_config_string(doc);
-  EXPECT_FALSE(r.has_value()) << doc;
-  return r.has_value() ? std::string() : r.error();
-}
-
-// Whether one line of `errors` is about `key` (it starts with the key, then ':' or a line
-// number) and gives `reason`.
-bool reports(const std::string& errors, const std::string& key, const std::string& reason) {
-  std::size_t start = 0;
-  while (start <= errors.size()) {
-    std::size_t end = errors.find('\n', start);
-    end = end == std::string::npos ? errors.size() : end;
-    const std::string line = errors.substr(start, end - start);
-    if (line.starts_with(key + ":") || line.starts_with(key + " (line ")) {
-      if (line.find(reason) != std::string::npos) {
-        return true;
-      }
-    }
-    start = end + 1;
-  }
-  return false;
-}
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
+using testing::error_of;
+using testing::reports;
 
 TEST(Config, EmptyDocumentGivesTheDefaults) {
   const auto c = load_config_string("");
@@ -167,11 +143,7 @@ TEST(Config, MissingKeysOfATermAreRefused) {
                   "scenario.motion.structural.terms[0].omega_rad_s (line 2): missing key");
 }
 
-struct RangeCase {
-  const char* doc;
-  const char* key;
-  const char* reason;
-};
+using testing::RangeCase;
 
 TEST(Config, OutOfRangeValuesAreRefusedWithTheirKey) {
   const RangeCase cases[] = {

@@ -10,6 +10,8 @@
 
 #include <toml++/toml.h>
 
+#include "gimbal/fw_config/firmware_check.hpp"
+
 namespace gimbal::hostcfg {
 
 namespace {
@@ -350,17 +352,18 @@ std::expected<HostConfig, std::string> load_host_config_string(std::string_view 
   if (auto ok = platform::linux_os::check_realtime_config(c.realtime); !ok) {
     return std::unexpected(fmt::format("{}: realtime: {}", src, ok.error().message));
   }
+  if (auto ok = check_firmware(c, src); !ok) {
+    return std::unexpected(ok.error());
+  }
   return c;
 }
 
 std::expected<HostConfig, std::string> load_host_config_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return std::unexpected(path.string() + ": cannot open the file");
+  auto text = sim::read_config_text(path);
+  if (!text) {
+    return std::unexpected(text.error());
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_host_config_string(text.str(), path.string());
+  return load_host_config_string(*text, path.string());
 }
 
 void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {

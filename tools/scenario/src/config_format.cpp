@@ -1,10 +1,13 @@
 #include "config_format.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <string_view>
+
+#include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim::detail {
 
@@ -61,6 +64,18 @@ std::string format_bound(double b) {
     s.resize(s.size() - 2);
   }
   return s;
+}
+
+std::string join_problems(const std::vector<std::string>& problems, std::size_t dropped) {
+  std::string out;
+  const std::size_t shown = std::min(problems.size(), kMaxReportedConfigProblems);
+  for (std::size_t i = 0; i < shown; ++i) {
+    out += (i == 0 ? "" : "\n") + problems[i];
+  }
+  if (const std::size_t more = problems.size() - shown + dropped; more > 0) {
+    out += "\n... and " + std::to_string(more) + " more problems";
+  }
+  return out;
 }
 
 }  // namespace gimbal::sim::detail

@@ -1,7 +1,10 @@
-// Number formatting shared by the config writer and the validator's messages (internal).
+// Number formatting shared by the config writer and the validator's messages, and the one
+// way a refused document's problems are reported (internal).
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace gimbal::sim::detail {
 
@@ -16,5 +19,11 @@ namespace gimbal::sim::detail {
 /// next to si / unit, the one with the shortest decimal form whose product with unit
 /// (computed as the loader computes it) is exactly si; si / unit when none is.
 [[nodiscard]] double to_toml_unit(double si, double unit);
+
+/// The problems one per line, the first kMaxReportedConfigProblems of them, then "... and N
+/// more problems" for the rest (N counts the lines left out and `dropped`, problems counted but
+/// never kept).
+[[nodiscard]] std::string join_problems(const std::vector<std::string>& problems,
+                                        std::size_t dropped = 0);
 
 }  // namespace gimbal::sim::detail

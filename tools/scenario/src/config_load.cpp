@@ -35,6 +35,8 @@ class Loader {
   explicit Loader(const toml::table& root) { frames_.push_back(Frame{&root, "", false, {}}); }
 
   [[nodiscard]] std::vector<std::string>& errors() { return errors_; }
+  /// Problems found beyond the kMaxReportedConfigProblems kept in errors().
+  [[nodiscard]] std::size_t dropped() const { return dropped_; }
 
   /// Reports the unknown keys of the root table. The sections of the gimbal-fw process
   /// (kHostSections) are left to its own loader (tools/fw_config).
@@ -217,7 +219,13 @@ class Loader {
       expected(*n, key, "an array of tables");
       return;
     }
-    const std::size_t errors_before = errors_.size();
+    if (a->size() > kMaxTerms) {
+      error(*n, path,
+            "at most " + std::to_string(kMaxTerms) + " elements (got " + std::to_string(a->size()) +
+                ")");
+      return;
+    }
+    const std::size_t errors_before = errors_.size() + dropped_;
     std::vector<T> out(a->size());
     for (std::size_t i = 0; i < a->size(); ++i) {
       const std::string element_path = path + "[" + std::to_string(i) + "]";
@@ -228,7 +236,7 @@ class Loader {
       }
       enter(t, element_path, true, [&] { fn(*this, out[i]); });
     }
-    if (errors_.size() == errors_before) {
+    if (errors_.size() + dropped_ == errors_before) {
       list = std::move(out);
     }
   }
@@ -333,6 +341,10 @@ class Loader {
   }
 
   void error(std::uint32_t line, const std::string& path, const std::string& reason) {
+    if (errors_.size() >= kMaxReportedConfigProblems) {
+      ++dropped_;  // counted, not kept: a document of a million bad keys costs no more
+      return;
+    }
     std::string msg = path;
     if (line > 0) {
       msg += " (line " + std::to_string(line) + ")";
@@ -343,23 +355,17 @@ class Loader {
 
   std::vector<Frame> frames_;
   std::vector<std::string> errors_;
+  std::size_t dropped_ = 0;
 };
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const std::string& l : lines) {
-    if (!out.empty()) {
-      out += '\n';
-    }
-    out += l;
-  }
-  return out;
-}
 
 }  // namespace
 
 std::expected<SimConfig, std::string> load_config_string(std::string_view toml_text,
                                                          std::string_view source_name) {
+  if (toml_text.size() > kMaxConfigBytes) {
+    return std::unexpected(std::string(source_name) + ": larger than " +
+                           std::to_string(kMaxConfigBytes) + " bytes, more than any config");
+  }
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -374,8 +380,8 @@ std::expected<SimConfig, std::string> load_config_string(std::string_view toml_t
   detail::visit_config(loader, config);
   loader.finish();
   detail::read_faults(root, config.faults, loader.errors());
-  if (!loader.errors().empty()) {
-    return std::unexpected(join(loader.errors()));
+  if (!loader.errors().empty() || loader.dropped() > 0) {
+    return std::unexpected(detail::join_problems(loader.errors(), loader.dropped()));
   }
   apply_derived(config);
   if (auto ok = validate_config(config); !ok) {
@@ -384,17 +390,31 @@ std::expected<SimConfig, std::string> load_config_string(std::string_view toml_t
   return config;
 }
 
-std::expected<SimConfig, std::string> load_config_file(const std::filesystem::path& path) {
+std::expected<std::string, std::string> read_config_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return std::unexpected(path.string() + ": cannot open the file");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // At most one byte more than a config may hold, whatever the file is (a device, a pipe).
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) {
     return std::unexpected(path.string() + ": read error");
   }
-  return load_config_string(text.str(), path.string());
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    return std::unexpected(path.string() + ": larger than " + std::to_string(kMaxConfigBytes) +
+                           " bytes, more than any config");
+  }
+  return text;
+}
+
+std::expected<SimConfig, std::string> load_config_file(const std::filesystem::path& path) {
+  auto text = read_config_text(path);
+  if (!text) {
+    return std::unexpected(text.error());
+  }
+  return load_config_string(*text, path.string());
 }
 
 }  // namespace gimbal::sim

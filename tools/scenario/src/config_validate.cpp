@@ -1,6 +1,7 @@
 // Range and consistency checks of a SimConfig. Per-key ranges come from config_schema.hpp;
 // the cross-field rules are below. Every message names the TOML key path.
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -10,6 +11,8 @@
 
 #include "config_format.hpp"
 #include "config_schema.hpp"
+#include "gimbal/control/linear_model.hpp"
+#include "gimbal/control/stabilizer.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim {
@@ -132,6 +135,11 @@ class Validator {
     const bool hi_ok = r.hi_open ? v < r.hi : v <= r.hi;
     if (!lo_ok || !hi_ok) {
       add(path, describe(r) + " (got " + format_double(v) + ")");
+      return;
+    }
+    if (std::isfinite(v) && (v < r.sane_lo || v > r.sane_hi)) {
+      add(path,
+          describe(Range{.lo = r.sane_lo, .hi = r.sane_hi}) + " (got " + format_double(v) + ")");
     }
   }
 
@@ -165,6 +173,56 @@ void check_inertia(Validator& v, const std::string& path, const Eigen::Matrix3d&
   if (scale <= 0.0 || llt.info() != Eigen::Success ||
       llt.matrixL().toDenseMatrix().diagonal().minCoeff() <= 1e-12 * std::sqrt(scale)) {
     v.add(path, "must be positive definite");
+    return;
+  }
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(j).eigenvalues();
+  if (moments.minCoeff() < detail::kMinInertia_kg_m2 ||
+      moments.maxCoeff() > detail::kMaxInertia_kg_m2) {
+    v.add(path, "the principal moments must be in [" + bound(detail::kMinInertia_kg_m2) + ", " +
+                    bound(detail::kMaxInertia_kg_m2) + "] kg m^2 (got " +
+                    format_double(moments.minCoeff()) + " .. " + format_double(moments.maxCoeff()) +
+                    ")");
+  }
+}
+
+/// The run's length against its rates: at least one estimator step, and an output series
+/// that memory holds (kMaxSeriesRecords).
+void check_duration(Validator& v, const ScenarioConfig& s) {
+  if (!(s.duration_s > 0.0 && s.estimator_rate_hz > 0.0 && s.inner_rate_hz > 0.0) ||
+      s.duration_s > detail::kMaxDuration_s || s.inner_rate_hz > detail::kMaxRate_hz) {
+    return;  // reported by the per-key ranges
+  }
+  const double step_s = 1.0 / s.estimator_rate_hz;
+  if (s.duration_s < step_s * (1.0 - 1e-9)) {
+    v.add("scenario.duration_s", "must give at least one estimator step (" + format_double(step_s) +
+                                     " s at scenario.estimator_rate_hz) (got " +
+                                     format_double(s.duration_s) + ")");
+    return;
+  }
+  const double records = std::floor(s.duration_s * s.inner_rate_hz / s.output_decimation) + 2.0;
+  if (records > static_cast<double>(kMaxSeriesRecords)) {
+    v.add("scenario.duration_s", "the output series would hold " + bound(records) +
+                                     " records, at most " + std::to_string(kMaxSeriesRecords) +
+                                     ": shorten the run or raise scenario.output_decimation (got " +
+                                     format_double(s.duration_s) + " s)");
+  }
+}
+
+/// A quantization step or an encoder resolution is either off (0) or a real one.
+void check_resolutions(Validator& v, const SimConfig& c) {
+  const double q_deg_s = c.sensors.dtg.quantization_rad_s / est::units::kDeg;
+  if (q_deg_s > 0.0 && q_deg_s < detail::kMinQuantization_deg_s) {
+    v.add("sensors.dtg.quantization_deg_s",
+          "must be 0 (off) or >= " + format_double(detail::kMinQuantization_deg_s) + " (got " +
+              format_double(q_deg_s) + ")");
+  }
+  const auto& counts = c.sensors.encoders.counts_per_rev;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    if (counts[i] != 0 && std::cmp_less(counts[i], detail::kMinCountsPerRev)) {
+      v.add("sensors.encoders.counts_per_rev[" + std::to_string(i) + "]",
+            "must be 0 (off) or >= " + std::to_string(detail::kMinCountsPerRev) + " (got " +
+                std::to_string(counts[i]) + ")");
+    }
   }
 }
 
@@ -221,6 +279,8 @@ void check_cross_field(Validator& v, const SimConfig& c) {
                 std::to_string(c.fusion.history_steps) + ")");
     }
   }
+  check_duration(v, s);
+  check_resolutions(v, c);
   check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
   check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
   // Derived copies (apply_derived).
@@ -235,23 +295,50 @@ void check_cross_field(Validator& v, const SimConfig& c) {
   }
 }
 
+/// What the run's stabilizer refuses (its own configure(), not a copy of its rules: e.g.
+/// 2 pi wn_hz / inner_rate_hz must stay below 1), once every key is in its range.
+void check_stabilizer(Validator& v, const SimConfig& c) {
+  ctl::Stabilizer stabilizer;
+  const ctl::StabilizerStatus st =
+      stabilizer.configure(c.controller, ctl::linearize_at_paper_point(c.plant));
+  switch (st) {
+    case ctl::StabilizerStatus::kOk:
+      return;
+    case ctl::StabilizerStatus::kBadGains:
+      v.add("controller.wn_hz",
+            "refused by the stabilizer with controller.xi at "
+            "scenario.inner_rate_hz: 2 pi wn_hz / inner_rate_hz must be < 1 "
+            "(got " +
+                format_double(c.controller.wn_hz) + ")");
+      return;
+    case ctl::StabilizerStatus::kSingularModel:
+      v.add("plant",
+            "refused by the stabilizer: the model linearized at the paper's point is "
+            "singular");
+      return;
+    default:
+      v.add("controller",
+            "refused by the stabilizer (status " + std::to_string(static_cast<int>(st)) + ")");
+      return;
+  }
+}
+
 }  // namespace
 
 std::expected<void, std::string> validate_config(const SimConfig& config) {
   Validator v;
   detail::visit_config(v, config);
   check_cross_field(v, config);
+  if (v.errors().empty()) {
+    check_stabilizer(v, config);
+  }
   if (auto faults = validate_faults(config.faults); !faults) {
     v.errors().push_back(faults.error());
   }
   if (v.errors().empty()) {
     return {};
   }
-  std::string out;
-  for (const std::string& e : v.errors()) {
-    out += (out.empty() ? "" : "\n") + e;
-  }
-  return std::unexpected(std::move(out));
+  return std::unexpected(detail::join_problems(v.errors()));
 }
 
 }  // namespace gimbal::sim

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <expected>
 #include <filesystem>
@@ -93,6 +94,18 @@ struct SimConfig {
 /// this loader leaves alone, so one file configures both programs.
 inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "realtime", "board"};
 
+/// The largest config document the loaders read (bytes): a full one is about 10 kB, one with
+/// the largest [faults] schedule about 200 kB. Larger input is refused before it is parsed, so
+/// that what a document can cost in memory is bounded.
+inline constexpr std::size_t kMaxConfigBytes = 4U << 20U;
+/// A refused document's report lists this many problems, then "... and N more problems".
+inline constexpr std::size_t kMaxReportedConfigProblems = 20;
+/// The most elements a list of sinusoid terms may hold.
+inline constexpr std::size_t kMaxTerms = 256;
+/// The most records a run's output series may hold (duration x inner rate / decimation); at
+/// about 150 bytes each in memory and as much again as CSV.
+inline constexpr std::uint64_t kMaxSeriesRecords = 1'000'000;
+
 /// The paper's values (derived fields applied).
 [[nodiscard]] SimConfig default_config();
 
@@ -101,6 +114,10 @@ inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "r
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
     std::string_view toml_text, std::string_view source_name = "<string>");
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_file(
+    const std::filesystem::path& path);
+/// A config file's text, read without ever holding more than kMaxConfigBytes + 1 bytes of it;
+/// refused (naming the file) when it cannot be read or is larger than kMaxConfigBytes.
+[[nodiscard]] std::expected<std::string, std::string> read_config_text(
     const std::filesystem::path& path);
 
 /// Copies scenario.estimator_rate_hz, scenario.latitude_rad and scenario.inner_rate_hz into
