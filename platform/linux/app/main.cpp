@@ -521,6 +521,19 @@ int main(int argc, char** argv) {
                  "(--platform sim)\n");
     return lx::kExitBadCommandLine;
   }
+  if (o.start_at_unix_s > 0.0 && (o.platform != "sim" || o.can.empty())) {
+    std::fprintf(stderr,
+                 "gimbal-fw: --start-at is the scenario's epoch for --platform sim with "
+                 "--can: without them nothing uses it\n");
+    return lx::kExitBadCommandLine;
+  }
+  if (o.start_at_unix_s > 0.0 && lx::monotonic_ns_of_unix_s(o.start_at_unix_s) == 0) {
+    std::fprintf(stderr,
+                 "gimbal-fw: --start-at %.3f has no CLOCK_MONOTONIC time here (before this "
+                 "machine booted, or too far ahead)\n",
+                 o.start_at_unix_s);
+    return lx::kExitBadCommandLine;
+  }
 
   std::expected<hostcfg::HostConfig, std::string> hc =
       o.config_path.empty() ? hostcfg::default_host_config()

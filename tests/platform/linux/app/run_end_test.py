@@ -113,7 +113,10 @@ def main():
     bad = [["--duration", "nan"], ["--duration", "inf"], ["--duration", "-1"],
            ["--duration", "1e30"], ["--start-at", "nan"], ["--trace-ins", "-1"],
            ["--check-bias-error-deg-h", "0"], ["--check-bias-error-sigmas", "nan"],
-           ["--no-such-option"], ["--platform", "linux", "--check-bias-error-deg-h", "30"]]
+           ["--no-such-option"], ["--platform", "linux", "--check-bias-error-deg-h", "30"],
+           ["--start-at", "1700000000"],  # without --can nothing uses it
+           ["--can", "vcan0", "--start-at", "1"],  # 1970: before this machine booted
+           ["--can", "vcan0", "--start-at", "1e13"]]  # no monotonic time (was signed overflow)
     for args in bad:
         r = subprocess.run(emu + [fw] + args + ["--print-config"], capture_output=True,
                            text=True, timeout=60)
