@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "gimbal/capture/metadata.hpp"
 #include "gimbal/capture/recorder.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
@@ -18,8 +19,16 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     std::cerr << "gimbal-sim: cannot write " << options.path << "\n";
     return 2;
   }
+  // The capture's metadata (seed, epoch, true bias) goes to its sidecar: the capture itself
+  // stays plain candump format, which python-can, canplayer and log2asc read as it is.
+  const std::string meta_path = capture::metadata_path(options.path);
+  std::ofstream meta(meta_path, std::ios::binary | std::ios::trunc);
+  if (!meta) {
+    std::cerr << "gimbal-sim: cannot write " << meta_path << "\n";
+    return 2;
+  }
   auto queue = std::make_unique<fw::RecordQueue>();
-  capture::CaptureRecorder recorder(file, options.iface, *queue);
+  capture::CaptureRecorder recorder(file, options.iface, *queue, &meta);
   recorder.comment(fmt::format(
       "gimbal: source=gimbal-sim-lockstep seed={} duration_s={} inner_hz={} estimator_hz={} "
       "bias_estimation={} motion={} clock=sim_us",
@@ -47,7 +56,7 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     return 1;
   }
   const capture::RecorderStats st = recorder.stats();
-  if (!file || st.refused > 0 || st.overflows > 0) {
+  if (!file || !meta || st.refused > 0 || st.overflows > 0) {
     std::cerr << "gimbal-sim: " << recorder.summary() << "\n";
     return 2;
   }
