@@ -53,9 +53,10 @@ TelemetryResult decode_telemetry(const LoadedCapture& capture) {
     const can::TlmStatus& st = rx.latest<can::TlmStatus>().value;
     r.mode = st.mode;
     r.aligned = st.aligned;
-    const bool flags[] = {st.ins_silent,     st.ins_invalid,   st.dtg_fault,     st.encoder_fault,
-                          st.overrun,        st.can_bus_off,   st.torque_sat_az, st.torque_sat_el,
-                          st.est_divergence, st.can_rx_errors, st.cmd_rejected};
+    const bool flags[] = {st.ins_silent,    st.ins_invalid,   st.dtg_fault,
+                          st.encoder_fault, st.overrun,       st.can_bus_off,
+                          st.torque_sat_az, st.torque_sat_el, st.est_divergence,
+                          st.can_rx_errors, st.cmd_rejected,  st.encoder_unreferenced};
     for (std::size_t i = 0; i < std::size(flags); ++i) {
       r.status_flags |= flags[i] ? (1U << i) : 0U;
     }

@@ -16,7 +16,10 @@ struct TelemetryRow {
   double t_s = 0.0;  ///< capture time from the first frame of the capture
   std::uint32_t mode = 0;
   bool aligned = false;
-  std::uint32_t status_flags = 0;  ///< bit i: the i-th fault flag of GMB_TlmStatus, in DBC order
+  /// bit i: the i-th fault flag of GMB_TlmStatus, in DBC order (bits 0-10: FlagInsSilent ..
+  /// FlagCmdRejected), then bit 11: FlagEncoderUnreferenced (the DBC's bit 30, after Aligned,
+  /// HoldActive and EarthFixed, which have columns of their own or none).
+  std::uint32_t status_flags = 0;
   double attitude_deg[3] = {0, 0, 0};
   double bias_deg_h[3] = {0, 0, 0};
   double bias_sigma_deg_h[3] = {0, 0, 0};
