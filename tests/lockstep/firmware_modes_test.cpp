@@ -578,6 +578,7 @@ TEST(SimBoardRates, DtgRunsAtTheHighestOdrWhosePeriodIsAWholeNumberOfInnerPeriod
         Case{16000.0, drivers::dtg::Odr::k4000Hz, 4}}) {
     sim::SimConfig c = at_inner_rate(k.inner_hz, 1, 1.0);
     c.scenario.estimator_rate_hz = 100.0;
+    c.controller.wn_hz = 50.0;  // the stabilizer needs 2 pi wn / inner rate < 1 (at 500 Hz)
     sim::apply_derived(c);
     auto b = SimBoard::create(c);
     ASSERT_TRUE(b.has_value()) << k.inner_hz << " Hz: " << b.error();
