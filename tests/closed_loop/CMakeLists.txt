@@ -1,5 +1,6 @@
 gimbal_add_test(closed_loop_tests
-  SOURCES acceptance_test.cpp runner_test.cpp los_metrics_test.cpp
+  SOURCES acceptance_test.cpp runner_test.cpp los_metrics_test.cpp truth_figures_test.cpp
+    verdict_test.cpp
   LIBS gimbal_closed_loop)
 gimbal_add_test(driver_loop_tests
   SOURCES driver_loop_test.cpp

@@ -20,6 +20,27 @@ TEST(LosMetrics, DriftOfARotatedDirectionIsTheRotation) {
   EXPECT_NEAR(w.az_rad, -3.1, 1e-12);  // no wrap-around jump
 }
 
+TEST(LosMetrics, SightLineMotionSumsWhatTheLineTurnedThroughTheZenith) {
+  // Pitching up from 80 to 100 deg in 0.1 deg steps: 20 deg of elevation, no azimuth, though
+  // the line's azimuth against the horizon flips by 180 deg at the zenith.
+  SightLineMotion m;
+  AzEl a{};
+  for (int i = 0; i <= 200; ++i) {
+    const double theta = (80.0 + 0.1 * i) * std::numbers::pi / 180.0;
+    a = m.step(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix());
+  }
+  EXPECT_NEAR(a.el_rad, 20.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(a.az_rad, 0.0, 1e-12);
+  // Turning right by 400 deg about the line's own z: 400 deg of azimuth, never wrapped.
+  SightLineMotion t;
+  for (int i = 0; i <= 400; ++i) {
+    a = t.step(Eigen::AngleAxisd(i * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix());
+  }
+  EXPECT_NEAR(a.az_rad, 400.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(a.el_rad, 0.0, 1e-12);
+}
+
 TEST(LosMetrics, ToneAmplitudeRecoversEachToneOfAMixture) {
   ToneAmplitude a60(60.0);
   ToneAmplitude a101(101.0);

@@ -106,6 +106,9 @@ inline ConfigDiff diff(const SimConfig& a, const SimConfig& b) {
   GIMBAL_FIELD(controller.tau_max_e_N_m);
   GIMBAL_FIELD(controller.max_elevation_rad);
   GIMBAL_FIELD(controller.anti_windup);
+  GIMBAL_FIELD(verdict.max_rejected_fraction);
+  GIMBAL_FIELD(verdict.max_attitude_error_rad);
+  GIMBAL_FIELD(verdict.fail_on_gimbal_lock);
   return d;
 }
 

@@ -117,6 +117,11 @@ tau_max_a_N_m = 25.0
 tau_max_e_N_m = 18.0
 max_elevation_deg = 60.0
 anti_windup = false
+
+[verdict]
+max_rejected_fraction = 0.5
+max_attitude_error_deg = 5.0
+fail_on_gimbal_lock = false
 )toml";
 
 TEST(ConfigRoundTrip, DefaultsComeBackExactly) {

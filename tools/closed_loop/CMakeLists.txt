@@ -6,6 +6,7 @@ add_library(gimbal_closed_loop
   src/monte_carlo.cpp
   src/report.cpp
   src/truth_figures.cpp
+  src/verdict.cpp
   src/driver_loop.cpp
 )
 target_include_directories(gimbal_closed_loop PUBLIC include)

@@ -1,6 +1,7 @@
 // gimbal-sim: the paper's scenario in closed loop (docs/results.md, docs/config.md).
 //
-// Exit status: 0 done, 1 a run failed (diverged), 2 bad command line or config.
+// Exit status: 0 done, 1 a run failed (an error, or its verdict: a diverged filter, the
+// elevation joint at 90 deg; loop/verdict.hpp), 2 bad command line or config.
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include "can_companion.hpp"
 #include "gimbal/closed_loop/monte_carlo.hpp"
 #include "gimbal/closed_loop/report.hpp"
+#include "gimbal/closed_loop/verdict.hpp"
 #include "gimbal/platform/linux/run_program.hpp"
 #include "gimbal/scenario/config.hpp"
 #include "record_lockstep.hpp"
@@ -51,7 +53,35 @@ void print_figures(const char* mode, const std::vector<RunSummary>& runs) {
   line("bias within 10 deg/h, y", s.bias_convergence_y_s, p.bias_convergence_y_s, "s");
   line("bias within 10 deg/h, z", s.bias_convergence_z_s, p.bias_convergence_z_s, "s");
   line("sight-line jitter RMS (> 5 Hz)", s.los_jitter_rms_urad, p.los_jitter_rms_urad, "urad");
+  line("filter attitude error, largest", s.attitude_error_max_deg, p.attitude_error_max_deg, "deg");
+  line("elevation joint |theta_m|, largest", s.elevation_max_abs_deg, p.elevation_max_abs_deg,
+       "deg");
   line("wall time per run", s.wall_s, p.wall_s, "s");
+}
+
+/// The verdict lines of one mode; returns how many of its runs failed.
+std::size_t print_verdicts(const std::vector<RunSummary>& runs,
+                           const std::vector<gimbal::loop::RunVerdict>& verdicts) {
+  constexpr std::size_t kMaxLines = 10;
+  std::size_t failed = 0;
+  std::size_t flagged = 0;
+  std::string lines;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    failed += verdicts[i].failed ? 1U : 0U;
+    for (const std::string& r : verdicts[i].reasons) {
+      if (++flagged <= kMaxLines) {
+        lines += fmt::format("    seed {}: {}\n", runs[i].seed, r);
+      }
+    }
+  }
+  if (flagged > kMaxLines) {
+    lines += fmt::format("    ... and {} more\n", flagged - kMaxLines);
+  }
+  std::cout << (failed == 0 ? std::string("  verdict: ok\n")
+                            : fmt::format("  verdict: FAILED, {} of {} run{}\n", failed,
+                                          runs.size(), runs.size() > 1 ? "s" : ""))
+            << lines;
+  return failed;
 }
 
 int run(int argc, char** argv) {
@@ -133,6 +163,7 @@ int run(int argc, char** argv) {
       gimbal::loop::closed_loop_bandwidth_hz(config.controller.wn_hz, config.controller.xi);
   summary["design"] = {{"wn_hz", config.controller.wn_hz}, {"xi", config.controller.xi}};
 
+  std::size_t failed_runs = 0;
   std::vector<std::pair<std::string, bool>> modes;
   if (bias_mode != "on") {
     modes.emplace_back("filter_off", false);
@@ -184,12 +215,25 @@ int run(int argc, char** argv) {
       all.insert(all.end(), more->begin(), more->end());
     }
     summary[name] = gimbal::loop::mode_json(all);
+    std::vector<gimbal::loop::RunVerdict> verdicts;
+    for (const RunSummary& r : all) {
+      verdicts.push_back(gimbal::loop::judge(r, config.verdict));
+    }
+    summary[name]["verdict"] = gimbal::loop::verdicts_json(verdicts, config.verdict);
+    if (summary[name].contains("per_run")) {
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        summary[name]["per_run"][i]["verdict"] = gimbal::loop::verdict_json(verdicts[i]);
+      }
+    } else {
+      summary[name]["verdict"]["reasons"] = verdicts.front().reasons;
+    }
     const fs::path csv = fs::path(out_dir) / ("series_" + name + ".csv");
     if (!write_file(csv, gimbal::loop::series_csv(first->series))) {
       std::cerr << "gimbal-sim: cannot write " << csv << "\n";
       return 2;
     }
     print_figures(label.c_str(), all);
+    failed_runs += print_verdicts(all, verdicts);
   }
   // The filter-on figures are also the top-level keys (the product's behaviour), or the
   // filter-off ones when that is all that ran.
@@ -204,6 +248,7 @@ int run(int argc, char** argv) {
     summary["p95"] = summary[primary]["p95"];
   }
   summary["primary_mode"] = primary;
+  summary["verdict"] = {{"ok", failed_runs == 0}, {"failed_runs", failed_runs}};
 
   const fs::path summary_path = fs::path(out_dir) / "summary.json";
   if (!write_file(summary_path, summary.dump(2) + "\n") ||
@@ -222,6 +267,13 @@ int run(int argc, char** argv) {
                 << "; it needs Debian's python3-matplotlib); the CSV series and summary.json "
                    "are written\n";
     }
+  }
+  if (failed_runs > 0) {
+    std::cerr << fmt::format(
+        "gimbal-sim: {} run{} failed (a diverged filter or the elevation joint at 90 deg): see "
+        "\"verdict\" in {}\n",
+        failed_runs, failed_runs > 1 ? "s" : "", summary_path.string());
+    return 1;
   }
   return 0;
 }

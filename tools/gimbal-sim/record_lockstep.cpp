@@ -9,6 +9,7 @@
 #include "gimbal/capture/metadata.hpp"
 #include "gimbal/capture/recorder.hpp"
 #include "gimbal/closed_loop/report.hpp"
+#include "gimbal/closed_loop/verdict.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 
 namespace gimbal::companion {
@@ -61,6 +62,10 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     return 2;
   }
   const loop::RunSummary& s = run->run.summary;
+  const loop::RunVerdict verdict = loop::judge(s, config.verdict);
+  for (const std::string& r : verdict.reasons) {
+    std::cerr << "gimbal-sim: through the firmware: " << r << "\n";
+  }
   if (!options.quiet) {
     std::cout << fmt::format(
         "gimbal-sim: {:.0f} s through the firmware in lock-step, seed {}: drift {:.4f} deg, "
@@ -74,14 +79,17 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     fs::create_directories(options.out_dir, ec);
     std::ofstream sj(fs::path(options.out_dir) / "summary.json");
     std::ofstream csv(fs::path(options.out_dir) / "series_filter_on.csv");
-    sj << loop::mode_json({s}).dump(2) << "\n";
+    nlohmann::json j = loop::mode_json({s});
+    j["verdict"] = loop::verdicts_json({verdict}, config.verdict);
+    j["verdict"]["reasons"] = verdict.reasons;
+    sj << j.dump(2) << "\n";
     csv << loop::series_csv(run->run.series);
     if (!sj || !csv) {
       std::cerr << "gimbal-sim: cannot write into " << options.out_dir << "\n";
       return 2;
     }
   }
-  return 0;
+  return verdict.failed ? 1 : 0;
 }
 
 }  // namespace gimbal::companion

@@ -19,7 +19,8 @@ struct RecordOptions {
   bool quiet = false;
 };
 
-/// Returns the process exit status (0 done, 1 the run failed, 2 a file could not be written).
+/// Returns the process exit status (0 done, 1 the run failed: an error, or its verdict, as
+/// gimbal-sim's, 2 a file could not be written).
 int record_lockstep(const sim::SimConfig& config, const RecordOptions& options);
 
 }  // namespace gimbal::companion

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "gimbal/estimator/rotation.hpp"
+
 namespace gimbal::loop {
 
 AzEl az_el_of(const Eigen::Vector3d& d) {
@@ -23,6 +25,17 @@ DriftSample DriftTracker::sample(const Eigen::Vector3d& los_0) const {
   s.el_rad = ae.el_rad - start_az_el_.el_rad;
   s.total_rad = std::atan2(start_.cross(d).norm(), start_.dot(d));
   return s;
+}
+
+AzEl SightLineMotion::step(const Eigen::Matrix3d& C_0_f) {
+  if (started_) {
+    const Eigen::Vector3d turn = est::log_so3(last_.transpose() * C_0_f);
+    sum_.az_rad += turn.z();
+    sum_.el_rad += turn.y();
+  }
+  last_ = C_0_f;
+  started_ = true;
+  return sum_;
 }
 
 HighPass2::HighPass2(double cutoff_hz, double sample_rate_hz) {

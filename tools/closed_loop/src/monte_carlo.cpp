@@ -84,6 +84,9 @@ SummaryStats summarize(const std::vector<RunSummary>& runs) {
   stat(&RunSummary::los_jitter_el_rms_urad, false);
   stat(&RunSummary::torque_rms_a_N_m, false);
   stat(&RunSummary::torque_rms_e_N_m, false);
+  stat(&RunSummary::attitude_error_max_deg, false);
+  stat(&RunSummary::elevation_max_abs_deg, false);
+  stat(&RunSummary::gimbal_lock_s, false);
   stat(&RunSummary::sim_s, false);
   stat(&RunSummary::wall_s, false);
   for (std::size_t i = 0; i < kJitterTones_rad_s.size(); ++i) {

@@ -56,6 +56,9 @@ nlohmann::json figures_json(const RunSummary& s) {
   }
   j["los_jitter_tones"] = tones;
   j["torque_rms_N_m"] = {{"az", number(s.torque_rms_a_N_m)}, {"el", number(s.torque_rms_e_N_m)}};
+  j["attitude_error_max_deg"] = number(s.attitude_error_max_deg);
+  j["elevation_max_abs_deg"] = number(s.elevation_max_abs_deg);
+  j["gimbal_lock_s"] = number(s.gimbal_lock_s);
   j["sim_s"] = number(s.sim_s);
   j["wall_s"] = number(s.wall_s);
   return j;
@@ -78,6 +81,7 @@ nlohmann::json mode_json(const std::vector<RunSummary>& runs) {
   for (const RunSummary& r : runs) {
     nlohmann::json one = figures_json(r);
     one["seed"] = r.seed;
+    one["updates"] = {{"accepted", r.updates_accepted}, {"rejected", r.updates_rejected}};
     per_run.push_back(one);
   }
   j["per_run"] = per_run;

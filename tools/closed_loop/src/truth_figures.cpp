@@ -46,27 +46,37 @@ TruthFigures::TruthFigures(const sim::ScenarioConfig& sc)
       tone_el_(tones()),
       base_tone_az_(tones()),
       base_tone_el_(tones()),
+      gimbal_lock_s_(std::numeric_limits<double>::infinity()),
       bias_y_{0.0, 0, std::numeric_limits<double>::infinity()},
       bias_z_{0.0, 0, std::numeric_limits<double>::infinity()} {}
 
 void TruthFigures::observe(const TruthAt& truth, const est::AttitudeBiasEkf& ekf) {
   const double t = truth.t_s;
-  const Eigen::Vector3d los_0 = truth.C_0_n * truth.motion.C_n_b * est::C_b_m(truth.joints).col(0);
-  const Eigen::Vector3d base_x_0 = truth.C_0_n * truth.motion.C_n_t.col(0);
+  const Eigen::Matrix3d c_n_m = truth.motion.C_n_b * est::C_b_m(truth.joints);
+  const Eigen::Matrix3d c_0_m = truth.C_0_n * c_n_m;
+  const Eigen::Vector3d los_0 = c_0_m.col(0);
   if (!started_) {
     drift_.start(los_0);
-    base_drift_.start(base_x_0);
     cos_el0_ = std::cos(az_el_of(los_0).el_rad);
     started_ = true;
   }
-  const DriftSample bd = base_drift_.sample(base_x_0);
-  const double jb_az = hp_base_az_.step(bd.az_rad * cos_el0_);
-  const double jb_el = hp_base_el_.step(bd.el_rad);
+  const AzEl base = base_motion_.step(truth.C_0_n * truth.motion.C_n_t);
+  const double jb_az = hp_base_az_.step(base.az_rad);
+  const double jb_el = hp_base_el_.step(base.el_rad);
   last_drift_ = drift_.sample(los_0);
   last_d_az_ = last_drift_.az_rad * cos_el0_;
   drift_max_deg_ = std::max(drift_max_deg_, last_drift_.total_rad * kRadToDeg);
-  last_j_az_ = hp_az_.step(last_d_az_);
-  last_j_el_ = hp_el_.step(last_drift_.el_rad);
+  const AzEl los = los_motion_.step(c_0_m);
+  last_j_az_ = hp_az_.step(los.az_rad);
+  last_j_el_ = hp_el_.step(los.el_rad);
+  const double el_deg = std::abs(truth.joints.theta_m_rad) * kRadToDeg;
+  elevation_max_abs_deg_ = std::max(elevation_max_abs_deg_, el_deg);
+  if (std::isinf(gimbal_lock_s_) && el_deg >= 90.0) {
+    gimbal_lock_s_ = t;
+  }
+  last_att_err_deg_ =
+      ekf.initialized() ? est::log_so3(ekf.C_n_m() * c_n_m.transpose()).norm() * kRadToDeg : 0.0;
+  attitude_error_max_deg_ = std::max(attitude_error_max_deg_, last_att_err_deg_);
   if (t >= kJitterSettle_s) {
     jitter_sq_az_ += last_j_az_ * last_j_az_;
     jitter_sq_el_ += last_j_el_ * last_j_el_;
@@ -108,8 +118,7 @@ SeriesRecord TruthFigures::record(const TruthAt& truth, const est::AttitudeBiasE
   const est::Vec3 sig = ekf.bias_sigma_rad_s();
   r.bias_sigma_y_deg_h = sig.y() * kRadSToDegH;
   r.bias_sigma_z_deg_h = sig.z() * kRadSToDegH;
-  const est::Mat3 c_true = truth.motion.C_n_b * est::C_b_m(truth.joints);
-  r.att_err_deg = est::log_so3(ekf.C_n_m() * c_true.transpose()).norm() * kRadToDeg;
+  r.att_err_deg = last_att_err_deg_;
   r.nis = last_nis;
   r.psi_m_deg = state.psi_m_rad * kRadToDeg;
   r.theta_m_deg = state.theta_m_rad * kRadToDeg;
@@ -142,6 +151,9 @@ void TruthFigures::finish(RunSummary& s, std::uint64_t total_steps, double inner
   s.torque_rms_a_N_m = std::sqrt(tau_sq_a_ / n_steps);
   s.torque_rms_e_N_m = std::sqrt(tau_sq_e_ / n_steps);
   s.saturated_steps = saturated_steps_;
+  s.attitude_error_max_deg = attitude_error_max_deg_;
+  s.elevation_max_abs_deg = elevation_max_abs_deg_;
+  s.gimbal_lock_s = gimbal_lock_s_;
   s.sim_s = static_cast<double>(total_steps) * inner_period_s;
 }
 

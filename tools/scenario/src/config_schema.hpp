@@ -281,6 +281,12 @@ void visit_config(V& v, Cfg& c) {
               std::int64_t{kMaxFusionHistorySteps});
   });
   v.section("controller", [&] { visit_controller(v, c.controller); });
+  v.section("verdict", [&] {
+    v.number("max_rejected_fraction", c.verdict.max_rejected_fraction, kOne, closed(0.0, 1.0));
+    v.number("max_attitude_error_deg", c.verdict.max_attitude_error_rad, kDeg,
+             Range{0.0, 180.0, true, false, false});
+    v.boolean("fail_on_gimbal_lock", c.verdict.fail_on_gimbal_lock);
+  });
 }
 
 }  // namespace gimbal::sim::detail

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <expected>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,12 @@ struct RunSummary {
   std::uint64_t saturated_steps = 0;
   std::uint64_t updates_accepted = 0;
   std::uint64_t updates_rejected = 0;
+  /// Largest |log(C_hat C_true^T)| of the estimator once it is initialized (deg).
+  double attitude_error_max_deg = 0.0;
+  /// Largest |theta_m| of the true elevation joint, and the first time it reached 90 deg
+  /// (the two-axis gimbal's singular point: eq. 4's tan, gimbal lock); +inf: never.
+  double elevation_max_abs_deg = 0.0;
+  double gimbal_lock_s = std::numeric_limits<double>::infinity();
   double sim_s = 0.0;
   double wall_s = 0.0;
 };

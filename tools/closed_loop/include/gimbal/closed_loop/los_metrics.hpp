@@ -32,6 +32,24 @@ class DriftTracker {
   AzEl start_az_el_{};
 };
 
+/// The angular motion of a frame's x axis (the sight line) about the frame's own y and z axes,
+/// summed step by step: each step's rotation C_0_f(k-1)^T C_0_f(k) as a rotation vector in f.
+/// No angle is taken against the horizon and none is wrapped, so a sight line through the
+/// zenith or turning past 180 deg moves these by what it moved (an azimuth read against the
+/// horizon flips by 180 deg at the zenith). The rotation about x (roll about the sight line)
+/// does not move the line and is left out. high-passed, these are the jitter about the
+/// sight's elevation (y) and azimuth (z) axes, the image's own axes.
+class SightLineMotion {
+ public:
+  /// The summed angles up to this step; the first call starts them at zero.
+  [[nodiscard]] AzEl step(const Eigen::Matrix3d& C_0_f);
+
+ private:
+  Eigen::Matrix3d last_ = Eigen::Matrix3d::Identity();
+  bool started_ = false;
+  AzEl sum_{};
+};
+
 /// Second-order Butterworth high-pass (bilinear transform), for the jitter.
 class HighPass2 {
  public:

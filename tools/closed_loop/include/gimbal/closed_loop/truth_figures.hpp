@@ -1,7 +1,13 @@
 // The truth side of a closed-loop run, shared by both runners (closed_loop.hpp, with the
 // sensor models read directly, and driver_loop.hpp, through the drivers): sight-line drift in
 // inertial space, jitter above 5 Hz and the base tones' amplitudes, the bias error's RMS and
-// convergence, torque RMS; and the decimated series record. Host-only.
+// convergence, torque RMS, the estimator's largest attitude error, the elevation joint's
+// largest angle and when it reached 90 deg; and the decimated series record. Host-only.
+//
+// Jitter: the true sight frame's rotation about its own elevation and azimuth axes, summed
+// step by step (SightLineMotion) and high-passed at 5 Hz; the base tones the same of the
+// revolving base's frame. No angle against the horizon is differenced, so a sight line
+// through the zenith or past 180 deg of azimuth adds nothing to it.
 #pragma once
 
 #include <Eigen/Dense>
@@ -53,7 +59,8 @@ class TruthFigures {
   bool started_ = false;
   double cos_el0_ = 1.0;
   DriftTracker drift_;
-  DriftTracker base_drift_;
+  SightLineMotion los_motion_;   ///< the sight frame m: the jitter
+  SightLineMotion base_motion_;  ///< the revolving base t: the base tones
   HighPass2 hp_az_, hp_el_, hp_base_az_, hp_base_el_;
   std::array<ToneAmplitude, 3> tone_az_, tone_el_, base_tone_az_, base_tone_el_;
   double jitter_sq_az_ = 0.0;
@@ -63,10 +70,14 @@ class TruthFigures {
   double tau_sq_e_ = 0.0;
   std::uint64_t saturated_steps_ = 0;
   double drift_max_deg_ = 0.0;
+  double attitude_error_max_deg_ = 0.0;
+  double elevation_max_abs_deg_ = 0.0;
+  double gimbal_lock_s_;
   BiasErrorStats bias_y_, bias_z_;
   // Of the last observe():
   DriftSample last_drift_{};
   double last_d_az_ = 0.0;
+  double last_att_err_deg_ = 0.0;
   double last_j_az_ = 0.0;
   double last_j_el_ = 0.0;
 };

@@ -79,6 +79,17 @@ struct FusionSettings {
   bool operator==(const FusionSettings&) const = default;
 };
 
+/// When a gimbal-sim run counts as failed (docs/results.md, "Verdict"): the filter diverged
+/// (more of its INS updates gated out than max_rejected_fraction, or its attitude error above
+/// max_attitude_error_deg at any time once aligned), or the elevation joint reached +-90 deg,
+/// the two-axis gimbal's singular point, unless fail_on_gimbal_lock is off.
+struct VerdictLimits {
+  double max_rejected_fraction = 0.2;
+  double max_attitude_error_rad = 0.17453292519943295;  ///< 10 deg
+  bool fail_on_gimbal_lock = true;
+  bool operator==(const VerdictLimits&) const = default;
+};
+
 struct SimConfig {
   ScenarioConfig scenario;
   SensorsConfig sensors;
@@ -86,6 +97,7 @@ struct SimConfig {
   ctl::GimbalParams plant;
   est::EkfConfig estimator;
   ctl::StabilizerConfig controller;
+  VerdictLimits verdict;
   /// [faults]: what the runs through the firmware inject (empty: none).
   FaultSchedule faults;
 };
