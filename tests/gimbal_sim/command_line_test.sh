@@ -51,6 +51,9 @@ case $case in
     ;;
   numbers)
     for d in nan NaN inf -inf 0 -1 1e400 abc ""; do expect 2 --duration --duration "$d"; done
+    # Finite and positive, but no run: more series than memory holds, or no estimator step.
+    expect 2 scenario.duration_s --duration 1e12
+    expect 2 "estimator step" --duration 1e-300
     for r in 0 -1 1.5 100001 0x10 010; do expect 2 --runs --runs "$r"; done
     for t in 0 -1 257 nan; do expect 2 --threads --threads "$t"; done
     for s in -1 9223372036854775808 18446744073709551616 1e3 0x10; do expect 2 --seed --seed "$s"; done
