@@ -177,7 +177,7 @@ std::expected<void, std::string> FaultInjector::start(std::size_t i) {
       board_->dtg_spi().inject(dtg_injection(e.kind), static_cast<int>(e.count));
       return {};
     case FaultKind::kEncoderIllegal:
-      enc.inject_simultaneous(channel_of(e.joint), e.count);
+      enc.inject_illegal(channel_of(e.joint), e.count);
       return {};
     case FaultKind::kEncoderLostEdges:
       enc.drop_edges(channel_of(e.joint), e.count);

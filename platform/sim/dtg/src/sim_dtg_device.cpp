@@ -160,11 +160,12 @@ hal::Status SimDtgDevice::DoTransfer(std::span<const std::uint8_t> tx, std::span
   }
   const std::span<std::uint8_t, dtg::kFrameBytes> out = rx.first<dtg::kFrameBytes>();
   ++stats_.frames;
-  // An injected frame is faulted unless its bytes happen to pass as a new sample (a glitch
-  // with a right CRC): the truth is what a correct driver must reject.
+  // The truth is what a correct driver must reject: an injected frame unless its bytes happen
+  // to pass as a new sample (a glitch with a right CRC); in RUN also a genuine frame without a
+  // usable new sample (over range, DATA_VALID clear, ...: the device's own verdict).
   auto count_frame = [this](bool injected, std::span<const std::uint8_t, dtg::kFrameBytes> f) {
     const std::uint16_t previous = dtg::decode_data_frame(last_frame_).counter;
-    const bool faulted = injected && !passes_as_new_sample(f, previous);
+    const bool faulted = (injected || running_) && !passes_as_new_sample(f, previous);
     stats_.faulted_frames += faulted ? 1U : 0U;
     stats_.consecutive_faulted = faulted ? stats_.consecutive_faulted + 1U : 0U;
   };

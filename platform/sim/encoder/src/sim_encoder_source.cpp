@@ -28,10 +28,11 @@ SimEncoderSource::SimEncoderSource(SimEncoderConfig config)
       phase_(config_.channels.size(), 0.0),
       level_(config_.line_count, false),
       simultaneous_(config_.channels.size(), 0U),
-      holding_(config_.channels.size(), false),
-      held_(config_.channels.size()),
+      illegal_(config_.channels.size(), 0U),
+      illegal_width_ns_(config_.channels.size(), 2000U),
       drop_(config_.channels.size(), 0U),
-      index_drop_(config_.channels.size(), 0U) {
+      index_drop_(config_.channels.size(), 0U),
+      disturbed_(config_.channels.size(), 0U) {
   reset(0, std::vector<double>(config_.channels.size(), 0.0));
 }
 
@@ -54,7 +55,6 @@ void SimEncoderSource::reset(std::uint64_t t_ns, std::span<const double> angles_
   assert(angles_rad.size() == config_.channels.size());
   time_ns_ = t_ns;
   queue_.clear();
-  std::fill(holding_.begin(), holding_.end(), false);  // a held edge went with the queue
   for (std::size_t ch = 0; ch < config_.channels.size(); ++ch) {
     const SimEncoderChannel& c = config_.channels[ch];
     angle_rad_[ch] = angles_rad[ch];
@@ -71,6 +71,10 @@ void SimEncoderSource::inject_glitch(std::size_t ch, SimLine line, std::uint64_t
 void SimEncoderSource::inject_simultaneous(std::size_t ch, std::uint32_t n) {
   simultaneous_.at(ch) += n;
 }
+void SimEncoderSource::inject_illegal(std::size_t ch, std::uint32_t n, std::uint64_t width_ns) {
+  illegal_.at(ch) += n;
+  illegal_width_ns_[ch] = width_ns;
+}
 void SimEncoderSource::drop_edges(std::size_t ch, std::uint32_t n) { drop_.at(ch) += n; }
 void SimEncoderSource::inject_storm(std::size_t ch, SimLine line, std::uint32_t pulses,
                                     std::uint64_t period_ns) {
@@ -85,7 +89,7 @@ void SimEncoderSource::suppress_index(std::size_t ch, std::uint32_t n) {
 std::uint64_t SimEncoderSource::pending_faults() const {
   std::uint64_t n = pulses_.size();
   for (std::size_t ch = 0; ch < config_.channels.size(); ++ch) {
-    n += simultaneous_[ch] + drop_[ch] + index_drop_[ch];
+    n += simultaneous_[ch] + illegal_[ch] + drop_[ch] + index_drop_[ch];
   }
   return n;
 }
@@ -147,6 +151,7 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   std::stable_sort(step_.begin(), step_.end(), by_time);
 
   // Simultaneous A/B pairs and dropped edges act on the disk's own edges.
+  std::vector<std::ptrdiff_t> first_ab(config_.channels.size(), -1);
   for (std::size_t i = 0; i < step_.size(); ++i) {
     StepEdge& e = step_[i];
     if (!e.ab) {
@@ -154,6 +159,7 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
         --index_drop_[e.ch];
         e.dropped = true;
         ++stats_.index_suppressed;
+        ++disturbed_[e.ch];
       }
       continue;
     }
@@ -161,18 +167,35 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
       --drop_[e.ch];
       e.dropped = true;
       ++stats_.edges_dropped;
+      ++disturbed_[e.ch];
       continue;
     }
     if (simultaneous_[e.ch] > 0) {
-      if (!holding_[e.ch]) {
-        holding_[e.ch] = true;
-        e.hold = true;
-      } else {
-        holding_[e.ch] = false;
-        e.release = true;
+      const std::ptrdiff_t f = first_ab[e.ch];
+      if (f >= 0 && step_[static_cast<std::size_t>(f)].line != e.line) {
+        e.time_ns = step_[static_cast<std::size_t>(f)].time_ns;  // the second edge comes early
         --simultaneous_[e.ch];
+        first_ab[e.ch] = -1;  // the next pair starts after this one
         ++stats_.simultaneous;
+        ++disturbed_[e.ch];
+      } else {
+        first_ab[e.ch] = static_cast<std::ptrdiff_t>(i);
       }
+    }
+  }
+  // Crosstalk: a pulse on the other line from the edge's time (after the disk's edges in the
+  // stable sort below, so the decoder sees the edge, then the other line, at one time).
+  for (std::size_t i = 0, n = step_.size(); i < n; ++i) {
+    const StepEdge e = step_[i];
+    if (e.ab && !e.dropped && illegal_[e.ch] > 0) {
+      --illegal_[e.ch];
+      ++stats_.illegal;
+      ++disturbed_[e.ch];
+      const SimEncoderChannel& c = config_.channels[e.ch];
+      const std::uint8_t other = e.line == c.line_a ? c.line_b : c.line_a;
+      const std::uint64_t off = std::min(e.time_ns + illegal_width_ns_[e.ch], t_ns);
+      step_.push_back(StepEdge{e.time_ns, other, false, true, false, e.ch, false});
+      step_.push_back(StepEdge{off, other, false, true, false, e.ch, false});
     }
   }
   // Spurious pulses: two toggles each.
@@ -183,6 +206,7 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
       continue;
     }
     storm = storm || p.storm;
+    disturbed_[p.ch] += p.count;
     const std::uint8_t line = line_of(p.ch, p.line);
     const std::uint64_t start = t0 + std::min(p.delay_ns == kMidStep ? dt / 2U : p.delay_ns, dt);
     for (std::uint32_t k = 0; k < p.count; ++k) {
@@ -201,16 +225,8 @@ void SimEncoderSource::advance(std::uint64_t t_ns, std::span<const double> angle
   for (const StepEdge& e : step_) {
     const bool level = e.toggle ? !level_[e.line] : e.level;
     level_[e.line] = level;
-    const hal::EdgeEvent event{e.time_ns, e.line, level ? hal::Edge::kRising : hal::Edge::kFalling};
-    if (e.hold) {
-      held_[e.ch] = event;
-      continue;
-    }
-    if (e.release) {
-      push(hal::EdgeEvent{e.time_ns, held_[e.ch].line, held_[e.ch].edge});
-    }
     if (!e.dropped) {
-      push(event);
+      push(hal::EdgeEvent{e.time_ns, e.line, level ? hal::Edge::kRising : hal::Edge::kFalling});
     }
   }
   time_ns_ = t_ns;

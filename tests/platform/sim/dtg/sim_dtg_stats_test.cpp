@@ -90,6 +90,17 @@ TEST(SimDtgStats, StuckFramesAreFaultedWhileStuck) {
   EXPECT_EQ(r.dev.stats().faulted_frames, 4U);
 }
 
+TEST(SimDtgStats, AnOverRangeSampleIsFaultedInRun) {
+  Running r;
+  (void)r.sample();
+  r.dev.advance(r.dev.period_ns(), Eigen::Vector3d(0.0, 20.0, 0.0));  // beyond the 8 rad/s range
+  const Bytes f = test::transfer(r.dev, command(dtg::Cmd::kNop));
+  EXPECT_NE(dtg::decode_data_frame(f).status & dtg::status::kOverRangeY, 0U);
+  EXPECT_EQ(r.dev.stats().consecutive_faulted, 1U);
+  (void)r.sample();
+  EXPECT_EQ(r.dev.stats().consecutive_faulted, 0U);
+}
+
 TEST(SimDtgStats, GlitchesAreFaultedAndADroppedSampleIsNot) {
   Running r;
   r.dev.inject(SimDtgInjection::kGlitch, 3);

@@ -34,7 +34,7 @@ TEST(SimEncoderFaults, SeveralSimultaneousPairsAreSpentOneAfterTheOther) {
   EXPECT_EQ(s.pending_faults(), 0U);
 }
 
-TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {
+TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {  // and is kept across steps
   SimEncoderSource s(one_channel(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_simultaneous(0, 1);
@@ -45,22 +45,47 @@ TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {
   EXPECT_EQ(s.pending_faults(), 0U);
 }
 
-TEST(SimEncoderFaults, APairSpansStepsWhenTheJointMovesSlowly) {
+TEST(SimEncoderFaults, APairWaitsForAStepWithBothEdgesAndTheSecondComesEarly) {
   SimEncoderSource s(one_channel(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_simultaneous(0, 1);
-  s.advance(1000, counts_to_rad(1.5, 10));  // one edge (B at 500 ns): held back
-  EXPECT_TRUE(drain(s).empty());
-  EXPECT_TRUE(*s.read_line(1));  // the line did change
+  s.advance(1000, counts_to_rad(1.5, 10));  // one edge (B at 500 ns): no pair in this step
+  EXPECT_EQ(drain(s).size(), 1U);
   EXPECT_EQ(s.pending_faults(), 1U);
-  s.advance(2000, counts_to_rad(2.5, 10));  // the A edge at 1500 ns: both go out then
+  s.advance(2000, counts_to_rad(3.5, 10));  // A at 1250 ns, B at 1750 ns: B comes at 1250
   const auto ev = drain(s);
   ASSERT_EQ(ev.size(), 2U);
+  EXPECT_EQ(ev[0].line, 0);
+  EXPECT_EQ(ev[1].line, 1);
+  EXPECT_EQ(ev[0].time_ns, 1250U);
+  EXPECT_EQ(ev[1].time_ns, 1250U);
+  EXPECT_EQ(s.pending_faults(), 0U);
+}
+
+TEST(SimEncoderFaults, AnIllegalEdgeComesWithAPulseOnTheOtherLine) {
+  SimEncoderSource s(one_channel(10, false));
+  s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
+  s.inject_illegal(0, 2, 100);
+  EXPECT_EQ(s.pending_faults(), 2U);
+  s.advance(1000, counts_to_rad(1.5, 10));  // B at 500 ns, and A with it for 100 ns
+  auto ev = drain(s);
+  ASSERT_EQ(ev.size(), 3U);
   EXPECT_EQ(ev[0].line, 1);
   EXPECT_EQ(ev[0].edge, hal::Edge::kRising);
-  EXPECT_EQ(ev[0].time_ns, 1500U);
   EXPECT_EQ(ev[1].line, 0);
+  EXPECT_EQ(ev[1].time_ns, 500U);
+  EXPECT_EQ(ev[1].edge, hal::Edge::kFalling);  // A was high in cell 0..1
+  EXPECT_EQ(ev[2].line, 0);
+  EXPECT_EQ(ev[2].time_ns, 600U);
+  EXPECT_EQ(ev[2].edge, hal::Edge::kRising);
+  EXPECT_TRUE(*s.read_line(0));
+  s.advance(2000, counts_to_rad(2.5, 10));  // the second on the next edge (A at 1500 ns)
+  ev = drain(s);
+  ASSERT_EQ(ev.size(), 3U);
+  EXPECT_EQ(ev[1].line, 1);
   EXPECT_EQ(ev[1].time_ns, 1500U);
+  EXPECT_EQ(s.stats().illegal, 2U);
+  EXPECT_EQ(s.disturbances(0), 2U);
   EXPECT_EQ(s.pending_faults(), 0U);
 }
 
@@ -112,6 +137,7 @@ TEST(SimEncoderFaults, StormStepsAreCountedInARowAndAGlitchIsNoStorm) {
   s.advance(4000, 0.0);
   EXPECT_EQ(s.consecutive_storm_steps(), 0U);
   EXPECT_EQ(s.stats().storm_steps, 3U);
+  EXPECT_EQ(s.disturbances(0), 31U);  // 3 storms of 10 pulses, one glitch
   EXPECT_EQ(s.pending_faults(), 0U);
   (void)drain(s);
 }

@@ -36,7 +36,7 @@ enum class FaultKind : std::uint8_t {
   kDtgStuck,    ///< window: every transfer returns the last frame
   // Encoders (SimEncoderSource), on one joint.
   kEncoderGlitch,         ///< `count` ticks with one pulse of width_s on `line`
-  kEncoderIllegal,        ///< `count` A/B edge pairs with one timestamp (illegal transition)
+  kEncoderIllegal,        ///< the next `count` A/B edges, each with crosstalk on the other line
   kEncoderStorm,          ///< `pulses` pulses every period_s on `line`, each tick of the window
   kEncoderLostEdges,      ///< the next `count` A/B edges change the line but are not seen
   kEncoderIndexSpurious,  ///< `count` ticks with one index pulse of width_s

@@ -56,10 +56,12 @@ struct SimDtgError {
 };
 
 /// What the device sent (the truth a fault soak checks the firmware against). A faulted frame
-/// is one an injection or the stuck line made (CRC, glitch, all-zero, all-one, repeat, stuck)
-/// and that a correct driver must reject: its bytes fail the frame checks, or it repeats the
-/// previous counter. (A glitch whose random bytes pass as a new sample is not counted.) A
-/// dropped sample (kDropSample) is no faulted frame: its frame is good, the counter skips.
+/// is one a correct driver must reject: one an injection or the stuck line made (CRC, glitch,
+/// all-zero, all-one, repeat, stuck) whose bytes fail the frame checks or repeat the previous
+/// counter (a glitch whose random bytes pass as a new sample is not counted), and, in RUN, a
+/// genuine frame without a usable new sample (OVER_RANGE: the true rate beyond the range;
+/// DATA_VALID clear before the first sample). A dropped sample (kDropSample) is no faulted
+/// frame: its frame is good, the counter skips.
 struct SimDtgStats {
   std::uint64_t frames = 0;               ///< 20-byte transfers answered
   std::uint64_t faulted_frames = 0;       ///< of which faulted

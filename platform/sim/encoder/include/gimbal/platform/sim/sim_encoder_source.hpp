@@ -17,9 +17,12 @@
 // Faults (each applies to the next advance() call, then is spent):
 // - inject_glitch(ch, line, width_ns, delay_ns): a spurious pulse (two edges) delay_ns after
 //   the step's start (default: mid-step).
-// - inject_simultaneous(ch, n): n times, an A/B edge of ch is held back and queued with the
-//   timestamp of the next A/B edge of ch, just before it (however many steps later): both
-//   lines change at once, an illegal transition (on a reversal, the same line twice at once).
+// - inject_simultaneous(ch, n): n times, in a step with an A and a B edge of ch, the second
+//   comes early, with the first's timestamp: both lines change at once, an illegal transition
+//   the decoder sees when the count goes wrong (armed across steps until spent).
+// - inject_illegal(ch, n, width_ns): each of the next n A/B edges of ch comes with a pulse of
+//   width_ns on the other line that starts with it (crosstalk): both lines change at once, an
+//   illegal transition, whenever the joint moves at all; then the other line returns.
 // - drop_edges(ch, n): the next n A/B edges of ch change the line but queue no event.
 // - inject_storm(ch, line, pulses, period_ns): pulses spurious pulses from the step start.
 // - suppress_index(ch, n): the next n index pulses of ch (rising and falling edge) change the
@@ -67,6 +70,7 @@ struct SimEncoderStats {
   std::uint64_t edges_dropped = 0;     ///< by drop_edges()
   std::uint64_t glitch_edges = 0;      ///< spurious edges (glitches and storms)
   std::uint64_t simultaneous = 0;      ///< edge pairs given one timestamp
+  std::uint64_t illegal = 0;           ///< edges given a crosstalk pulse (inject_illegal)
   std::uint64_t storm_steps = 0;       ///< advance() steps that carried a storm
   std::uint64_t index_suppressed = 0;  ///< index edges suppressed
 };
@@ -84,12 +88,16 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   void inject_glitch(std::size_t ch, SimLine line, std::uint64_t width_ns,
                      std::uint64_t delay_ns = kMidStep);
   void inject_simultaneous(std::size_t ch, std::uint32_t n = 1);
+  void inject_illegal(std::size_t ch, std::uint32_t n, std::uint64_t width_ns = 2000);
   void drop_edges(std::size_t ch, std::uint32_t n);
   void inject_storm(std::size_t ch, SimLine line, std::uint32_t pulses, std::uint64_t period_ns);
   void suppress_index(std::size_t ch, std::uint32_t n);
 
   [[nodiscard]] std::size_t pending() const { return queue_.size(); }
   [[nodiscard]] const SimEncoderStats& stats() const { return stats_; }
+  /// Injected events spent on channel ch's lines (glitch and storm pulses, crosstalk pulses,
+  /// merged pairs, dropped edges, suppressed index edges): what may have cost it counts.
+  [[nodiscard]] std::uint64_t disturbances(std::size_t ch) const { return disturbed_.at(ch); }
   /// Steps in a row, up to the last advance(), that carried a storm (on any channel).
   [[nodiscard]] std::uint32_t consecutive_storm_steps() const { return storm_run_; }
   /// Injections armed and not yet spent (pulses, simultaneous pairs, edges to drop or suppress).
@@ -139,11 +147,12 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   std::vector<StepEdge> step_;
   std::vector<Pulse> pulses_;
   std::vector<std::uint32_t> simultaneous_;  ///< per channel, pairs still to merge
-  std::vector<bool> holding_;                ///< per channel, an edge held back for its pair
-  std::vector<hal::EdgeEvent> held_;         ///< per channel, that edge
-  std::vector<std::uint32_t> drop_;          ///< per channel, edges still to drop
-  std::vector<std::uint64_t> index_drop_;    ///< per channel, index edges still to suppress
+  std::vector<std::uint32_t> illegal_;       ///< per channel, edges still to give crosstalk
+  std::vector<std::uint64_t> illegal_width_ns_;
+  std::vector<std::uint32_t> drop_;        ///< per channel, edges still to drop
+  std::vector<std::uint64_t> index_drop_;  ///< per channel, index edges still to suppress
   std::uint32_t storm_run_ = 0;
+  std::vector<std::uint64_t> disturbed_;  ///< per channel
   SimEncoderStats stats_{};
 };
 
