@@ -115,6 +115,7 @@ struct Totals {
     checks.aligned_s += r.stats.aligned_s;
     checks.undetected_ticks += r.stats.undetected_ticks;
     checks.unrecoverable_aligns += r.stats.unrecoverable_aligns;
+    checks.outside_envelope_ticks += r.stats.outside_envelope_ticks;
     align_commands += r.align_commands;
     failed += r.ok() ? 0U : 1U;
   }
@@ -136,7 +137,8 @@ struct Totals {
         "  %llu fatal conditions; %llu SAFE entries (DTG %llu, encoders %llu, overrun %llu, "
         "other %llu, none %llu); %llu Align commands, %llu recoveries to STABILIZE (longest "
         "%.0f ms); %llu Aligns owed nothing (a count lost for good: no index); %llu aligned "
-        "ticks with an undetected count error; %llu seeds with violations\n",
+        "ticks with an undetected count error; %.1f s with the joints past the stops; %llu seeds "
+        "with violations\n",
         static_cast<unsigned long long>(p.first_seed),
         static_cast<unsigned long long>(p.first_seed + p.seeds - 1),
         static_cast<unsigned long long>(seeds), p.duration_s, simulated_s / 3600.0, wall_s,
@@ -154,6 +156,7 @@ struct Totals {
         static_cast<unsigned long long>(checks.recoveries), checks.max_recovery_s * 1e3,
         static_cast<unsigned long long>(checks.unrecoverable_aligns),
         static_cast<unsigned long long>(checks.undetected_ticks),
+        static_cast<double>(checks.outside_envelope_ticks) * 0.0005,
         static_cast<unsigned long long>(failed));
   }
 };

@@ -114,6 +114,7 @@ void InvariantChecker::check_state(const TickObservation& o) {
          fmt::format("non-finite {} in the firmware's state",
                      o.non_finite != nullptr ? o.non_finite : ""));
   const bool judged = o.aligned && o.encoders_valid;
+  stats_.outside_envelope_ticks += o.in_envelope ? 0U : 1U;
   if (judged) {
     stats_.aligned_s += fatal_.inner_period_s;
     stats_.undetected_ticks +=
@@ -254,7 +255,7 @@ void InvariantChecker::check_telemetry(const TickObservation& o) {
                        v.mode, v.aligned, static_cast<unsigned>(o.mode), o.aligned));
   }
   if (v.joints && v.status) {
-    const bool judged = v.aligned && !v.encoder_fault;
+    const bool judged = v.aligned && !v.encoder_fault && o.in_envelope;
     const double tol = limits_.joint_tolerance_counts + limits_.telemetry_joint_lsb_counts;
     report(kTelemetryJoints, judged && v.joint_error_counts > tol, o.t_s,
            fmt::format("telemetry joint angle {:.1f} counts from the truth while aligned",

@@ -5,24 +5,25 @@
 //  1. nothing non-finite in the firmware's state (estimator, inner loop, last NIS);
 //  2. whenever the firmware says aligned with a valid encoder reading, each joint angle within
 //     joint_tolerance_counts (one count: the decoder reads the cell centre) of the truth; the
-//     same for the joints in its telemetry (plus the DBC's resolution). A joint whose injected
-//     disturbance the decoder has not flagged is not judged (an error no firmware could know
-//     of); those ticks are counted (CheckStats::undetected_ticks);
+//     same for the joints in its telemetry (plus the DBC's resolution; only inside the stops,
+//     where the DBC's elevation range holds). A joint whose injected disturbance the decoder
+//     has not flagged is not judged (an error no firmware could know of); those ticks are
+//     counted (CheckStats::undetected_ticks);
 //  3. SAFE within the documented time of every fatal condition (docs/firmware/health.md),
 //     judged from the truth (what the devices were made to do) while the firmware runs (ALIGN,
 //     STABILIZE, SLEW, CAGE): dtg_consecutive bad DTG frames in a row (SAFE at that tick); an
 //     encoder storm or edges lost by the source (the count is lost: SAFE at that tick;
-//     encoder_consecutive storm ticks in a row are the invalid-readings rule, also at the
-//     tick; a joint truly faster than the decoder's max speed is a storm too, accepted as a
-//     cause but not required, the decoder's margin may let it pass); overrun_consecutive
-//     overrunning
+//     encoder_consecutive storm ticks in a row, the invalid-readings rule: also at the tick; a
+//     joint truly faster than the decoder's max speed is a storm too, accepted as a cause but
+//     not required, the decoder's margin may let it pass); overrun_consecutive overrunning
 //     ticks in a row (SAFE at the tick after); a tick woken more than stall_lateness_ns late
 //     (SAFE at that tick); and no SAFE without such a condition in the condition_window_s
 //     before it (or the boot timeout);
-//  4. recovery: after the host's ModeReq = Align with the cause gone (the tick is quiet and
-//     the firmware's encoder counts referenced: on a board without index a lost count never
-//     comes back, docs/firmware/health.md), STABILIZE within recovery_s, unless a fault starts
-//     meanwhile;
+//  4. recovery: after the host's ModeReq = Align with the cause gone (the tick is quiet: no
+//     fault active or pending, the DTG's frames good, no joint faster than the decoder's limit
+//     and all inside the mechanical stops; and the firmware's encoder counts referenced: on a
+//     board without index a lost count never comes back, docs/firmware/health.md), STABILIZE
+//     within recovery_s, unless the tick stops being quiet meanwhile;
 //  5. no counter goes backwards (firmware, health, fusion, scheduler, CAN receiver totals, the
 //     telemetry's uptime), and the telemetry's fault counts are the low bytes of the firmware's
 //     totals (as they stood during the tick: between the last tick's and this one's);
@@ -109,6 +110,10 @@ struct TickObservation {
   std::uint32_t storm_run = 0;       ///< encoder steps in a row that carried a storm
   bool encoder_events_lost = false;  ///< the edge source dropped events this tick (its queue)
   bool encoder_overspeed = false;    ///< a joint truly turns faster than the decoder's limit
+  /// The true joints inside the gimbal's mechanical range (fw::ModeConfig's stops: elevation
+  /// -20..+60 deg, azimuth +-170 deg). The simulated plant has no stops: with the torques off
+  /// (SAFE) the gimbal can swing past them, where the real one would rest on a stop.
+  bool in_envelope = true;
   /// The firmware's totals behind GMB_TlmFaults (same order; index 2 unused).
   std::array<std::uint64_t, 6> fault_totals{};
   std::vector<Counter> counters;  ///< the same names in the same order every tick
@@ -138,6 +143,7 @@ struct CheckStats {
   double max_recovery_s = 0.0;
   double aligned_s = 0.0;              ///< time the firmware said aligned (the joint check ran)
   std::uint64_t undetected_ticks = 0;  ///< aligned ticks with an undetected count error
+  std::uint64_t outside_envelope_ticks = 0;  ///< ticks with the true joints past the stops
 };
 
 class InvariantChecker {

@@ -141,6 +141,12 @@ void Observer::observe(double t_s, const fw::Firmware& f, lockstep::SimBoard& b,
   for (std::size_t j = 0; j < true_rates.size(); ++j) {
     o.encoder_overspeed = o.encoder_overspeed || std::abs(true_rates[j]) > enc[j].max_speed_rad_s;
   }
+  const fw::ModeConfig stops{};
+  const est::JointAngles& truth = b.joints_true();
+  o.in_envelope =
+      truth.theta_m_rad >= stops.cage_theta_m_min_rad &&
+      truth.theta_m_rad <= stops.cage_theta_m_max_rad &&
+      std::abs(std::remainder(truth.psi_m_rad, 2.0 * std::numbers::pi)) <= stops.cage_psi_m_max_rad;
   o.encoder_events_lost = b.encoder_edges().overflows() != encoder_overflows_;
   encoder_overflows_ = b.encoder_edges().overflows();
   observe_counters(f, o);
@@ -152,7 +158,8 @@ void Observer::observe(double t_s, const fw::Firmware& f, lockstep::SimBoard& b,
                     f.scheduler().counters().overruns,
                     h.bus_off_events};
   observe_telemetry(t_s, b, f, o.telemetry);
-  o.quiet = quiet(t_s, b, faults);
+  o.quiet = quiet(t_s, b, faults) && b.dtg_spi().stats().consecutive_faulted == 0 &&
+            !o.encoder_overspeed && o.in_envelope;
 }
 
 double Observer::judged_error(const est::JointAngles& a, const est::JointAngles& truth) const {

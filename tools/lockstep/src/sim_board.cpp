@@ -1,11 +1,13 @@
 #include "gimbal/lockstep/sim_board.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
 
 #include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/firmware/modes/mode_machine.hpp"
 
 namespace gimbal::lockstep {
 
@@ -16,6 +18,24 @@ namespace enc = drivers::encoder;
 namespace psim = platform::sim;
 
 constexpr std::size_t kCanRxQueue = 256;
+
+/// The gimbal's mechanical stops (the ones fw::ModeConfig's cage limits name): a joint that
+/// reaches one stays on it, its rate into the stop gone (an inelastic stop). Only a gimbal with
+/// its torques off for long (SAFE on a moving vehicle) gets there.
+void rest_on_stops(plant::GimbalState& s) {
+  const fw::ModeConfig stops{};
+  auto stop = [](double& angle, double& rate, double lo, double hi) {
+    if (angle < lo) {
+      angle = lo;
+      rate = std::max(rate, 0.0);
+    } else if (angle > hi) {
+      angle = hi;
+      rate = std::min(rate, 0.0);
+    }
+  };
+  stop(s.theta_m_rad, s.theta_m_rate_rad_s, stops.cage_theta_m_min_rad, stops.cage_theta_m_max_rad);
+  stop(s.psi_m_rad, s.psi_m_rate_rad_s, stops.cage_psi_m_min_rad, stops.cage_psi_m_max_rad);
+}
 
 std::optional<dtg::Odr> odr_for(std::uint64_t inner_period_ns) {
   dtg::Odr o{};
@@ -166,6 +186,7 @@ void SimBoard::advance_to(std::uint64_t t_ns) {
     plant_finite_ =
         loop::advance_plant(dyn_, state_, t0, dt / substeps, substeps, torque, base_at) &&
         plant_finite_;
+    rest_on_stops(state_);
     clock_.set_ns(to_ns);
     ms_ = motion_.sample(t1);
     joints_ = {ms_.psi_t.angle_rad, state_.psi_m_rad, state_.theta_m_rad};
