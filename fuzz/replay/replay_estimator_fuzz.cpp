@@ -415,9 +415,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (std::getenv("GIMBAL_FUZZ_VERBOSE") != nullptr) {  // what an input reached, for a person
     std::fprintf(stderr,
                  "replay_estimator_fuzz: %zu steps; base: %u INS accepted, %zu states (%zu "
-                 "aligned); with %zu outliers: %u, %zu (%zu)\n",
-                 steps, b.ins_accepted, b.states, b.aligned_states, k, p.ins_accepted, p.states,
-                 p.aligned_states);
+                 "aligned, %zu fused); with %zu outliers: %u, %zu (%zu, %zu)\n",
+                 steps, b.ins_accepted, b.states, b.aligned_states, b.fused_states, k,
+                 p.ins_accepted, p.states, p.aligned_states, p.fused_states);
   }
   return 0;
 }
