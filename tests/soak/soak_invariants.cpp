@@ -106,6 +106,7 @@ void InvariantChecker::check(const TickObservation& o) {
   prev_mode_ = o.mode;
   prev_dtg_run_ = o.dtg_bad_run;
   prev_storm_run_ = o.storm_run;
+  prev_count_lost_ = o.encoder_storm || o.encoder_events_lost;
   first_ = false;
 }
 
@@ -152,8 +153,8 @@ void InvariantChecker::check_fatal(const TickObservation& o) {
       {FatalCause::kDtg, o.dtg_bad_run, o.dtg_bad_run >= fatal_.dtg_consecutive,
        prev_dtg_run_ < fatal_.dtg_consecutive, 0,
        fmt::format("{} bad DTG frames in a row", fatal_.dtg_consecutive)},
-      {FatalCause::kEncoder, o.storm_run, o.storm_run >= 1 || o.encoder_events_lost,
-       prev_storm_run_ < 1, 0, "an encoder storm or lost edge events (the count is lost)"},
+      {FatalCause::kEncoder, o.storm_run, o.encoder_storm || o.encoder_events_lost,
+       !prev_count_lost_, 0, "an encoder storm or lost edge events (the count is lost)"},
       {FatalCause::kEncoder, o.storm_run, o.storm_run >= fatal_.encoder_consecutive,
        prev_storm_run_ < fatal_.encoder_consecutive, 0,
        fmt::format("{} encoder storm ticks in a row", fatal_.encoder_consecutive)},

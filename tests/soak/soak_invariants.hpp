@@ -108,6 +108,7 @@ struct TickObservation {
   std::uint64_t period_ns = 500'000;
   std::uint32_t dtg_bad_run = 0;     ///< DTG frames in a row the device sent faulted
   std::uint32_t storm_run = 0;       ///< encoder steps in a row that carried a storm
+  bool encoder_storm = false;        ///< a storm reached the decoder this tick (the world's steps)
   bool encoder_events_lost = false;  ///< the edge source dropped events this tick (its queue)
   bool encoder_overspeed = false;    ///< a joint truly turns faster than the decoder's limit
   /// The true joints inside the gimbal's mechanical range (fw::ModeConfig's stops: elevation
@@ -188,6 +189,7 @@ class InvariantChecker {
   double boot_since_s_ = 0.0;
   std::uint32_t prev_dtg_run_ = 0;
   std::uint32_t prev_storm_run_ = 0;
+  bool prev_count_lost_ = false;
   std::uint32_t overrun_run_ = 0;
   std::array<double, kFatalCauses> condition_at_s_{};  ///< last time a cause's condition held
   std::array<std::uint32_t, kFatalCauses> longest_run_{};

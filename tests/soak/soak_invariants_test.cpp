@@ -92,12 +92,16 @@ TEST(SoakInvariants, SafeForTheDtgAfterFiveBadFramesIsAViolation) {
 
 TEST(SoakInvariants, AStormLosesTheCountAndNeedsSafeAtItsTick) {
   Ticks t;
-  t.next([](TickObservation& o) { o.storm_run = 1; });
+  t.next([](TickObservation& o) {
+    o.storm_run = 1;
+    o.encoder_storm = true;
+  });
   EXPECT_NE(t.first().find("no SAFE by the same tick after an encoder storm"), std::string::npos)
       << t.first();
   Ticks safe;
   safe.next([](TickObservation& o) {
     o.storm_run = 1;
+    o.encoder_storm = true;
     o.mode = fw::Mode::kSafe;
     o.fatal = FatalCause::kEncoder;
   });

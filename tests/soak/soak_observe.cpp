@@ -147,6 +147,9 @@ void Observer::observe(double t_s, const fw::Firmware& f, lockstep::SimBoard& b,
       truth.theta_m_rad >= stops.cage_theta_m_min_rad &&
       truth.theta_m_rad <= stops.cage_theta_m_max_rad &&
       std::abs(std::remainder(truth.psi_m_rad, 2.0 * std::numbers::pi)) <= stops.cage_psi_m_max_rad;
+  // One tick's world may be several steps of the edge source (a stall): count the storm steps.
+  o.encoder_storm = b.encoder_edges().stats().storm_steps != encoder_storm_steps_;
+  encoder_storm_steps_ = b.encoder_edges().stats().storm_steps;
   o.encoder_events_lost = b.encoder_edges().overflows() != encoder_overflows_;
   encoder_overflows_ = b.encoder_edges().overflows();
   observe_counters(f, o);

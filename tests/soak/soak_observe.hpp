@@ -49,6 +49,7 @@ class Observer {
   std::uint64_t tx_failures_seen_ = 0;  ///< the firmware's tx_failures
   double unsent_at_s_ = -1e300;         ///< when they last grew
   std::uint64_t encoder_overflows_ = 0;
+  std::uint64_t encoder_storm_steps_ = 0;
   /// Per joint: an injection that may have cost counts, not yet flagged by the decoder (its
   /// channel's fault count has not grown since): the error is one nothing could know of.
   struct Taint {

@@ -62,6 +62,10 @@ sim::can::FaultKind wire_kind(FaultKind k) {
   }
 }
 
+// Every event adds at most one rule: a valid schedule cannot fill the wire.
+static_assert(sim::can::SimCanWire::kMaxFaultRules >= sim::kMaxFaultEvents);
+static_assert(sim::can::SimCanWire::kMaxFloods >= sim::kMaxConcurrentFloods);
+
 bool in_window(const FaultEvent& e, double t_s) {
   return t_s >= e.time_s - 1e-12 && t_s < e.time_s + e.duration_s - 1e-12;
 }
