@@ -5,17 +5,18 @@
 // plant: the target is the receive path, not the dynamics), boots through the DTG start-up to
 // ALIGN and, unless the header says otherwise, aligns on a healthy INS sample into STABILIZE.
 // Then the input's frames go on the wire from the host node between ticks, and the firmware
-// runs tick by tick (1000 ticks at most, then 20 more), its invariants checked after every
-// tick. Boot: about 60 ticks; an input costs about 50 us per tick under the sanitizers.
+// runs tick by tick (inner loop at 1 kHz: 500 ticks at most, then 10 more), its invariants
+// checked after every tick. Boot: about 30 ticks.
 //
 // Input: 3 header bytes, then 12-byte records.
 //   header: [psi_m][theta_m][flags]: the held pose (psi_m = (b - 128) * 170/128 deg, theta_m =
 //     -20 + b * 80/255 deg); flags bit 0 the background INS is off from the start, bit 1 the
 //     boot stops in ALIGN (no aligning sample).
 //   record: [gap][id][flags][id_low][8 data bytes]
-//     gap: bits 0-3 ticks to run before the frame; bit 4 toggles the background INS (a healthy
-//       sample every 10 ms, its counters shared with the fuzzed frames); bits 5-7: 6 forces the
-//       gimbal's node bus-off, 7 runs 220 ticks (an INS timeout) with no frame, else a frame.
+//     gap: bits 0-3 ticks (ms) to run before the frame; bit 4 toggles the background INS (a
+//       healthy sample every 10 ms, its counters shared with the fuzzed frames); bits 5-7: 6
+//       forces the gimbal's node bus-off, 7 runs 110 ticks (an INS timeout) with no frame,
+//       else a frame.
 //     id: bit 7 clear: one of the DBC's 19 identifiers (id % 19); set: a raw 11-bit identifier
 //       ((id & 7) << 8 | id_low), bit 6 as an extended 29-bit one.
 //     flags (the usual trick so that valid E2E protection is reachable by decoding, not by
@@ -78,11 +79,17 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr std::uint32_t kEncoderLines = 10000;
 constexpr std::uint64_t kMaxBootTicks = 2000;
+// The inner loop at 1 kHz (a supported rate: the QEMU guest's tools/vcan/pair.toml), the other
+// tasks at their defaults: the same time as the default 2 kHz in half the ticks, and an
+// input's cost is its ticks (about 25 us each under the sanitizers).
+constexpr std::uint32_t kInnerHz = 1000;
+constexpr auto kOdr = gimbal::drivers::dtg::Odr::k1000Hz;
 // After boot, per input: 0.5 s, past the INS timeout (0.1 s), the slew command timeout
-// (0.25 s) and five health periods; an input's time is its ticks (about 50 us each here).
-constexpr std::uint64_t kMaxTicks = 1000;
-constexpr unsigned kSilenceTicks = 220;  // event 7: past the INS timeout
-constexpr std::uint64_t kInsEveryTicks = 20;
+// (0.25 s) and five health periods.
+constexpr std::uint64_t kMaxTicks = 500;
+constexpr unsigned kSilenceTicks = 110;       // event 7: past the INS timeout
+constexpr std::uint64_t kInsEveryTicks = 10;  // 100 Hz
+constexpr unsigned kTailTicks = 10;           // two estimator steps
 constexpr std::uint64_t kInsLatencyUs = 2000;
 
 template <class... M>
@@ -148,7 +155,7 @@ class Bench final : public psim::SimWorld {
  public:
   Bench(double psi_m_rad, double theta_m_rad)
       : angles_{0.0, psi_m_rad, theta_m_rad},
-        dtg_(psim::SimDtgConfig{}),
+        dtg_(psim::SimDtgConfig{.odr = kOdr}),
         encoders_(encoder_source(angles_)),
         gimbal_(wire_, 128),
         host_(wire_, 128),
@@ -171,6 +178,9 @@ class Bench final : public psim::SimWorld {
 
   [[nodiscard]] fw::FirmwareConfig config() const {
     fw::FirmwareConfig c;
+    c.rates.inner_hz = kInnerHz;
+    c.dtg.odr = kOdr;
+    c.dtg.filter = gimbal::drivers::dtg::widest_filter_for(kOdr);
     for (std::size_t i = 0; i < 3; ++i) {
       auto& e = c.encoders.encoders[i];
       e.has_index = false;
@@ -440,8 +450,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       host.send_record(r);
     }
   }
-  for (unsigned i = 0; i < 20 && ticks < kMaxTicks + 20; ++i) {
-    tick();  // what the last frames did: two estimator steps
+  for (unsigned i = 0; i < kTailTicks && ticks < kMaxTicks + kTailTicks; ++i) {
+    tick();  // what the last frames did
   }
   if (std::getenv("GIMBAL_FUZZ_VERBOSE") != nullptr) {  // what an input reached, for a person
     const fw::FirmwareCounters& c = f.counters();
