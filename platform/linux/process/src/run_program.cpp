@@ -1,11 +1,16 @@
 #include "gimbal/platform/linux/run_program.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <cstdlib>
 #include <spawn.h>
+#include <string_view>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
 extern char**
@@ -18,6 +23,58 @@ namespace {
 std::unexpected<ProcessError> fail(ProcessError::Kind kind, int detail, std::string message) {
   return std::unexpected(
       ProcessError{.kind = kind, .detail = detail, .message = std::move(message)});
+}
+
+// errno for starting `path` as a program: 0, ENOENT (nothing there), EACCES (not a regular
+// file, or no execute permission for this process).
+int startable(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    return errno == ENOENT || errno == ENOTDIR ? ENOENT : errno;
+  }
+  if (!S_ISREG(st.st_mode) || ::access(path.c_str(), X_OK) != 0) {
+    return EACCES;
+  }
+  return 0;
+}
+
+// The program's path, resolved before the spawn: a name without '/' searched in $PATH as
+// execvp(3) searches it (an empty entry is the working directory; no PATH is confstr's
+// default, /bin:/usr/bin), the first executable regular file winning. posix_spawnp would do it,
+// but where the spawn's child is a real fork (qemu user mode runs CLONE_VFORK so) its exec
+// error never reaches the parent, and a missing program would look like a child exiting 127.
+std::expected<std::string, ProcessError> resolve(const std::string& program) {
+  using Kind = ProcessError::Kind;
+  auto refuse = [&](int err) {
+    return fail(err == ENOENT ? Kind::kNotFound : Kind::kCannotStart, err,
+                "cannot start " + program + ": " + std::strerror(err));
+  };
+  if (program.find('/') != std::string::npos) {
+    const int err = startable(program);
+    if (err != 0) {
+      return refuse(err);
+    }
+    return program;
+  }
+  const char* env_path = std::getenv("PATH");
+  const std::string_view search = env_path != nullptr ? env_path : "/bin:/usr/bin";
+  int seen = ENOENT;
+  std::size_t begin = 0;
+  while (begin <= search.size()) {
+    const std::size_t end = std::min(search.find(':', begin), search.size());
+    const std::string_view dir = search.substr(begin, end - begin);
+    const std::string candidate =
+        dir.empty() ? program : std::string(dir) + (dir.back() == '/' ? "" : "/") + program;
+    const int err = startable(candidate);
+    if (err == 0) {
+      return candidate;
+    }
+    if (err == EACCES) {
+      seen = EACCES;  // as execvp: a later match may still run; EACCES if none does
+    }
+    begin = end + 1;
+  }
+  return refuse(seen);
 }
 
 }  // namespace
@@ -40,9 +97,14 @@ std::expected<int, ProcessError> run_program(std::span<const std::string> args) 
   }
   argv.push_back(nullptr);
 
+  const auto path = resolve(program);
+  if (!path) {
+    return std::unexpected(path.error());
+  }
   pid_t pid = 0;
-  // glibc's posix_spawnp reports the exec's own errno (ENOENT, EACCES) as its return value.
-  const int rc = posix_spawnp(&pid, program.c_str(), nullptr, nullptr, argv.data(), environ);
+  // glibc's posix_spawn reports the exec's own errno (ENOEXEC, a race with a file removed since
+  // resolve) as its return value where the child shares the parent's memory.
+  const int rc = posix_spawn(&pid, path->c_str(), nullptr, nullptr, argv.data(), environ);
   if (rc != 0) {
     return fail(rc == ENOENT ? Kind::kNotFound : Kind::kCannotStart, rc,
                 "cannot start " + program + ": " + std::strerror(rc));

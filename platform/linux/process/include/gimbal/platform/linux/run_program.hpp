@@ -2,7 +2,9 @@
 //
 // Contract:
 // - args[0] is the program: a path when it holds a '/', otherwise a name searched in $PATH as
-//   execvp(3) searches it (posix_spawnp). args (args[0] included) are the new program's argv,
+//   execvp(3) searches it. The path is resolved and checked (exists, a regular file, executable)
+//   before posix_spawn, so a missing program is an error even where the spawn's child cannot
+//   report its exec's errno (qemu user mode). args (args[0] included) are the new program's argv,
 //   byte for byte: no shell ever sees them, so quotes, ';', '$' or spaces in an argument reach
 //   the program literally. The child inherits this process's environment, working directory
 //   and standard streams.
@@ -11,8 +13,8 @@
 // - Errors (ProcessError::kind, with message naming the program and the cause):
 //     kInvalidArgument  args empty, an empty program name, or an argument holding a NUL byte
 //                       (it would be cut short silently); nothing is started;
-//     kNotFound         the program does not exist (ENOENT from the exec; detail = errno);
-//     kCannotStart      any other spawn failure: not executable (EACCES), ENOEXEC, no memory
+//     kNotFound         the program does not exist, or no $PATH entry holds it (ENOENT);
+//     kCannotStart      any other failure: not an executable file (EACCES), ENOEXEC, no memory
 //                       or processes (detail = errno);
 //     kKilled           the child ended on a signal (detail = the signal number);
 //     kWaitFailed       waitpid failed, e.g. ECHILD when SIGCHLD is ignored (detail = errno).
