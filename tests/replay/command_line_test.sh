@@ -2,10 +2,12 @@
 # gimbal-replay's command line and exit statuses (README "gimbal-replay", docs/tools/replay.md
 # "Exit status"): every bad command line exits 2 with the option named, before anything runs;
 # a capture that gives no estimate exits 2 with why; the --out folder never reaches a shell.
-# Usage: command_line_test.sh <gimbal-replay> <tests/data> <case>
-#   cases: shell_out, numbers, exclusive, statuses
+# Usage: command_line_test.sh <gimbal-replay> <tests/data> <case> [emulator...]
+#   cases: shell_out, numbers, exclusive, statuses; the emulator (qemu-aarch64 -L /) runs a
+#   board build's gimbal-replay.
 set -uo pipefail
-rp=$1 data=$2 case=$3
+data=$2 case=$3
+rp=("${@:4}" "$1")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cap=$data/paper_seed1_10s.log
@@ -15,7 +17,7 @@ fail=0
 expect() {
   local want=$1 what=$2
   shift 2
-  "$rp" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
+  "${rp[@]}" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
   local got=$?
   if [[ $got != "$want" ]]; then
     echo "FAIL: gimbal-replay $* exited $got, expected $want"
@@ -32,7 +34,7 @@ case $case in
   shell_out)
     # With the plot command built for a shell, this folder name ran `touch`.
     out="$tmp/x'; touch $tmp/PWNED; echo '"
-    "$rp" estimator "$cap" --quiet --out "$out" --plots >"$tmp/stdout" 2>"$tmp/stderr"
+    "${rp[@]}" estimator "$cap" --quiet --out "$out" --plots >"$tmp/stdout" 2>"$tmp/stderr"
     rc=$?
     [[ $rc == 0 ]] || { echo "FAIL: exit $rc"; cat "$tmp/stderr"; fail=1; }
     [[ ! -e $tmp/PWNED ]] || { echo "FAIL: the --out folder name ran as a shell command"; fail=1; }
