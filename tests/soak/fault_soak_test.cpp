@@ -161,56 +161,14 @@ struct Totals {
   }
 };
 
-/// Defects the soak found that are still open (docs/firmware/faults.md, "Open findings"):
-/// a seed whose every violation is of these kinds is reported and counted, and the test is
-/// skipped naming them; any other violation fails it. Remove an entry once its fix landed.
-struct KnownDefect {
-  ViolationKind kind;
-  const char* name;
-};
-constexpr std::array<KnownDefect, 2> kKnownDefects = {{
-    {ViolationKind::kAlignedUnreferenced,
-     "F1: the firmware still says aligned for up to one estimator period (5 ms) after its "
-     "encoder count became unreferenced (an illegal or lost edge), with the joint off by 1-4 "
-     "counts"},
-    {ViolationKind::kAlignedStaleReading,
-     "F2: after a long stall the encoder poll stops at max_events_per_poll (4096) with edges "
-     "still queued; the reading stays valid and referenced but behind the truth (by 1000s of "
-     "counts), and the firmware says aligned (in SAFE, which keeps the estimator aligned)"},
-}};
-
-/// Only violations of the known defects' kinds (all kept, no run error).
-bool only_known(const SoakRunResult& r, std::array<std::uint64_t, 2>& seen) {
-  if (!r.run_error.empty() || r.violations.size() != r.violation_count) {
-    return false;
-  }
-  for (const Violation& v : r.violations) {
-    const auto* it = std::find_if(kKnownDefects.begin(), kKnownDefects.end(),
-                                  [&v](const KnownDefect& d) { return d.kind == v.kind; });
-    if (it == kKnownDefects.end()) {
-      return false;
-    }
-    ++seen[static_cast<std::size_t>(it - kKnownDefects.begin())];
-  }
-  return true;
-}
-
 TEST(FaultSoak, RandomSchedulesKeepTheInvariantsAtEveryTick) {
   const Plan p = plan_from_env();
   Totals totals;
-  std::array<std::uint64_t, 2> known{};
-  std::string known_seeds;
   for (std::uint64_t seed = p.first_seed; seed < p.first_seed + p.seeds; ++seed) {
     const SoakRunResult r =
         run_soak({.seed = seed, .duration_s = p.duration_s, .trace = env("SOAK_TRACE") != nullptr});
     totals.add(r);
-    if (r.ok()) {
-      continue;
-    }
-    if (only_known(r, known)) {
-      known_seeds.append(known_seeds.empty() ? "" : " ").append(std::to_string(seed));
-      std::printf("%s", describe_failure(r, p.duration_s).c_str());
-    } else {
+    if (!r.ok()) {
       ADD_FAILURE() << describe_failure(r, p.duration_s);
     }
   }
@@ -219,16 +177,6 @@ TEST(FaultSoak, RandomSchedulesKeepTheInvariantsAtEveryTick) {
   EXPECT_GT(totals.checks.fatal_conditions, 0U);
   EXPECT_GT(totals.checks.safe_entries, 0U);
   EXPECT_GT(totals.checks.recoveries, 0U);
-  if (!known_seeds.empty() && !HasFailure()) {
-    std::string why = "open defects only (docs/firmware/faults.md), seeds " + known_seeds + ":";
-    for (std::size_t i = 0; i < kKnownDefects.size(); ++i) {
-      why.append("\n  ")
-          .append(std::to_string(known[i]))
-          .append(" x ")
-          .append(kKnownDefects[i].name);
-    }
-    GTEST_SKIP() << why;
-  }
 }
 
 TEST(FaultSoak, ASeedGivesTheSameRunTickForTick) {

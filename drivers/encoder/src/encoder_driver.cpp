@@ -88,6 +88,7 @@ hal::Status EncoderDriver::init(std::uint64_t now_ns) {
   last_overflows_ = source_.overflows();
   last_poll_ns_ = now_ns;
   consecutive_errors_ = 0;
+  behind_ = false;
   state_ = State::kRun;
   update_readings(true);
   return {};
@@ -137,7 +138,10 @@ hal::Status EncoderDriver::poll(std::uint64_t now_ns) {
       break;
     }
   }
-  if (result && taken >= config_.max_events_per_poll) {
+  // A poll that stopped at its bound may have left edges queued: the counts are behind the
+  // shafts (by up to the queue) until a poll drains it, and not valid until then.
+  behind_ = result && taken >= config_.max_events_per_poll;
+  if (behind_) {
     ++counters_.truncated_polls;
   }
   counters_.events += taken;
@@ -204,8 +208,9 @@ void EncoderDriver::update_readings(bool read_ok) {
     r.fault_since_index = ch.fault_since_index();
     r.referenced = ch.referenced();
     r.uncertainty_counts = ch.uncertainty_counts();
-    r.valid =
-        state_ == State::kRun && read_ok && !r.storm && (!ch.config().has_index || ch.index_seen());
+    r.behind = behind_;
+    r.valid = state_ == State::kRun && read_ok && !r.storm && !behind_ &&
+              (!ch.config().has_index || ch.index_seen());
   }
 }
 

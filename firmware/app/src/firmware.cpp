@@ -18,7 +18,6 @@ namespace enc = drivers::encoder;
 
 namespace {
 
-constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
 constexpr double kSPerNs = 1e-9;
 
 double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
@@ -313,6 +312,11 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
     }
     inner_.encoders_referenced = referenced;
     inner_.encoder_uncertainty_rad = uncertainty_rad;
+    if (!referenced) {
+      // The joint angles may be off from this tick on: the firmware stops saying aligned now,
+      // not at the next estimator step (which would realign on them, and never fuses them).
+      align_requested_ = true;
+    }
     if (valid) {
       const std::array<double, 3> wrapped = {rt.angle_rad, ra.angle_rad, re.angle_rad};
       std::array<double, 3> cont{};

@@ -8,7 +8,6 @@ namespace gimbal::fw {
 
 namespace {
 
-constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
 
 std::unexpected<ConfigProblem> problem(const char* field, const char* message) {
   return std::unexpected(ConfigProblem{field, message});

@@ -128,6 +128,44 @@ TEST(EncoderDriverBacklog, TruncatedPollsAreCountedNotStorms) {
   EXPECT_GT(h.sim().pending(), 0U);  // the backlog waits in the source, nothing is lost
 }
 
+TEST(EncoderDriverBacklog, AReadingBehindItsQueueIsNotValidUntilDrainedThenOnTheTruth) {
+  // The soak's F2: after a stall the poll stopped at its bound with edges still queued, and the
+  // reading said valid and referenced while thousands of counts behind the shaft.
+  EncoderDriverConfig cfg = driver_config();
+  cfg.max_events_per_poll = 256;
+  Harness h(max_speed_trajectory, sim_config(), cfg);
+  h.run_until(h.t_ns() + 300 * kMs);
+  ASSERT_TRUE(h.driver().reading(Joint::kBase).valid);
+  ASSERT_FALSE(h.driver().reading(Joint::kBase).behind);
+  h.run_until(h.t_ns() + 8 * kMs, {}, /*polling=*/false);  // the loop stalls for 8 ms
+  std::uint64_t behind_polls = 0;
+  bool drained = false;
+  h.run_until(h.t_ns() + 20 * kMs, [&] {
+    for (const Joint j : kJoints) {
+      const EncoderReading& r = h.driver().reading(j);
+      if (r.behind) {
+        EXPECT_FALSE(r.valid) << static_cast<int>(j);
+        EXPECT_TRUE(r.referenced) << static_cast<int>(j);  // nothing lost: still queued
+      }
+      if (!drained && !r.behind) {
+        EXPECT_TRUE(r.valid) << static_cast<int>(j);
+        EXPECT_LE(std::abs(h.error_counts(j)), 1.5) << static_cast<int>(j);
+      }
+    }
+    if (h.driver().reading(Joint::kBase).behind) {
+      ++behind_polls;
+    } else if (behind_polls > 0) {
+      drained = true;
+    }
+  });
+  EXPECT_GT(behind_polls, 0U);  // the stall did leave a backlog
+  EXPECT_TRUE(drained);
+  EXPECT_EQ(h.driver().counters().truncated_polls, behind_polls);
+  for (const Joint j : kJoints) {
+    EXPECT_LE(std::abs(h.error_counts(j)), 1.5) << static_cast<int>(j);
+  }
+}
+
 TEST(EncoderDriverOverflow, LostEventsMarkEveryEncoderUntilItsIndex) {
   platform::sim::SimEncoderConfig sim = sim_config();
   sim.queue_capacity = 512;

@@ -8,8 +8,12 @@
 // by itself on the next poll (the encoders are then marked faulty until their next index).
 //
 // Reading semantics (docs/drivers/encoder.md):
-// - valid: initialized, this poll's reads succeeded, no storm in this poll, and (with an
-//   index) the index has been seen. angle_rad is then absolute.
+// - valid: initialized, this poll's reads succeeded, no storm in this poll, the poll drained
+//   the source (not behind), and (with an index) the index has been seen. angle_rad is then
+//   absolute.
+// - behind: the poll stopped at max_events_per_poll, so edges may still be queued (after a
+//   stall of the loop, say): the counts lag the shafts until a poll drains the queue. Nothing
+//   is lost (the count stays referenced); the reading is just not valid until then.
 // - fault_since_index: a count may have been lost or invented since the last index that
 //   confirmed the count (illegal transition, storm, source overflow, restart). Cleared by the
 //   next consistent (or re-latched) index; without index by clear_fault().
@@ -40,6 +44,7 @@ struct EncoderReading {
   bool index_seen = false;
   bool valid = false;
   bool storm = false;
+  bool behind = false;  ///< edges left queued by this poll: the count lags the shaft
   bool fault_since_index = false;
   bool referenced = false;
   std::uint32_t uncertainty_counts = 0;
@@ -100,6 +105,7 @@ class EncoderDriver {
   bool have_first_event_ = false;
   std::uint64_t last_overflows_ = 0;
   std::uint32_t consecutive_errors_ = 0;
+  bool behind_ = false;  ///< the last poll stopped at max_events_per_poll
   DriverCounters counters_{};
   std::array<hal::EdgeEvent, kReadChunk> chunk_{};
 };

@@ -21,6 +21,8 @@
 
 namespace gimbal::fw {
 
+inline constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
+
 /// Task rates. The inner rate is the scheduler's tick; every other rate must divide it.
 struct TaskRates {
   std::uint32_t inner_hz = 2000;     ///< DTG read, bias correction, guidance, PI, torque out
