@@ -60,6 +60,31 @@ TEST(ClockOffset, OneEstTimeFrameTenMinutesAheadIsAnOutlierNotTheClock) {
   EXPECT_LT(r->states.back().bias_sigma_deg_h[1], 15.0);
 }
 
+// replay_estimator_fuzz's est_time_half_second_ahead: a step time 0.5 s ahead lies inside the
+// rules' late_us (1 s), so the others "agree" with it as frames sent late, and with the offset
+// the fastest frame's, every INS frame after it read 0.5 s stale. At the capture's first
+// GMB_EstTime (where it opens the first segment) and in the middle.
+TEST(ClockOffset, OneEstTimeFrameHalfASecondAheadIsAnOutlierWhereverItIs) {
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{1000}}) {
+    LoadedCapture c = load_file("paper_seed1_10s.log");
+    const std::size_t i = nth_est_time(c, n);
+    can::EstTime t;
+    ASSERT_TRUE(decode(c.frames[i], t));
+    t.step_time_us += 500'000U;  // CRC and counter valid
+    encode_into(c.frames[i], t);
+    find_clock_offset(c);
+    EXPECT_EQ(c.report.clock_offset_us, 0) << n;
+    EXPECT_EQ(c.report.clock_outliers, 1U) << n;
+    EXPECT_EQ(c.report.clock_outlier_first_line, c.frames[i].line) << n;
+    EXPECT_EQ(c.report.clock_segments.size(), 1U) << n;
+    auto r = replay_estimator(c, default_firmware_config());
+    ASSERT_TRUE(r) << r.error() << c.report.text();
+    EXPECT_EQ(r->input.ins_rx.stale, 0U) << n;
+    EXPECT_EQ(r->aligns, 1U) << n;
+    EXPECT_TRUE(r->problems.empty()) << n;
+  }
+}
+
 TEST(ClockOffset, ACaptureClockSteppingForwardFiveSecondsIsFollowed) {
   LoadedCapture c = load_file("paper_seed1_10s.log");
   const std::size_t half = c.frames.size() / 2;

@@ -1,6 +1,7 @@
 // find_clock_offset(): the capture-minus-gimbal clock of a capture, in segments, with the
 // GMB_EstTime frames that agree with no segment flagged (capture_input.hpp, "Time").
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -36,54 +37,106 @@ bool agrees(std::int64_t d_us, std::int64_t offset_us, const ClockRules& r) {
   return d_us >= offset_us - r.early_us && d_us <= offset_us + r.late_us;
 }
 
-/// Whether samples from i on hold a new clock: confirm_frames of them agree with it (its
-/// offset the fastest of them) before one agrees with the current segment's offset again;
-/// samples that agree with neither are skipped. With fewer left, all of them must agree.
-std::optional<std::int64_t> confirmed_offset(const std::vector<Sample>& s, std::size_t i,
-                                             std::optional<std::int64_t> current,
-                                             const ClockRules& r) {
+/// The lowest capture - step times of a segment, kept sorted: its offset is the
+/// kOffsetRank-th lowest (the highest kept while it has fewer frames). The fastest frame alone
+/// would let one frame with a wrong step time (0.5 s ahead, inside late_us) set the clock of
+/// all the others, and every INS frame would read 0.5 s stale.
+class LowestTimes {
+ public:
+  static constexpr std::size_t kOffsetRank = 3;
+
+  explicit LowestTimes(std::int64_t first_us) { add(first_us); }
+  void add(std::int64_t d_us) {
+    std::size_t i = n_ < kOffsetRank ? n_++ : kOffsetRank;
+    if (i == kOffsetRank) {
+      if (d_us >= v_[kOffsetRank - 1]) {
+        return;
+      }
+      i = kOffsetRank - 1;
+    }
+    for (; i > 0 && v_[i - 1] > d_us; --i) {
+      v_[i] = v_[i - 1];
+    }
+    v_[i] = d_us;
+  }
+  [[nodiscard]] std::int64_t offset_us() const { return v_[n_ - 1]; }
+
+ private:
+  std::array<std::int64_t, kOffsetRank> v_{};
+  std::size_t n_ = 0;
+};
+
+/// Whether samples from i on hold a new clock: confirm_frames of them agree with it before one
+/// agrees with the current segment's offset again; samples that agree with neither are
+/// skipped. With fewer left, all of them must agree. The lowest times of the agreeing frames.
+std::optional<LowestTimes> confirmed_clock(const std::vector<Sample>& s, std::size_t i,
+                                           std::optional<std::int64_t> current,
+                                           const ClockRules& r) {
   const std::size_t need = std::min(r.confirm_frames, s.size() - i);
-  std::int64_t offset = s[i].d_us;
+  LowestTimes times(s[i].d_us);
   std::size_t agreeing = 1;
   for (std::size_t j = i + 1; j < s.size() && agreeing < need; ++j) {
-    if (agrees(s[j].d_us, offset, r)) {
-      offset = std::min(offset, s[j].d_us);
+    if (current && agrees(s[j].d_us, *current, r)) {
+      break;  // the old clock goes on: s[i] was an outlier
+    }
+    if (agrees(s[j].d_us, times.offset_us(), r)) {
+      times.add(s[j].d_us);
       ++agreeing;
-    } else if (current && agrees(s[j].d_us, *current, r)) {
-      break;
     }
   }
   if (agreeing < need) {
     return std::nullopt;
   }
-  return offset;
+  return times;
+}
+
+void flag_outlier(LoadedCapture& c, LoadedCapture::Frame& f) {
+  f.clock_outlier = true;
+  if (c.report.clock_outliers++ == 0 || f.line < c.report.clock_outlier_first_line) {
+    c.report.clock_outlier_first_line = f.line;
+  }
 }
 
 void segments_from_est_time(LoadedCapture& c, const std::vector<Sample>& s, const ClockRules& r) {
-  std::optional<std::int64_t> current;
+  std::optional<LowestTimes> times;
   for (std::size_t i = 0; i < s.size(); ++i) {
     LoadedCapture::Frame& f = c.frames[s[i].frame];
-    if (current && agrees(s[i].d_us, *current, r)) {
-      // Only ever lowered: the fastest frame of the segment is the closest to its step.
-      current = std::min(*current, s[i].d_us);
-      c.report.clock_segments.back().offset_us = *current;
+    if (times && agrees(s[i].d_us, times->offset_us(), r)) {
+      times->add(s[i].d_us);
+      c.report.clock_segments.back().offset_us = times->offset_us();
       ++c.report.clock_segments.back().est_frames;
       continue;
     }
-    if (const auto offset = confirmed_offset(s, i, current, r)) {
-      current = offset;
-      c.report.clock_segments.push_back(
-          {.first_frame = s[i].frame, .first_line = f.line, .offset_us = *offset, .est_frames = 1});
+    const std::optional<std::int64_t> current =
+        times ? std::optional<std::int64_t>(times->offset_us()) : std::nullopt;
+    if (auto found = confirmed_clock(s, i, current, r)) {
+      times = found;
+      c.report.clock_segments.push_back({.first_frame = s[i].frame,
+                                         .first_line = f.line,
+                                         .offset_us = times->offset_us(),
+                                         .est_frames = 1});
       continue;
     }
-    f.clock_outlier = true;
-    if (c.report.clock_outliers++ == 0) {
-      c.report.clock_outlier_first_line = f.line;
-    }
+    flag_outlier(c, f);
   }
-  if (!c.report.clock_segments.empty()) {
-    // Frames before the first segment's first GMB_EstTime are on its clock too.
-    c.report.clock_segments.front().first_frame = 0;
+  if (c.report.clock_segments.empty()) {
+    return;
+  }
+  // Frames before the first segment's first GMB_EstTime are on its clock too.
+  c.report.clock_segments.front().first_frame = 0;
+  // A frame that joined a segment before its offset settled and lies early of it is on no
+  // segment's clock after all (a step time ahead of the truth).
+  for (const Sample& x : s) {
+    LoadedCapture::Frame& f = c.frames[x.frame];
+    if (!f.clock_outlier && x.d_us < clock_offset_at(c.report, x.frame) - r.early_us) {
+      flag_outlier(c, f);
+      const auto seg = std::find_if(
+          c.report.clock_segments.rbegin(), c.report.clock_segments.rend(),
+          [&x](const ClockSegment& g) { return g.first_frame <= x.frame; });
+      if (seg != c.report.clock_segments.rend() && seg->est_frames > 0) {
+        --seg->est_frames;
+      }
+    }
   }
 }
 

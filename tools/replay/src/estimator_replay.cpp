@@ -12,6 +12,7 @@
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/health/health_monitor.hpp"
 
 namespace gimbal::replay {
 
@@ -19,8 +20,8 @@ namespace can = drivers::can;
 
 namespace {
 
-constexpr double kDegH = est::units::kDegPerHour;
-constexpr double kDeg = est::units::kDeg;
+using est::units::kDegPerHour;
+using est::units::kDeg;
 /// The four GMB_Est* frames of one estimator step.
 struct StepGroup {
   std::int32_t step = -1;
@@ -50,6 +51,9 @@ class Replayer {
   std::expected<void, std::string> configure() {
     if (!est_->configure(config_.estimator, config_.fusion)) {
       return std::unexpected("the estimator refused the config's EKF or fusion settings");
+    }
+    if (!health_.configure(config_.health)) {
+      return std::unexpected("the health monitor refused the config's health settings");
     }
     return {};
   }
@@ -269,10 +273,25 @@ class Replayer {
       for (const can::InsSample& s : pending_) {
         const fw::FuseOutcome r =
             est_->fuse(s.validity_time_us * 1000U, {s.roll_rad, s.pitch_rad, s.heading_rad});
-        fused += r.verdict == fw::FuseVerdict::kFused ? 1U : 0U;
+        const bool ok = r.verdict == fw::FuseVerdict::kFused;
+        fused += ok ? 1U : 0U;
         gated += r.verdict == fw::FuseVerdict::kGated ? 1U : 0U;
-        if (r.verdict == fw::FuseVerdict::kFused || r.verdict == fw::FuseVerdict::kGated) {
+        if (ok || r.verdict == fw::FuseVerdict::kGated) {
           nis = r.update.nis;
+        }
+        // The firmware's divergence rule (HealthConfig::divergence_consecutive gated or
+        // high-NIS fusions in a row, a sick covariance): re-align from the next INS sample.
+        const est::AttitudeBiasEkf& ekf = est_->ekf();
+        health_.on_estimator({.now_ns = step_ns,
+                              .fused = ok,
+                              .gated = r.verdict == fw::FuseVerdict::kGated,
+                              .nis = r.update.nis,
+                              .covariance_healthy = ekf.covariance_healthy(),
+                              .attitude_sigma_rad = ekf.attitude_sigma_rad()});
+        if (health_.reactions().estimator_realign) {
+          align_requested_ = true;
+          ++out_.divergence_realigns;
+          break;
         }
       }
     }
@@ -293,8 +312,8 @@ class Replayer {
       r.roll_deg = e.x();
       r.pitch_deg = e.y();
       r.yaw_deg = e.z();
-      const est::Vec3 b = ekf.bias_rad_s() / kDegH;
-      const est::Vec3 bs = ekf.bias_sigma_rad_s() / kDegH;
+      const est::Vec3 b = ekf.bias_rad_s() / kDegPerHour;
+      const est::Vec3 bs = ekf.bias_sigma_rad_s() / kDegPerHour;
       const est::Vec3 as = ekf.attitude_sigma_rad() / kDeg;
       for (int i = 0; i < 3; ++i) {
         r.bias_deg_h[i] = b[i];
@@ -313,9 +332,9 @@ class Replayer {
     RecordedEstimate e;
     e.t_s =
         have_step_ ? (static_cast<double>(t_us) - static_cast<double>(first_step_us_)) * 1e-6 : 0.0;
-    e.bias_deg_h[0] = m.bx_rad_s / kDegH;
-    e.bias_deg_h[1] = m.by_rad_s / kDegH;
-    e.bias_deg_h[2] = m.bz_rad_s / kDegH;
+    e.bias_deg_h[0] = m.bx_rad_s / kDegPerHour;
+    e.bias_deg_h[1] = m.by_rad_s / kDegPerHour;
+    e.bias_deg_h[2] = m.bz_rad_s / kDegPerHour;
     out_.recorded.push_back(e);
     if (!out_.states.empty() && out_.states.back().aligned) {
       const StateRecord& s = out_.states.back();
@@ -342,6 +361,7 @@ class Replayer {
   bool have_enc_ = false;
   bool have_step_ = false;
   bool align_requested_ = false;
+  fw::HealthMonitor health_;  ///< its estimator rules only: on_estimator() as the firmware calls it
   std::uint64_t last_step_us_ = 0;
   std::uint64_t first_step_us_ = 0;
   double sum_sq_[3] = {0, 0, 0};

@@ -198,6 +198,7 @@ int run_estimator(const Common& o) {
   j["ins_samples"] = r.ins_samples;
   j["ins_unusable"] = r.ins_unusable;
   j["aligns"] = r.aligns;
+  j["divergence_realigns"] = r.divergence_realigns;
   j["fused"] = r.fused;
   j["gated"] = r.gated;
   j["too_old"] = r.too_old;
@@ -239,10 +240,10 @@ int run_estimator(const Common& o) {
     std::cout << r.input.text();
     std::cout << fmt::format(
         "  {} estimator steps over {:.2f} s ({} incomplete, {} time gaps); {} INS samples ({} "
-        "unusable)\n  alignments {}, fused {}, gated {}, too old {}; fused-or-not agrees with "
-        "GMB_EstIns in {} of {} steps\n",
+        "unusable)\n  alignments {} ({} after a divergence), fused {}, gated {}, too old {}; "
+        "fused-or-not agrees with GMB_EstIns in {} of {} steps\n",
         r.steps, span_s, r.incomplete_steps, r.step_time_gaps, r.ins_samples, r.ins_unusable,
-        r.aligns, r.fused, r.gated, r.too_old, r.fused_agree, r.fused_agree + r.fused_disagree);
+        r.aligns, r.divergence_realigns, r.fused, r.gated, r.too_old, r.fused_agree, r.fused_agree + r.fused_disagree);
     if (r.beyond_elevation_limit > 0) {
       std::cout << fmt::format(
           "  {} steps with the elevation beyond controller.max_elevation_deg ({:.1f} deg), "

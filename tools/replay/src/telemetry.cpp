@@ -14,8 +14,8 @@ namespace gimbal::replay {
 namespace can = drivers::can;
 
 namespace {
-constexpr double kDegH = est::units::kDegPerHour;
-constexpr double kDeg = est::units::kDeg;
+using est::units::kDegPerHour;
+using est::units::kDeg;
 }  // namespace
 
 TelemetryResult decode_telemetry(const LoadedCapture& capture) {
@@ -65,13 +65,13 @@ TelemetryResult decode_telemetry(const LoadedCapture& capture) {
     r.attitude_deg[1] = a.pitch_rad / kDeg;
     r.attitude_deg[2] = a.yaw_rad / kDeg;
     const can::TlmBias& b = rx.latest<can::TlmBias>().value;
-    r.bias_deg_h[0] = b.bx_rad_s / kDegH;
-    r.bias_deg_h[1] = b.by_rad_s / kDegH;
-    r.bias_deg_h[2] = b.bz_rad_s / kDegH;
+    r.bias_deg_h[0] = b.bx_rad_s / kDegPerHour;
+    r.bias_deg_h[1] = b.by_rad_s / kDegPerHour;
+    r.bias_deg_h[2] = b.bz_rad_s / kDegPerHour;
     const can::TlmBiasStd& s = rx.latest<can::TlmBiasStd>().value;
-    r.bias_sigma_deg_h[0] = s.bx_std_rad_s / kDegH;
-    r.bias_sigma_deg_h[1] = s.by_std_rad_s / kDegH;
-    r.bias_sigma_deg_h[2] = s.bz_std_rad_s / kDegH;
+    r.bias_sigma_deg_h[0] = s.bx_std_rad_s / kDegPerHour;
+    r.bias_sigma_deg_h[1] = s.by_std_rad_s / kDegPerHour;
+    r.bias_sigma_deg_h[2] = s.bz_std_rad_s / kDegPerHour;
     const can::TlmTiming& tm = rx.latest<can::TlmTiming>().value;
     r.inner_exec_max_us = tm.inner_exec_max_s * 1e6;
     r.inner_late_max_us = tm.inner_late_max_s * 1e6;

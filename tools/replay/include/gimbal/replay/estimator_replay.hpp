@@ -77,6 +77,9 @@ struct EstimatorReplayResult {
   std::uint64_t gated = 0;
   std::uint64_t too_old = 0;
   std::uint64_t aligns = 0;
+  /// Re-alignments the firmware's divergence rule asked for (health.divergence_consecutive
+  /// gated or high-NIS fusions in a row, or a sick covariance), as the firmware does them.
+  std::uint64_t divergence_realigns = 0;
   std::uint64_t fused_agree = 0;  ///< steps where "fused or not" agrees with GMB_EstIns
   std::uint64_t fused_disagree = 0;
   /// Replay minus recorded bias over the GMB_TlmBias frames after alignment (deg/h): RMS
