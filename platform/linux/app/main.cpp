@@ -366,6 +366,14 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
     return rc;
   }
+  // A world too slow to reach a deadline wakes the firmware at its stall limit, as a board's
+  // timer would, and the scheduler judges the stall (0: the limit is off, and so is this).
+  waiter.set_wake_late_ns(fc.fatal_tick_lateness_ns);
+  auto faults = lockstep::FaultInjector::create(board, hc.sim.faults, lockstep::busy_stall(clock));
+  if (!faults) {  // [faults] (docs/config.md): applied once per tick, from scenario t = 0
+    std::fprintf(stderr, "gimbal-fw: %s\n", faults.error().c_str());
+    return lx::kExitBadCommandLine;
+  }
   const RunEnd end = run_end(o, clock);
   waiter.set_stop_at_ns(end.stop_at_ns);
   if (!o.quiet) {
@@ -384,6 +392,10 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     if (!board.started() && board.torque().enabled()) {
       board.start_scenario(board.clock().time_ns());
       rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+    }
+    if (auto applied = faults->before_next_tick(); !applied) {
+      std::fprintf(stderr, "gimbal-fw: %s\n", applied.error().c_str());
+      g_stop.store(true);
     }
     if (traced < o.trace_ins && f.counters().ins_samples > traced) {
       traced = f.counters().ins_samples;

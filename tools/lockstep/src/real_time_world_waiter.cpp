@@ -22,6 +22,9 @@ std::expected<std::uint64_t, hal::Error> RealTimeWorldWaiter::DoWaitUntil(
     if (stop_now()) {
       return std::unexpected(hal::Error::kTimeout);
     }
+    if (limits_.wake_late_ns != 0 && clock_.now_ns() > deadline_ns + limits_.wake_late_ns) {
+      break;  // the timer's tick: the firmware wakes late with what the world has
+    }
     board_.advance_to(std::min(deadline_ns, board_.clock().time_ns() + slice));
   }
   // The firmware wakes when its devices have the tick's data: after the world got there, so a

@@ -12,6 +12,13 @@
 // waiter looks at the stop request and at the run's end on the platform clock: either ends
 // the wait at once with hal::Error::kTimeout (the world stays where it got to), so a stop is
 // honoured within one slice's computation however far behind the world is.
+// A board's tick comes from a timer whatever its sensors do, and its scheduler judges a late
+// wake-up as a stall. So a wait that is still moving the world wake_late_ns after its deadline
+// wakes the firmware then, the world short of the deadline (its devices hold older data), and
+// the scheduler sees the lateness (firmware fatal_tick_lateness_ns: the firmware's main sets
+// wake_late_ns just past it); the next wait goes on from where the world got to. Without it a
+// world far enough behind would spend a whole run inside one wait, and the stall would never
+// be seen (a 1-s run under qemu-aarch64 had one such wait of 0.8 s and ended in ALIGN).
 // Host-only.
 #pragma once
 
@@ -29,6 +36,8 @@ struct WorldWaitLimits {
   const std::atomic<bool>* stop = nullptr;  ///< a stop request (a signal handler's flag)
   std::uint64_t stop_at_ns = 0;             ///< the run's end on the platform clock; 0: none
   std::uint64_t slice_ns = 1'000'000;       ///< world time moved between two checks
+  std::uint64_t wake_late_ns = 0;  ///< wake this long after the deadline however far the world
+                                   ///< got; 0: only once the world is at the deadline
 };
 
 class RealTimeWorldWaiter final : public hal::TickWaiter {
@@ -40,6 +49,8 @@ class RealTimeWorldWaiter final : public hal::TickWaiter {
 
   /// The run's end on the platform clock (0: none), once it is known.
   void set_stop_at_ns(std::uint64_t t_ns) { limits_.stop_at_ns = t_ns; }
+  /// The bound on a wait's lateness (WorldWaitLimits::wake_late_ns), once the firmware's is known.
+  void set_wake_late_ns(std::uint64_t ns) { limits_.wake_late_ns = ns; }
   /// True once a wait ended because of the stop request or the run's end.
   [[nodiscard]] bool stopped() const { return stopped_; }
 
