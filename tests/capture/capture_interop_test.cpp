@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -18,23 +17,20 @@
 #include "gimbal/capture/frame.hpp"
 #include "gimbal/capture/reader.hpp"
 #include "gimbal/capture/writer.hpp"
+#include "interop_support.hpp"
 #include "python_can_output.hpp"
 
 namespace gimbal::capture {
 namespace {
 
-const std::string kPython = GIMBAL_PYTHON3;
-const std::string kAsc2log = GIMBAL_ASC2LOG;
-const std::string kLog2asc = GIMBAL_LOG2ASC;
-const std::string kScript = std::string(GIMBAL_CAPTURE_TEST_DIR) + "/python_can_interop.py";
-const std::string kWork = GIMBAL_CAPTURE_WORK_DIR;
-
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());  // NOLINT(cert-env33-c): test harness
-  return rc;
-}
-
-bool python_can_available() { return run(kPython + " -c 'import can' >/dev/null 2>&1") == 0; }
+using test::kAsc2log;
+using test::kLog2asc;
+using test::kPython;
+using test::kScript;
+using test::kWork;
+using test::lines_of;
+using test::python_can_available;
+using test::run;
 
 /// A classic-CAN test set: every length, standard and extended ids at their limits, remote
 /// requests, directions, a bus error frame; timestamps in the present with odd micros.
@@ -79,16 +75,6 @@ std::vector<CaptureFrame> classic_frames() {
   return frames;
 }
 
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    out.push_back(line);
-  }
-  return out;
-}
-
 TEST(CaptureInterop, PythonCanReadsWhatTheProjectWrites) {
   if (!python_can_available()) {
     GTEST_SKIP() << kPython << " cannot import can (Debian package python3-can)";
@@ -103,7 +89,7 @@ TEST(CaptureInterop, PythonCanReadsWhatTheProjectWrites) {
       ASSERT_TRUE(writer.write(fr));
     }
   }
-  ASSERT_EQ(run(kPython + " " + kScript + " read " + log + " " + out), 0);
+  ASSERT_EQ(run({kPython, kScript, "read", log, out}), 0);
   const auto got = lines_of(out);
   ASSERT_EQ(got.size(), frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -128,7 +114,7 @@ TEST(CaptureInterop, ProjectReadsWhatPythonCanWrites) {
         << (f.direction == Direction::kTx ? "T" : "R") << '\n';
     }
   }
-  ASSERT_EQ(run(kPython + " " + kScript + " write " + spec + " " + log), 0);
+  ASSERT_EQ(run({kPython, kScript, "write", spec, log}), 0);
   std::ifstream in(log);
   ASSERT_TRUE(in.good());
   CaptureReader reader(in);
@@ -243,7 +229,7 @@ TEST(CaptureInterop, ProjectReadsWhatCanUtilsAsc2logWrites) {
       a << f.asc << '\n';
     }
   }
-  ASSERT_EQ(run(kAsc2log + " -I " + asc + " -O " + log + " 2>/dev/null"), 0);
+  ASSERT_EQ(run({kAsc2log, "-I", asc, "-O", log}), 0);
   expect_asc2log_output(log, frames);
 }
 
@@ -285,8 +271,8 @@ TEST(CaptureInterop, CanUtilsLog2ascReadsWhatTheProjectWrites) {
       ASSERT_TRUE(writer.write(fr));
     }
   }
-  ASSERT_EQ(run(kLog2asc + " -I " + log + " -O " + asc + " can0"), 0);
-  ASSERT_EQ(run(kAsc2log + " -I " + asc + " -O " + back + " 2>/dev/null"), 0);
+  ASSERT_EQ(run({kLog2asc, "-I", log, "-O", asc, "can0"}), 0);
+  ASSERT_EQ(run({kAsc2log, "-I", asc, "-O", back}), 0);
   std::ifstream in(back);
   CaptureReader reader(in);
   std::size_t i = 0;

@@ -16,24 +16,20 @@
 #include "gimbal/capture/metadata.hpp"
 #include "gimbal/capture/reader.hpp"
 #include "gimbal/capture/recorder.hpp"
-#include "gimbal/platform/linux/run_program.hpp"
+#include "interop_support.hpp"
 #include "python_can_output.hpp"
 
 namespace gimbal::capture {
 namespace {
 
-const std::string kPython = GIMBAL_PYTHON3;
-const std::string kLog2asc = GIMBAL_LOG2ASC;
-const std::string kScript = std::string(GIMBAL_CAPTURE_TEST_DIR) + "/python_can_interop.py";
-const std::string kWork = GIMBAL_CAPTURE_WORK_DIR;
+using test::kLog2asc;
+using test::kPython;
+using test::kScript;
+using test::kWork;
+using test::lines_of;
+using test::python_can_available;
+using test::run;
 const std::string kData = GIMBAL_TEST_DATA;
-
-int run(std::vector<std::string> args) {
-  auto rc = platform::linux_os::run_program(args);
-  return rc ? *rc : -1;
-}
-
-bool python_can_available() { return run({kPython, "-c", "import can"}) == 0; }
 
 std::vector<CaptureFrame> project_frames(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -44,15 +40,6 @@ std::vector<CaptureFrame> project_frames(const std::string& path) {
     if (carries_frame(line->kind)) {
       out.push_back(line->frame);
     }
-  }
-  return out;
-}
-
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> out;
-  for (std::string l; std::getline(in, l);) {
-    out.push_back(l);
   }
   return out;
 }

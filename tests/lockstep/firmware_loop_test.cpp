@@ -16,25 +16,14 @@
 #include <vector>
 
 #include "gimbal/estimator/ekf_config.hpp"
+#include "lockstep_test_support.hpp"
 
 namespace gimbal::lockstep {
 namespace {
 
-bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
-
-sim::SimConfig paper(std::uint64_t seed, double duration_s, bool bias_estimation = true) {
-  sim::SimConfig c = sim::default_config();
-  c.scenario.seed = seed;
-  c.scenario.duration_s = duration_s;
-  c.scenario.bias_estimation = bias_estimation;
-  return c;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using test::median;
+using test::paper;
+using test::reduced;
 
 TEST(FirmwareLoop, PaperScenarioReachesTheClosedLoopFigures) {
   if (reduced()) {

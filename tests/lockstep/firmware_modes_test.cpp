@@ -39,6 +39,7 @@
 #include "gimbal/firmware/app/firmware_config.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
+#include "lockstep_test_support.hpp"
 
 namespace gimbal::lockstep {
 namespace {
@@ -50,7 +51,9 @@ using est::Vec3;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kEarthRate_rad_s = 7.292115e-5;
 
-bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
+using test::median;
+using test::paper;
+using test::reduced;
 
 #define SKIP_IF_REDUCED(what)                                                   \
   if (reduced()) {                                                              \
@@ -58,19 +61,6 @@ bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
                  << ": release preset only (GIMBAL_TEST_REDUCED set, the runs " \
                     "would take minutes under the sanitizers)";                 \
   }
-
-sim::SimConfig paper(std::uint64_t seed, double duration_s) {
-  sim::SimConfig c = sim::default_config();
-  c.scenario.seed = seed;
-  c.scenario.duration_s = duration_s;
-  return c;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));

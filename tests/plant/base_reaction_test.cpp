@@ -12,7 +12,7 @@ namespace {
 
 using test::Vec3;
 
-constexpr double kStep_s = 1.0 / 2000.0;
+constexpr double kBaseStep_s = 1.0 / 2000.0;
 constexpr double kYawRate_rad_s = 1.0;
 
 // Base yaw rate rising smoothly from 0 to kYawRate over kRamp_s (C1: the angular acceleration
@@ -51,9 +51,9 @@ TEST(GimbalBaseReaction, FrictionlessGimbalIsolatesTheSightFromABaseYawStep) {
   double max_w_m = 0.0;
   const int steps = 2000;  // 1 s
   for (int i = 0; i < steps; ++i) {
-    const double t_s = i * kStep_s;
-    s = rk4_step(dyn, s, t_s, kStep_s, JointTorques{}, yaw_ramp);
-    const GimbalKinematics k = dyn.kinematics(s, yaw_ramp(t_s + kStep_s));
+    const double t_s = i * kBaseStep_s;
+    s = rk4_step(dyn, s, t_s, kBaseStep_s, JointTorques{}, yaw_ramp);
+    const GimbalKinematics k = dyn.kinematics(s, yaw_ramp(t_s + kBaseStep_s));
     max_w_m = std::max(max_w_m, k.w_m_0_m_rad_s.norm());
   }
   EXPECT_LT(max_w_m, 1e-9);  // inertial yaw rate r_m included: the sight does not turn
@@ -83,11 +83,11 @@ TEST(GimbalBaseReaction, AzimuthFrictionDragsTheGimbalAlongWithTimeConstantJOver
   double max_curve_error = 0.0;
   const double target = kYawRate_rad_s * (1.0 - std::exp(-1.0));
   while (t_s < 4.0 * tau_s) {
-    s = rk4_step(dyn, s, t_s, kStep_s, JointTorques{}, base_at);
-    t_s += kStep_s;
+    s = rk4_step(dyn, s, t_s, kBaseStep_s, JointTorques{}, base_at);
+    t_s += kBaseStep_s;
     const double r_a = dyn.kinematics(s, base).w_a_0_a_rad_s.z();
     if (t_cross_s < 0.0 && r_a >= target) {
-      t_cross_s = t_s - kStep_s * (r_a - target) / (r_a - prev_r_a);
+      t_cross_s = t_s - kBaseStep_s * (r_a - target) / (r_a - prev_r_a);
     }
     prev_r_a = r_a;
     const double expected = kYawRate_rad_s * (1.0 - std::exp(-t_s / tau_s));

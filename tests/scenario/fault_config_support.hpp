@@ -6,15 +6,12 @@
 
 #include <string>
 
+#include "config_expect.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim::test {
 
-inline std::string error_of(const std::string& doc) {
-  auto r = load_config_string(doc);
-  EXPECT_FALSE(r.has_value()) << doc;
-  return r ? std::string() : r.error();
-}
+using testing::error_of;  // config_expect.hpp: the error of loading a doc that must fail
 
 inline std::string event(const std::string& body) { return "[[faults.event]]\n" + body; }
 

@@ -48,7 +48,7 @@ class Draw {
   sim::Rng rng_;
 };
 
-constexpr std::array<sim::FaultJoint, 3> kJoints = {
+constexpr std::array<sim::FaultJoint, 3> kFaultJoints = {
     sim::FaultJoint::kBase, sim::FaultJoint::kAzimuth, sim::FaultJoint::kElevation};
 constexpr std::array<sim::FaultLine, 2> kAb = {sim::FaultLine::kA, sim::FaultLine::kB};
 constexpr std::array<std::uint16_t, 4> kInsIds = {0x100, 0x101, 0x102, 0x103};
@@ -116,18 +116,18 @@ FaultEvent draw_event(FaultKind kind, double time_s, std::uint64_t seed, std::ui
       e.duration_s = d.uniform(1e-3, 20e-3, 1e-4);
       break;
     case FaultKind::kEncoderGlitch:
-      e.joint = d.pick(kJoints);
+      e.joint = d.pick(kFaultJoints);
       e.line = d.pick(kAb);
       e.width_s = d.uniform(0.3e-6, 5e-6, 1e-8);
       e.count = d.integer(1, 5);
       break;
     case FaultKind::kEncoderIllegal:
     case FaultKind::kEncoderLostEdges:
-      e.joint = d.pick(kJoints);
+      e.joint = d.pick(kFaultJoints);
       e.count = d.integer(1, kind == FaultKind::kEncoderIllegal ? 3 : 4);
       break;
     case FaultKind::kEncoderStorm: {
-      e.joint = d.pick(kJoints);
+      e.joint = d.pick(kFaultJoints);
       e.line = d.pick(kAb);
       e.pulses = d.integer(100, 500);
       e.period_s = d.uniform(1e-6, 2e-6, 1e-8);
@@ -137,12 +137,12 @@ FaultEvent draw_event(FaultKind kind, double time_s, std::uint64_t seed, std::ui
       break;
     }
     case FaultKind::kEncoderIndexSpurious:
-      e.joint = d.pick(kJoints);
+      e.joint = d.pick(kFaultJoints);
       e.width_s = d.uniform(1e-6, 5e-6, 1e-8);
       e.count = d.integer(1, 3);
       break;
     case FaultKind::kEncoderIndexMissing:
-      e.joint = d.pick(kJoints);
+      e.joint = d.pick(kFaultJoints);
       e.count = d.integer(1, 3);
       break;
     case FaultKind::kCanDrop:

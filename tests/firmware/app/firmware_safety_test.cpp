@@ -21,7 +21,7 @@ namespace {
 namespace can = drivers::can;
 using testing::FirmwareOnBoard;
 
-constexpr std::uint64_t kTicksPerS = 2000;
+constexpr std::uint64_t kInnerTicksPerS = 2000;
 constexpr std::uint64_t kMsNs = 1'000'000;
 /// One count of the simulated encoders (4 x 10000 lines per revolution).
 constexpr double kCountRad = 2.0 * std::numbers::pi / (4.0 * lockstep::kEncoderLines);
@@ -79,7 +79,7 @@ TEST(FirmwareSafety, JointAnglesStayOnTheTruthThroughSafeAndAlign) {
       worst_rad = std::max(worst_rad, joint_error_rad(f));
     }
   }
-  EXPECT_GT(aligned_ticks, kTicksPerS);  // realigned and stabilizing again within a second
+  EXPECT_GT(aligned_ticks, kInnerTicksPerS);  // realigned and stabilizing again within a second
   EXPECT_LE(worst_rad, kCountRad) << "worst joint error " << worst_rad / kCountRad << " counts";
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
   EXPECT_GE(f.firmware->counters().driver_restarts, 1U);
@@ -95,7 +95,7 @@ TEST(FirmwareSafety, AnEncoderCountThatMayBeOffIsNeverAlignedOn) {
   // stabilizing on the gyro (ALIGN, torques on), flagged.
   f.board->encoder_edges().drop_edges(2, 1);
   bool unreferenced = false;
-  for (int i = 0; i < 2 * static_cast<int>(kTicksPerS) && !unreferenced; ++i) {
+  for (int i = 0; i < 2 * static_cast<int>(kInnerTicksPerS) && !unreferenced; ++i) {
     f.tick();
     unreferenced = !f.firmware->inner().encoders_referenced;
   }
@@ -107,7 +107,7 @@ TEST(FirmwareSafety, AnEncoderCountThatMayBeOffIsNeverAlignedOn) {
   EXPECT_TRUE(f.firmware->health().flags().encoder_unreferenced);
   EXPECT_TRUE(f.host_rx.latest<can::TlmStatus>().value.encoder_unreferenced);
   EXPECT_FALSE(f.host_rx.latest<can::TlmStatus>().value.aligned);
-  f.run_ticks(2 * kTicksPerS);
+  f.run_ticks(2 * kInnerTicksPerS);
   EXPECT_FALSE(f.firmware->aligned());  // and it stays so: no reference comes
   EXPECT_EQ(f.firmware->counters().aligns, 1U);
 }
@@ -122,7 +122,7 @@ TEST(FirmwareSafety, AStormOnAnEncoderIsSafeAndStaysSoWithoutAReference) {
   f.run_ticks(2);
   EXPECT_EQ(f.firmware->mode(), Mode::kSafe);
   EXPECT_STREQ(f.firmware->health().reactions().fatal_reason, fw::kFatalEncoderReference);
-  f.run_ticks(kTicksPerS);
+  f.run_ticks(kInnerTicksPerS);
   command_mode(f, Mode::kAlign);  // the operator asks to leave SAFE: refused, the cause stays
   f.run_ticks(4);
   EXPECT_EQ(f.firmware->mode(), Mode::kSafe);

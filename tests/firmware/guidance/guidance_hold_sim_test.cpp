@@ -19,7 +19,7 @@ using est::Vec3;
 using test::kDeg;
 using test::kDegPerHour;
 
-constexpr double kLat = 40.0 * kDeg;
+constexpr double kHoldLatitude_rad = 40.0 * kDeg;
 
 struct LongRun {
   double error_end_rad = 0.0;          ///< true LOS vs the target, at the end
@@ -33,7 +33,7 @@ struct LongRun {
 // axes, a sight looking north-north-east 5 deg up, rolling with the base.
 LongRun run_600_s(GuidanceMode mode, std::uint64_t seed) {
   GuidanceConfig c;
-  c.latitude_rad = kLat;
+  c.latitude_rad = kHoldLatitude_rad;
   Guidance g;
   EXPECT_EQ(g.configure(c), GuidanceStatus::kOk);
   test::SightTruth truth;
@@ -105,7 +105,7 @@ TEST(GuidanceHoldSim, LosErrorStaysBoundedOver600sWith100DegPerHourBiasWhileStab
 // A level sight looking north at 40 deg latitude, perfect estimator, no bias, one hour.
 double stabilize_one_hour(bool earth_fixed, Vec3* los_end_n) {
   GuidanceConfig c;
-  c.latitude_rad = kLat;
+  c.latitude_rad = kHoldLatitude_rad;
   Guidance g;
   EXPECT_EQ(g.configure(c), GuidanceStatus::kOk);
   test::SightTruth truth;
@@ -130,7 +130,7 @@ TEST(GuidanceStabilizeSim, EarthFixedStaysOnTheGroundInertialTurnsAbout10DegPerH
   EXPECT_LT(stabilize_one_hour(true, &los_n), 1e-7);
   const double inertial_rad = stabilize_one_hour(false, &los_n);
   // Omega sin(40 deg) = 9.67 deg/h, towards the east (a star below the pole rises in the east).
-  EXPECT_NEAR(inertial_rad / kDeg, 15.041 * std::sin(kLat), 0.02);
+  EXPECT_NEAR(inertial_rad / kDeg, 15.041 * std::sin(kHoldLatitude_rad), 0.02);
   EXPECT_GT(los_n.y(), 0.16);
 }
 
@@ -138,7 +138,7 @@ TEST(GuidanceStabilizeSim, EarthFixedStaysOnTheGroundInertialTurnsAbout10DegPerH
 // moves in n at -w_n_0_n.
 TEST(GuidanceHoldSim, InertialHoldFollowsAReferenceFixedInInertialSpace) {
   GuidanceConfig c;
-  c.latitude_rad = kLat;
+  c.latitude_rad = kHoldLatitude_rad;
   Guidance g;
   ASSERT_EQ(g.configure(c), GuidanceStatus::kOk);
   test::SightTruth truth;
@@ -168,7 +168,7 @@ TEST(GuidanceHoldSim, InertialHoldFollowsAReferenceFixedInInertialSpace) {
 // The correction is rate- and acceleration-limited and the sight reaches the reference.
 TEST(GuidanceHoldSim, AttitudeEstimateJumpGivesABoundedSmoothSetpoint) {
   GuidanceConfig c;
-  c.latitude_rad = kLat;
+  c.latitude_rad = kHoldLatitude_rad;
   Guidance g;
   ASSERT_EQ(g.configure(c), GuidanceStatus::kOk);
   test::SightTruth truth;

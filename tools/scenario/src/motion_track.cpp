@@ -11,7 +11,6 @@ namespace gimbal::sim {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 std::string at(std::size_t i, double t_s) {
   char buf[96];
@@ -31,7 +30,7 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> quadratic_weights(int L, int o) {
   Eigen::VectorXd w(L);
   for (int j = 0; j < L; ++j) {
     const double u = j - o;
-    const double c = std::cos(kPi * std::abs(u) / (2.0 * (D + 1)));
+    const double c = std::cos(std::numbers::pi * std::abs(u) / (2.0 * (D + 1)));
     w(j) = c * c;
     A(j, 0) = 1.0;
     A(j, 1) = u;
@@ -159,7 +158,7 @@ std::expected<MotionTrack, std::string> MotionTrack::build(std::span<const Track
                                   (with_psi_t ? ": psi_t missing (sample 0 has it)"
                                               : ": psi_t given (sample 0 has none)"));
     }
-    if (!(std::abs(s.pitch_rad) < 0.5 * kPi)) {
+    if (!(std::abs(s.pitch_rad) < 0.5 * std::numbers::pi)) {
       return R(std::unexpect, "motion track: " + at(i, s.t_s) +
                                   ": |pitch| >= 90 deg (the Euler angles are singular there)");
     }
@@ -210,7 +209,7 @@ std::expected<MotionTrack, std::string> MotionTrack::build(std::span<const Track
   const auto make_axis = [&](auto get, int half) {
     raw[0] = get(samples[0]);
     for (std::size_t i = 1; i < n; ++i) {
-      raw[i] = raw[i - 1] + std::remainder(get(samples[i]) - get(samples[i - 1]), 2.0 * kPi);
+      raw[i] = raw[i - 1] + std::remainder(get(samples[i]) - get(samples[i - 1]), 2.0 * std::numbers::pi);
     }
     std::size_t j = 0;
     for (std::size_t k = 0; k < nodes; ++k) {

@@ -15,12 +15,12 @@ namespace {
 using test::counts_to_rad;
 using test::drain;
 
-SimEncoderConfig one_channel(std::uint32_t lines, bool has_index = true) {
+SimEncoderConfig channel_of(std::uint32_t lines, bool has_index = true) {
   return test::one_channel(lines, 1, has_index);
 }
 
 TEST(SimEncoderFaults, SeveralSimultaneousPairsAreSpentOneAfterTheOther) {
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_simultaneous(0, 2);
   EXPECT_EQ(s.pending_faults(), 2U);
@@ -35,7 +35,7 @@ TEST(SimEncoderFaults, SeveralSimultaneousPairsAreSpentOneAfterTheOther) {
 }
 
 TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {  // and is kept across steps
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_simultaneous(0, 1);
   s.advance(1000, counts_to_rad(0.5, 10));  // standing still: nothing to merge
@@ -46,7 +46,7 @@ TEST(SimEncoderFaults, AnArmedPairWaitsForMotion) {  // and is kept across steps
 }
 
 TEST(SimEncoderFaults, APairWaitsForAStepWithBothEdgesAndTheSecondComesEarly) {
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_simultaneous(0, 1);
   s.advance(1000, counts_to_rad(1.5, 10));  // one edge (B at 500 ns): no pair in this step
@@ -63,7 +63,7 @@ TEST(SimEncoderFaults, APairWaitsForAStepWithBothEdgesAndTheSecondComesEarly) {
 }
 
 TEST(SimEncoderFaults, AnIllegalEdgeComesWithAPulseOnTheOtherLine) {
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.reset(0, std::array<double, 1>{counts_to_rad(0.5, 10)});
   s.inject_illegal(0, 2, 100);
   EXPECT_EQ(s.pending_faults(), 2U);
@@ -90,7 +90,7 @@ TEST(SimEncoderFaults, AnIllegalEdgeComesWithAPulseOnTheOtherLine) {
 }
 
 TEST(SimEncoderFaults, ASuppressedIndexChangesTheLineButQueuesNothing) {
-  SimEncoderSource s(one_channel(10));
+  SimEncoderSource s(channel_of(10));
   s.reset(0, std::array<double, 1>{counts_to_rad(-0.5, 10)});
   s.suppress_index(0, 1);
   EXPECT_EQ(s.pending_faults(), 2U);
@@ -118,13 +118,13 @@ TEST(SimEncoderFaults, ASuppressedIndexChangesTheLineButQueuesNothing) {
 }
 
 TEST(SimEncoderFaults, SuppressingTheIndexOfADiskWithoutOneDoesNothing) {
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.suppress_index(0, 3);
   EXPECT_EQ(s.pending_faults(), 0U);
 }
 
 TEST(SimEncoderFaults, StormStepsAreCountedInARowAndAGlitchIsNoStorm) {
-  SimEncoderSource s(one_channel(10, false));
+  SimEncoderSource s(channel_of(10, false));
   s.reset(0, std::array<double, 1>{0.0});
   for (std::uint64_t k = 1; k <= 3; ++k) {
     s.inject_storm(0, SimLine::kA, 10, 20);
