@@ -39,8 +39,9 @@
 //   base replays. Found defect 4 (one CRC-valid GMB_EstTime with its step time ahead: the
 //   clock offset was the minimum over all of them, every INS frame stale).
 // docs/fuzzing.md: how long each find took, the minimized inputs (committed as regression
-// seeds in corpus/regression_*, which pass since the fixes). For a person: GIMBAL_FUZZ_VERBOSE=1 prints the outcome of both replays,
-// GIMBAL_FUZZ_STATES=1 every state, GIMBAL_FUZZ_DUMP=<prefix> writes both captures
+// seeds in corpus/regression_*, which pass since the fixes). For a person: GIMBAL_FUZZ_VERBOSE=1
+// prints the outcome of both replays, GIMBAL_FUZZ_STATES=1 every state, GIMBAL_FUZZ_DUMP=<prefix>
+// writes both captures
 // (<prefix>.base.log, <prefix>.perturbed.log) for gimbal-replay.
 #include <algorithm>
 #include <array>

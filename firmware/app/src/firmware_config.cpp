@@ -8,7 +8,6 @@ namespace gimbal::fw {
 
 namespace {
 
-
 std::unexpected<ConfigProblem> problem(const char* field, const char* message) {
   return std::unexpected(ConfigProblem{field, message});
 }

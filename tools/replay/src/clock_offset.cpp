@@ -130,9 +130,9 @@ void segments_from_est_time(LoadedCapture& c, const std::vector<Sample>& s, cons
     LoadedCapture::Frame& f = c.frames[x.frame];
     if (!f.clock_outlier && x.d_us < clock_offset_at(c.report, x.frame) - r.early_us) {
       flag_outlier(c, f);
-      const auto seg = std::find_if(
-          c.report.clock_segments.rbegin(), c.report.clock_segments.rend(),
-          [&x](const ClockSegment& g) { return g.first_frame <= x.frame; });
+      const auto seg =
+          std::find_if(c.report.clock_segments.rbegin(), c.report.clock_segments.rend(),
+                       [&x](const ClockSegment& g) { return g.first_frame <= x.frame; });
       if (seg != c.report.clock_segments.rend() && seg->est_frames > 0) {
         --seg->est_frames;
       }

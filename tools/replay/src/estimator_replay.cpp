@@ -20,8 +20,8 @@ namespace can = drivers::can;
 
 namespace {
 
-using est::units::kDegPerHour;
 using est::units::kDeg;
+using est::units::kDegPerHour;
 /// The four GMB_Est* frames of one estimator step.
 struct StepGroup {
   std::int32_t step = -1;

@@ -243,7 +243,8 @@ int run_estimator(const Common& o) {
         "unusable)\n  alignments {} ({} after a divergence), fused {}, gated {}, too old {}; "
         "fused-or-not agrees with GMB_EstIns in {} of {} steps\n",
         r.steps, span_s, r.incomplete_steps, r.step_time_gaps, r.ins_samples, r.ins_unusable,
-        r.aligns, r.divergence_realigns, r.fused, r.gated, r.too_old, r.fused_agree, r.fused_agree + r.fused_disagree);
+        r.aligns, r.divergence_realigns, r.fused, r.gated, r.too_old, r.fused_agree,
+        r.fused_agree + r.fused_disagree);
     if (r.beyond_elevation_limit > 0) {
       std::cout << fmt::format(
           "  {} steps with the elevation beyond controller.max_elevation_deg ({:.1f} deg), "

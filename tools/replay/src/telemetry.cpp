@@ -14,8 +14,8 @@ namespace gimbal::replay {
 namespace can = drivers::can;
 
 namespace {
-using est::units::kDegPerHour;
 using est::units::kDeg;
+using est::units::kDegPerHour;
 }  // namespace
 
 TelemetryResult decode_telemetry(const LoadedCapture& capture) {

@@ -11,7 +11,6 @@ namespace gimbal::sim {
 
 namespace {
 
-
 std::string at(std::size_t i, double t_s) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "sample %zu (t = %.6f s)", i, t_s);
@@ -209,7 +208,8 @@ std::expected<MotionTrack, std::string> MotionTrack::build(std::span<const Track
   const auto make_axis = [&](auto get, int half) {
     raw[0] = get(samples[0]);
     for (std::size_t i = 1; i < n; ++i) {
-      raw[i] = raw[i - 1] + std::remainder(get(samples[i]) - get(samples[i - 1]), 2.0 * std::numbers::pi);
+      raw[i] = raw[i - 1] +
+               std::remainder(get(samples[i]) - get(samples[i - 1]), 2.0 * std::numbers::pi);
     }
     std::size_t j = 0;
     for (std::size_t k = 0; k < nodes; ++k) {
