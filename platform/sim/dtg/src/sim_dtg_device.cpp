@@ -163,9 +163,11 @@ hal::Status SimDtgDevice::DoTransfer(std::span<const std::uint8_t> tx, std::span
   // The truth is what a correct driver must reject: an injected frame unless its bytes happen
   // to pass as a new sample (a glitch with a right CRC); in RUN also a genuine frame without a
   // usable new sample (over range, DATA_VALID clear, ...: the device's own verdict).
+  // "New" is against the last frame that went out intact (a good CRC), as the driver judges
+  // it: a repeat of a frame whose first sending was corrupted delivers that sample for the
+  // first time (a long soak's seeds 1080 and 1092 counted such a frame as faulted).
   auto count_frame = [this](bool injected, std::span<const std::uint8_t, dtg::kFrameBytes> f) {
-    const std::uint16_t previous = dtg::decode_data_frame(last_frame_).counter;
-    const bool faulted = (injected || running_) && !passes_as_new_sample(f, previous);
+    const bool faulted = (injected || running_) && !passes_as_new_sample(f, last_intact_counter_);
     stats_.faulted_frames += faulted ? 1U : 0U;
     stats_.consecutive_faulted = faulted ? stats_.consecutive_faulted + 1U : 0U;
   };
@@ -210,6 +212,9 @@ hal::Status SimDtgDevice::DoTransfer(std::span<const std::uint8_t> tx, std::span
   count_frame(injected, frame);
   std::copy(frame.begin(), frame.end(), out.begin());
   last_frame_ = frame;
+  if (dtg::check_data_frame(frame) == dtg::FrameCheck::kOk) {
+    last_intact_counter_ = dtg::decode_data_frame(frame).counter;
+  }
   execute(tx.first<dtg::kFrameBytes>());
   return {};
 }

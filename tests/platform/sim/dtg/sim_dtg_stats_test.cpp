@@ -75,6 +75,30 @@ TEST(SimDtgStats, ARepeatedFrameIsFaultedAndTheNextGoodOneEndsTheRun) {
   EXPECT_EQ(r.dev.stats().consecutive_faulted, 0U);
 }
 
+TEST(SimDtgStats, ARepeatOfAFrameFirstSentCorruptedDeliversItsSampleAndIsNotFaulted) {
+  // A repeat and a CRC fault pending together flip the repeated frame's CRC bit back: the
+  // frame whose first sending was corrupted goes out intact, with a counter the receiver has
+  // not had. The driver takes it as a new sample, and so must the truth (a long soak's seeds
+  // 1080 and 1092 once counted it faulted and expected SAFE 6 frames too early).
+  Running r;
+  const Bytes good = r.sample();
+  r.dev.inject(SimDtgInjection::kCorruptCrc, 2);
+  const Bytes corrupted = r.sample();
+  EXPECT_EQ(dtg::check_data_frame(corrupted), dtg::FrameCheck::kBadCrc);
+  EXPECT_EQ(r.dev.stats().consecutive_faulted, 1U);
+  r.dev.inject(SimDtgInjection::kRepeat, 1);
+  const Bytes again = r.sample();  // the corrupted frame, its CRC flipped back
+  ASSERT_EQ(dtg::check_data_frame(again), dtg::FrameCheck::kOk);
+  EXPECT_EQ(dtg::decode_data_frame(again).counter,
+            static_cast<std::uint16_t>(dtg::decode_data_frame(good).counter + 1));
+  EXPECT_EQ(r.dev.stats().consecutive_faulted, 0U);
+  EXPECT_EQ(r.dev.stats().faulted_frames, 1U);
+  // Repeated once more, intact now: that counter was delivered, so this one is faulted.
+  r.dev.inject(SimDtgInjection::kRepeat, 1);
+  EXPECT_EQ(r.sample(), again);
+  EXPECT_EQ(r.dev.stats().consecutive_faulted, 1U);
+}
+
 TEST(SimDtgStats, StuckFramesAreFaultedWhileStuck) {
   Running r;
   (void)r.sample();

@@ -157,6 +157,7 @@ class SimDtgDevice final : public hal::SpiDevice {
   bool stuck_ = false;
   SimDtgStats stats_{};
   std::array<std::uint8_t, drivers::dtg::kFrameBytes> last_frame_{};
+  std::uint16_t last_intact_counter_ = 0;  ///< the counter of the last frame sent with a good CRC
   std::vector<SimDtgError> errors_;
 };
 
