@@ -26,6 +26,14 @@ struct Transaction {
 
 class ScriptedSpi final : public hal::SpiDevice {
  public:
+  ScriptedSpi() = default;
+  ScriptedSpi(const ScriptedSpi&) = delete;
+  ScriptedSpi& operator=(const ScriptedSpi&) = delete;
+  /// A script the driver did not play to its end is a failure of the test that wrote it: the
+  /// driver stopped short of what the test says it does.
+  ~ScriptedSpi() override {
+    EXPECT_TRUE(script_.empty()) << script_.size() << " scripted transfer(s) left unused";
+  }
   void expect(const Transaction& t) { script_.push_back(t); }
   [[nodiscard]] bool done() const { return script_.empty(); }
   [[nodiscard]] std::size_t transfers() const { return transfers_; }
