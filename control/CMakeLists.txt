@@ -3,5 +3,6 @@ add_library(gimbal_control
   src/pole_matching.cpp
   src/stabilizer.cpp
 )
+add_library(gimbal::control ALIAS gimbal_control)
 target_include_directories(gimbal_control PUBLIC include)
-target_link_libraries(gimbal_control PUBLIC Eigen3::Eigen PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_control PUBLIC Eigen3::Eigen PRIVATE gimbal::core_flags)

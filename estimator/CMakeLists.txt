@@ -1,5 +1,6 @@
 add_library(gimbal_estimator
   src/ekf.cpp
 )
+add_library(gimbal::estimator ALIAS gimbal_estimator)
 target_include_directories(gimbal_estimator PUBLIC include)
-target_link_libraries(gimbal_estimator PUBLIC Eigen3::Eigen PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_estimator PUBLIC Eigen3::Eigen PRIVATE gimbal::core_flags)

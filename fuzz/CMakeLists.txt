@@ -25,7 +25,7 @@ function(gimbal_add_fuzzer name)
     target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
   endif()
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${name} PRIVATE ${F_LIBRARIES} gimbal_warnings)
+  target_link_libraries(${name} PRIVATE ${F_LIBRARIES} gimbal::warnings)
 endfunction()
 
 # Each subfolder is added once it holds a CMakeLists.txt (one per target or group of targets).

@@ -7,6 +7,7 @@ add_library(gimbal_driver_can
   src/receiver.cpp
   src/ins_sample.cpp
 )
+add_library(gimbal::driver_can ALIAS gimbal_driver_can)
 target_include_directories(gimbal_driver_can PUBLIC include)
-target_link_libraries(gimbal_driver_can PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_driver_can PUBLIC gimbal::hal PRIVATE gimbal::core_flags)
 set(GIMBAL_CAN_DBC ${CMAKE_CURRENT_SOURCE_DIR}/gimbal.dbc CACHE INTERNAL "the gimbal's DBC file")

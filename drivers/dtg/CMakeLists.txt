@@ -4,5 +4,6 @@ add_library(gimbal_driver_dtg
   src/dtg_frame.cpp
   src/dtg_driver.cpp
 )
+add_library(gimbal::driver_dtg ALIAS gimbal_driver_dtg)
 target_include_directories(gimbal_driver_dtg PUBLIC include)
-target_link_libraries(gimbal_driver_dtg PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_driver_dtg PUBLIC gimbal::hal PRIVATE gimbal::core_flags)

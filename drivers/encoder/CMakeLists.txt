@@ -4,5 +4,6 @@ add_library(gimbal_driver_encoder
   src/quadrature_channel.cpp
   src/encoder_driver.cpp
 )
+add_library(gimbal::driver_encoder ALIAS gimbal_driver_encoder)
 target_include_directories(gimbal_driver_encoder PUBLIC include)
-target_link_libraries(gimbal_driver_encoder PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_driver_encoder PUBLIC gimbal::hal PRIVATE gimbal::core_flags)

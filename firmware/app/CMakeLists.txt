@@ -4,9 +4,10 @@ add_library(gimbal_fw_app
   src/firmware.cpp
   src/firmware_config.cpp
 )
+add_library(gimbal::fw_app ALIAS gimbal_fw_app)
 target_include_directories(gimbal_fw_app PUBLIC include)
 target_link_libraries(gimbal_fw_app
-  PUBLIC gimbal_fw_scheduler gimbal_fw_estimation gimbal_fw_guidance gimbal_fw_modes
-         gimbal_fw_health gimbal_control gimbal_driver_dtg gimbal_driver_encoder gimbal_driver_can
-         gimbal_hal
-  PRIVATE gimbal_core_flags gimbal_warnings)
+  PUBLIC gimbal::fw_scheduler gimbal::fw_estimation gimbal::fw_guidance gimbal::fw_modes
+         gimbal::fw_health gimbal::control gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can
+         gimbal::hal
+  PRIVATE gimbal::core_flags gimbal::warnings)

@@ -3,7 +3,8 @@
 add_library(gimbal_fw_estimation
   src/fusion_estimator.cpp
 )
+add_library(gimbal::fw_estimation ALIAS gimbal_fw_estimation)
 target_include_directories(gimbal_fw_estimation PUBLIC include)
 target_link_libraries(gimbal_fw_estimation
-  PUBLIC gimbal_estimator
-  PRIVATE gimbal_core_flags gimbal_warnings)
+  PUBLIC gimbal::estimator
+  PRIVATE gimbal::core_flags gimbal::warnings)

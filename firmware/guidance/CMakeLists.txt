@@ -3,6 +3,7 @@
 add_library(gimbal_fw_guidance
   src/guidance.cpp
 )
+add_library(gimbal::fw_guidance ALIAS gimbal_fw_guidance)
 target_include_directories(gimbal_fw_guidance PUBLIC include)
-target_link_libraries(gimbal_fw_guidance PUBLIC gimbal_estimator Eigen3::Eigen
-                      PRIVATE gimbal_core_flags gimbal_warnings)
+target_link_libraries(gimbal_fw_guidance PUBLIC gimbal::estimator Eigen3::Eigen
+                      PRIVATE gimbal::core_flags gimbal::warnings)

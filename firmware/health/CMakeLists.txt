@@ -2,6 +2,7 @@
 add_library(gimbal_fw_health
   src/health_monitor.cpp
 )
+add_library(gimbal::fw_health ALIAS gimbal_fw_health)
 target_include_directories(gimbal_fw_health PUBLIC include)
-target_link_libraries(gimbal_fw_health PUBLIC gimbal_estimator gimbal_hal
-  PRIVATE gimbal_core_flags gimbal_warnings)
+target_link_libraries(gimbal_fw_health PUBLIC gimbal::estimator gimbal::hal
+  PRIVATE gimbal::core_flags gimbal::warnings)

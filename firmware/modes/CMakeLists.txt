@@ -2,5 +2,6 @@
 add_library(gimbal_fw_modes
   src/mode_machine.cpp
 )
+add_library(gimbal::fw_modes ALIAS gimbal_fw_modes)
 target_include_directories(gimbal_fw_modes PUBLIC include)
-target_link_libraries(gimbal_fw_modes PUBLIC gimbal_driver_can PRIVATE gimbal_core_flags gimbal_warnings)
+target_link_libraries(gimbal_fw_modes PUBLIC gimbal::driver_can PRIVATE gimbal::core_flags gimbal::warnings)

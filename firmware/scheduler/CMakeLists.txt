@@ -5,5 +5,6 @@ add_library(gimbal_fw_scheduler
   src/timing_stats.cpp
   src/scheduler.cpp
 )
+add_library(gimbal::fw_scheduler ALIAS gimbal_fw_scheduler)
 target_include_directories(gimbal_fw_scheduler PUBLIC include)
-target_link_libraries(gimbal_fw_scheduler PUBLIC gimbal_hal PRIVATE gimbal_core_flags)
+target_link_libraries(gimbal_fw_scheduler PUBLIC gimbal::hal PRIVATE gimbal::core_flags)

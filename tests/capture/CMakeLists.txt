@@ -5,10 +5,10 @@
 # committed captures and a recording with its metadata sidecar. A missing tool skips its test
 # (GTEST_SKIP with the reason).
 gimbal_add_test(capture_tests SOURCES capture_reader_test.cpp capture_writer_test.cpp
-  capture_metadata_test.cpp LIBS gimbal_capture gimbal_capture_recorder)
+  capture_metadata_test.cpp LIBS gimbal::capture gimbal::capture_recorder)
 gimbal_add_test(capture_interop_tests SOURCES capture_interop_test.cpp
   recorded_capture_interop_test.cpp
-  LIBS gimbal_capture gimbal_capture_recorder gimbal_platform_process)
+  LIBS gimbal::capture gimbal::capture_recorder gimbal::platform_process)
 find_program(GIMBAL_ASC2LOG asc2log)
 find_program(GIMBAL_LOG2ASC log2asc)
 target_compile_definitions(capture_interop_tests PRIVATE

@@ -2,6 +2,6 @@
 gimbal_add_test(plant_test
   SOURCES gravity_test.cpp lagrange_test.cpp kinematics_test.cpp energy_test.cpp
           base_reaction_test.cpp
-  LIBS gimbal_plant)
+  LIBS gimbal::plant)
 # Against the controller's closed form (control/src/linear_model.cpp).
-gimbal_add_test(plant_linearization_test SOURCES linearization_test.cpp LIBS gimbal_plant gimbal_control)
+gimbal_add_test(plant_linearization_test SOURCES linearization_test.cpp LIBS gimbal::plant gimbal::control)

@@ -9,7 +9,7 @@
 set(GIMBAL_TEST_DATA ${PROJECT_SOURCE_DIR}/tests/data)
 gimbal_add_test(replay_tests SOURCES replay_test.cpp clock_offset_test.cpp replay_verdict_test.cpp
   elevation_test.cpp state_history_test.cpp lost_steps_test.cpp divergence_test.cpp
-  LIBS gimbal_replay gimbal_fw_config gimbal_lockstep gimbal_capture_recorder)
+  LIBS gimbal::replay gimbal::fw_config gimbal::lockstep gimbal::capture_recorder)
 target_compile_definitions(replay_tests PRIVATE GIMBAL_TEST_DATA="${GIMBAL_TEST_DATA}")
 foreach(cap paper_seed1_10s damaged_paper_4s)
   add_test(NAME replay_golden_${cap}

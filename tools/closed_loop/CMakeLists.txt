@@ -9,12 +9,13 @@ add_library(gimbal_closed_loop
   src/verdict.cpp
   src/driver_loop.cpp
 )
+add_library(gimbal::closed_loop ALIAS gimbal_closed_loop)
 target_include_directories(gimbal_closed_loop PUBLIC include)
 target_link_libraries(gimbal_closed_loop
-  PUBLIC gimbal_scenario gimbal_plant gimbal_control gimbal_estimator gimbal_fw_estimation nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE gimbal_warnings)
+  PUBLIC gimbal::scenario gimbal::plant gimbal::control gimbal::estimator gimbal::fw_estimation nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE gimbal::warnings)
 # The run through platform/sim and the real drivers (driver_loop.hpp).
 target_link_libraries(gimbal_closed_loop
-  PUBLIC gimbal_driver_dtg gimbal_driver_encoder gimbal_driver_can gimbal_hal
-  PRIVATE gimbal_sim_dtg gimbal_sim_encoder gimbal_sim_can gimbal_sim_ins gimbal_sim_clock
-    gimbal_sim_torque)
+  PUBLIC gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can gimbal::hal
+  PRIVATE gimbal::sim_dtg gimbal::sim_encoder gimbal::sim_can gimbal::sim_ins gimbal::sim_clock
+    gimbal::sim_torque)

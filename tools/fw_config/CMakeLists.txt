@@ -3,8 +3,9 @@
 include(${PROJECT_SOURCE_DIR}/cmake/tomlplusplus.cmake)
 find_package(fmt REQUIRED)
 add_library(gimbal_fw_config src/host_config.cpp src/firmware_check.cpp)
+add_library(gimbal::fw_config ALIAS gimbal_fw_config)
 target_include_directories(gimbal_fw_config PUBLIC include)
 target_link_libraries(gimbal_fw_config
-  PUBLIC gimbal_fw_app gimbal_scenario gimbal_linux_realtime gimbal_platform_gpiod
-         gimbal_platform_pwm
-  PRIVATE gimbal_platform_clock PkgConfig::TOMLPLUSPLUS fmt::fmt gimbal_warnings)
+  PUBLIC gimbal::fw_app gimbal::scenario gimbal::linux_realtime gimbal::platform_gpiod
+         gimbal::platform_pwm
+  PRIVATE gimbal::platform_clock PkgConfig::TOMLPLUSPLUS fmt::fmt gimbal::warnings)

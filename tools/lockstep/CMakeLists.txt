@@ -7,9 +7,10 @@ add_library(gimbal_lockstep
   src/fault_injector.cpp
   src/real_time_world_waiter.cpp
 )
+add_library(gimbal::lockstep ALIAS gimbal_lockstep)
 target_include_directories(gimbal_lockstep PUBLIC include)
 target_link_libraries(gimbal_lockstep
-  PUBLIC gimbal_fw_app gimbal_fw_recording gimbal_closed_loop gimbal_scenario gimbal_plant gimbal_sim_dtg
-         gimbal_sim_encoder gimbal_sim_can gimbal_sim_ins gimbal_sim_clock gimbal_sim_torque
-         gimbal_sim_tick fmt::fmt
-  PRIVATE gimbal_warnings)
+  PUBLIC gimbal::fw_app gimbal::fw_recording gimbal::closed_loop gimbal::scenario gimbal::plant gimbal::sim_dtg
+         gimbal::sim_encoder gimbal::sim_can gimbal::sim_ins gimbal::sim_clock gimbal::sim_torque
+         gimbal::sim_tick fmt::fmt
+  PRIVATE gimbal::warnings)

@@ -13,15 +13,16 @@ add_library(gimbal_replay
   src/retime.cpp
   src/motion_replay.cpp
 )
+add_library(gimbal::replay ALIAS gimbal_replay)
 target_include_directories(gimbal_replay PUBLIC include)
 target_link_libraries(gimbal_replay
-  PUBLIC gimbal_capture gimbal_driver_can gimbal_fw_estimation gimbal_fw_app gimbal_estimator
-         gimbal_closed_loop gimbal_scenario
-  PRIVATE fmt::fmt gimbal_warnings)
+  PUBLIC gimbal::capture gimbal::driver_can gimbal::fw_estimation gimbal::fw_app gimbal::estimator
+         gimbal::closed_loop gimbal::scenario
+  PRIVATE fmt::fmt gimbal::warnings)
 
 add_executable(gimbal-replay src/main.cpp src/replay_options.cpp)
-target_link_libraries(gimbal-replay PRIVATE gimbal_replay gimbal_fw_config gimbal_platform_clock
-  gimbal_platform_cli gimbal_platform_process CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
-  gimbal_warnings)
+target_link_libraries(gimbal-replay PRIVATE gimbal::replay gimbal::fw_config gimbal::platform_clock
+  gimbal::platform_cli gimbal::platform_process CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+  gimbal::warnings)
 target_compile_definitions(gimbal-replay PRIVATE
   GIMBAL_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/gimbal-plot")

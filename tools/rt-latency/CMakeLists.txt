@@ -8,10 +8,11 @@ find_package(nlohmann_json 3 REQUIRED)
 # phase plan of concurrent runs.
 add_library(gimbal_rt_latency src/latency_histogram.cpp src/cyclictest_output.cpp
   src/phase_plan.cpp)
+add_library(gimbal::rt_latency ALIAS gimbal_rt_latency)
 target_include_directories(gimbal_rt_latency PUBLIC include)
-target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal_warnings)
+target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal::warnings)
 
 add_executable(gimbal-rt-latency src/main.cpp)
-target_link_libraries(gimbal-rt-latency PRIVATE gimbal_rt_latency gimbal_fw_scheduler
-  gimbal_platform_clock gimbal_linux_realtime CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-  gimbal_warnings)
+target_link_libraries(gimbal-rt-latency PRIVATE gimbal::rt_latency gimbal::fw_scheduler
+  gimbal::platform_clock gimbal::linux_realtime CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  gimbal::warnings)

@@ -16,6 +16,7 @@ add_library(gimbal_scenario
   src/sensors/encoder_model.cpp
   src/sensors/ins_model.cpp
 )
+add_library(gimbal::scenario ALIAS gimbal_scenario)
 target_include_directories(gimbal_scenario PUBLIC include)
-target_link_libraries(gimbal_scenario PUBLIC gimbal_plant gimbal_control gimbal_estimator Eigen3::Eigen
-  PRIVATE gimbal_warnings PkgConfig::TOMLPLUSPLUS)
+target_link_libraries(gimbal_scenario PUBLIC gimbal::plant gimbal::control gimbal::estimator Eigen3::Eigen
+  PRIVATE gimbal::warnings PkgConfig::TOMLPLUSPLUS)

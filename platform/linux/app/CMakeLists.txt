@@ -13,11 +13,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 add_executable(gimbal-fw main.cpp)
 target_link_libraries(gimbal-fw PRIVATE
-  gimbal_fw_app gimbal_fw_config gimbal_lockstep gimbal_closed_loop gimbal_capture_recorder
-  gimbal_platform_clock gimbal_platform_socketcan gimbal_platform_spidev gimbal_platform_gpiod
-  gimbal_platform_pwm gimbal_linux_realtime gimbal_platform_cli
-  CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt gimbal_warnings)
+  gimbal::fw_app gimbal::fw_config gimbal::lockstep gimbal::closed_loop gimbal::capture_recorder
+  gimbal::platform_clock gimbal::platform_socketcan gimbal::platform_spidev gimbal::platform_gpiod
+  gimbal::platform_pwm gimbal::linux_realtime gimbal::platform_cli
+  CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt gimbal::warnings)
 # [board] devices opened together (every missing one named), systemd notify + watchdog.
 target_sources(gimbal-fw PRIVATE board_devices.cpp service.cpp)
-target_link_libraries(gimbal-fw PRIVATE gimbal_platform_systemd)
+target_link_libraries(gimbal-fw PRIVATE gimbal::platform_systemd)
 # Installed and packaged by cmake/packaging.cmake.

@@ -3,5 +3,6 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 add_library(gimbal_platform_cli src/command_line.cpp src/number_checks.cpp)
+add_library(gimbal::platform_cli ALIAS gimbal_platform_cli)
 target_include_directories(gimbal_platform_cli PUBLIC include)
-target_link_libraries(gimbal_platform_cli PUBLIC CLI11::CLI11 PRIVATE fmt::fmt gimbal_warnings)
+target_link_libraries(gimbal_platform_cli PUBLIC CLI11::CLI11 PRIVATE fmt::fmt gimbal::warnings)

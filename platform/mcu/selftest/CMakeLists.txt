@@ -20,29 +20,32 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   # the image never calls. Only for this file; every other warning stays an error.
   set_source_files_properties(${_tools}/scenario/src/motion_track.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-restrict")
+  add_library(gimbal::selftest_models ALIAS gimbal_selftest_models)
   target_include_directories(gimbal_selftest_models PUBLIC ${_tools}/plant/include
                                                             ${_tools}/scenario/include)
-  target_link_libraries(gimbal_selftest_models PUBLIC gimbal_control gimbal_estimator
-                        Eigen3::Eigen PRIVATE gimbal_core_flags)
+  target_link_libraries(gimbal_selftest_models PUBLIC gimbal::control gimbal::estimator
+                        Eigen3::Eigen PRIVATE gimbal::core_flags)
 else()
   # The host builds the same sources as tools/plant and tools/scenario already.
   add_library(gimbal_selftest_models INTERFACE)
-  target_link_libraries(gimbal_selftest_models INTERFACE gimbal_plant gimbal_scenario)
+  add_library(gimbal::selftest_models ALIAS gimbal_selftest_models)
+  target_link_libraries(gimbal_selftest_models INTERFACE gimbal::plant gimbal::scenario)
 endif()
 
 add_library(gimbal_selftest STATIC
   src/selftest.cpp
   src/summary_format.cpp
 )
+add_library(gimbal::selftest ALIAS gimbal_selftest)
 target_include_directories(gimbal_selftest PUBLIC include)
 target_link_libraries(gimbal_selftest
-  PUBLIC gimbal_fw_estimation gimbal_control gimbal_estimator gimbal_selftest_models
-  PRIVATE gimbal_core_flags)
+  PUBLIC gimbal::fw_estimation gimbal::control gimbal::estimator gimbal::selftest_models
+  PRIVATE gimbal::core_flags)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   add_executable(gimbal-selftest src/main_mcu.cpp)
   set_target_properties(gimbal-selftest PROPERTIES SUFFIX ".elf")
-  target_link_libraries(gimbal-selftest PRIVATE gimbal_selftest gimbal_mcu_board gimbal_core_flags)
+  target_link_libraries(gimbal-selftest PRIVATE gimbal::selftest gimbal::mcu_board gimbal::core_flags)
   target_link_options(gimbal-selftest PRIVATE
     -Wl,-Map=$<TARGET_FILE_DIR:gimbal-selftest>/gimbal-selftest.map -Wl,--cref)
   add_custom_command(TARGET gimbal-selftest POST_BUILD
@@ -52,8 +55,8 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
     VERBATIM)
 else()
   add_executable(gimbal-selftest src/main_host.cpp)
-  target_link_libraries(gimbal-selftest PRIVATE gimbal_selftest gimbal_core_flags)
+  target_link_libraries(gimbal-selftest PRIVATE gimbal::selftest gimbal::core_flags)
   # The same run with instruction-count marks, for tools/insn-count (qemu user mode + plugin).
   add_executable(gimbal-selftest-insn src/main_insn.cpp)
-  target_link_libraries(gimbal-selftest-insn PRIVATE gimbal_selftest gimbal_core_flags)
+  target_link_libraries(gimbal-selftest-insn PRIVATE gimbal::selftest gimbal::core_flags)
 endif()

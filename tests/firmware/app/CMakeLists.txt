@@ -1,7 +1,7 @@
 gimbal_add_test(firmware_app_tests
   SOURCES firmware_app_test.cpp firmware_safety_test.cpp
-  LIBS gimbal_lockstep gimbal_fw_app)
+  LIBS gimbal::lockstep gimbal::fw_app)
 gimbal_add_test(firmware_no_heap_test
   SOURCES no_heap_test.cpp
-  LIBS gimbal_lockstep gimbal_fw_app)
+  LIBS gimbal::lockstep gimbal::fw_app)
 gimbal_count_allocations(firmware_no_heap_test)

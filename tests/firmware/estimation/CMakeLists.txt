@@ -1,3 +1,3 @@
 gimbal_add_test(fw_estimation_tests
   SOURCES fusion_estimator_test.cpp fusion_gap_test.cpp
-  LIBS gimbal_fw_estimation)
+  LIBS gimbal::fw_estimation)

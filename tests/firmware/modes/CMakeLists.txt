@@ -1,3 +1,3 @@
 gimbal_add_test(fw_modes_tests
   SOURCES mode_transitions_test.cpp mode_commands_test.cpp mode_requests_test.cpp
-  LIBS gimbal_fw_modes)
+  LIBS gimbal::fw_modes)

@@ -1,4 +1,4 @@
 gimbal_add_test(fw_scheduler_tests
   SOURCES timing_stats_test.cpp scheduler_config_test.cpp scheduler_overrun_test.cpp
           scheduler_multirate_test.cpp
-  LIBS gimbal_fw_scheduler)
+  LIBS gimbal::fw_scheduler)

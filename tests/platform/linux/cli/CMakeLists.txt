@@ -1,2 +1,2 @@
 gimbal_add_test(linux_cli_tests SOURCES command_line_test.cpp number_checks_test.cpp
-                LIBS gimbal_platform_cli)
+                LIBS gimbal::platform_cli)

@@ -1,2 +1,2 @@
 gimbal_add_test(sysfs_counter_tests SOURCES sysfs_counter_test.cpp
-  LIBS gimbal_platform_counter gimbal_driver_encoder)
+  LIBS gimbal::platform_counter gimbal::driver_encoder)

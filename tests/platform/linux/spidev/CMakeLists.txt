@@ -1,1 +1,1 @@
-gimbal_add_test(linux_spidev_tests SOURCES spidev_device_test.cpp LIBS gimbal_platform_spidev)
+gimbal_add_test(linux_spidev_tests SOURCES spidev_device_test.cpp LIBS gimbal::platform_spidev)

@@ -1,1 +1,1 @@
-gimbal_add_test(sim_encoder_tests SOURCES sim_encoder_source_test.cpp sim_encoder_faults_test.cpp LIBS gimbal_sim_encoder)
+gimbal_add_test(sim_encoder_tests SOURCES sim_encoder_source_test.cpp sim_encoder_faults_test.cpp LIBS gimbal::sim_encoder)
