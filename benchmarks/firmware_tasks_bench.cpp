@@ -1,4 +1,4 @@
-// Execution time of the firmware's tasks on the running firmware (issue 4, deliverable 10): the
+// Execution time of the firmware's tasks on the running firmware: the
 // paper scenario through fw::Firmware on the simulated board (lockstep::SimBoard), in lock-step
 // through platform::sim::SimTickWaiter, in STABILIZE, as tests/firmware/app/firmware_fixture.hpp
 // runs it.

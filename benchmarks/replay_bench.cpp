@@ -1,4 +1,4 @@
-// gimbal-replay's speed on a 10-minute capture (issue 5, deliverable 7: under 5 s of wall time).
+// gimbal-replay's speed on a 10-minute capture.
 // The capture is the paper scenario, 600 s, seed 1, recorded through the firmware in lock-step
 // as gimbal-sim --record makes it (made once at start-up, in memory: about 2 million lines,
 // 98 MB). Each iteration is what `gimbal-replay estimator` / `motion` does with a file: read and

@@ -1,4 +1,4 @@
-// The project's own recordings open in the common readers (issue 13, interop): python-can 4.1
+// The project's own recordings open in the common readers: python-can 4.1
 // (Debian's python3-can under /usr/bin/python3: can.CanutilsLogReader) and can-utils' log2asc
 // read the committed captures frame for frame, now that their metadata is in a sidecar
 // (capture/metadata.hpp), and a capture the recorder writes with its sidecar. The legacy form

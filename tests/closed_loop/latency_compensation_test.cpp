@@ -1,4 +1,4 @@
-// Issue 4, deliverable 9: INS latency compensation in the paper scenario. With 20 ms of INS
+// INS latency compensation in the paper scenario. With 20 ms of INS
 // latency, fusing each message at the last step (the paper's way) pairs a vehicle attitude
 // 20 ms old with the encoder angles of now, and the pitch-bias (y) error RMS over the last
 // 60 s rises (an independent model saw 8 -> 14 deg/h); fused at its validity time from the

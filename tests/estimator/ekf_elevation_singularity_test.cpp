@@ -1,7 +1,8 @@
 // Eq. (4) and the bias coupling T use tan(theta_m): singular at +-90 deg elevation. There the
 // filter must refuse the propagation (kSingularGeometry, the state unchanged) instead of
-// blowing the covariance up until a later update makes a variance negative or NaN (issue 13,
-// defect 5); just inside, at 89.99 deg, the model still holds and the filter stays healthy.
+// blowing the covariance up until a later update makes a variance negative or NaN (a replay at
+// +-90 deg once gave NaN sigmas); just inside, at 89.99 deg, the model still holds and the filter
+// stays healthy.
 #include <gtest/gtest.h>
 
 #include <cmath>

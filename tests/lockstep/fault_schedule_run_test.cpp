@@ -1,7 +1,7 @@
 // Every kind of the fault schedule through the whole firmware in lock-step (config [faults] ->
 // FaultInjector -> the simulated devices -> the drivers): each shows in the counters of the
 // part that must see it. And the plan of 100 INS drops that used to stop the run with "too
-// many fault rules" (issue 13) now runs.
+// many fault rules" now runs.
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The paper scenario through the firmware itself (issue 4, deliverable 8): firmware/app on the
+// The paper scenario through the firmware itself: firmware/app on the
 // simulated board (plant, byte-level DTG, encoder edges, INS on a simulated CAN wire), in
 // lock-step, reaches the accuracy figures of the closed-loop issue on 8 fixed seeds, and is
 // deterministic.

@@ -1,5 +1,5 @@
-// The firmware's modes through the whole firmware on the simulated board, in lock-step
-// (issue 4, deliverables 1, 4 and 9 in the firmware path): HOLD bounds the sight line's drift,
+// The firmware's modes through the whole firmware on the simulated board, in lock-step:
+// HOLD bounds the sight line's drift,
 // the earth-fixed option keeps it on the ground, SLEW and CAGE commanded over CAN as a host
 // does (20 Hz frames, one with a bad CRC), the inner loop at 8 kHz, and INS latency
 // compensation. The truth is the board's: LOS_0 = C_0_n C_n_b C_b_m e1 (x of m in the inertial

@@ -1,6 +1,6 @@
 // An elevation encoder at 90 deg (inside the DBC's [-90, 90], with a valid CRC) is where eq. (4)
 // and the bias coupling are singular: the replay must never write a NaN or negative sigma
-// (issue 13, defect 5); the estimator refuses those steps, the replay counts and reports them.
+// there; the estimator refuses those steps, the replay counts and reports them.
 #include <gtest/gtest.h>
 
 #include <cmath>

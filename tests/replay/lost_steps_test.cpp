@@ -1,6 +1,6 @@
 // Estimator steps lost from a capture (their four GMB_Est* frames missing: a counter gap): the
-// replay propagates over the time that passed, not over the next step's StepDt (issue 13,
-// defect 6). Measured against the gimbal's own estimate (GMB_TlmBias, made with every step) on
+// replay propagates over the time that passed, not over the next step's StepDt.
+// Measured against the gimbal's own estimate (GMB_TlmBias, made with every step) on
 // paper_seed1_10s.log with one step in ten lost after the first 1.5 s: RMS x / y / z 70.2 /
 // 1.57 / 9.00 deg/h over StepDt (the lost roll rotation of eq. 4 and the lost time never
 // propagated), 5.24 / 7.52 / 3.18 with the elapsed time but no increment for the lost steps

@@ -1,4 +1,4 @@
-// The fault soak (issue 13, deliverable 3; docs/firmware/faults.md, "Soak"): random fault
+// The fault soak (docs/firmware/faults.md, "Soak"): random fault
 // schedules drawn from seeds, long lock-step runs through the firmware, the invariants of
 // soak_invariants.hpp checked at every tick. A failure prints its seed, the violations and the
 // schedule before them; SOAK_SEED=N runs that seed alone, exactly as before.

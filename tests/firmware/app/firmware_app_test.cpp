@@ -1,5 +1,5 @@
 // The firmware application on a simulated board: start-up checks, the mode path, commands
-// (good and bad), health reactions, CAN floods and the telemetry it sends (issue 4).
+// (good and bad), health reactions, CAN floods and the telemetry it sends.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// No heap after start-up (issue 4, deliverable 3): the running firmware's tasks allocate
+// No heap after start-up: the running firmware's tasks allocate
 // nothing over 40 000 ticks (20 s at 2 kHz: 40 000 inner, 4 000 estimator, 1 000 telemetry and
 // 200 health runs), through ALIGN, STABILIZE, HOLD, SLEW and CAGE, with commands, an INS
 // silence and its return. Allocations are counted only while the firmware runs: the counting

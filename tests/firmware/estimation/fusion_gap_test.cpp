@@ -1,4 +1,4 @@
-// The INS-gap rule (issue 4, "Bad input"): through a silence the estimator coasts with the bias
+// The INS-gap rule: through a silence the estimator coasts with the bias
 // estimate frozen; the first fusion after it re-anchors the attitude only; bias estimation
 // resumes with the next ones and converges again.
 //

@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include "gimbal/closed_loop/joint_rate_filter.hpp"
 #include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/closed_loop/truth_figures.hpp"
+#include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf.hpp"
@@ -66,7 +66,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     return std::unexpected("estimator: configuration refused");
   }
   const est::AttitudeBiasEkf& ekf = fusion.ekf();
-  JointRateFilter joint_rates(kJointRateCutoff_hz, 1.0 / T);
+  ctl::JointRateFilter joint_rates(ctl::kJointRateCutoff_hz, 1.0 / T);
 
   plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
                            sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};
@@ -153,7 +153,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
 
     // 4. Stabilizer on the corrected rates.
     const est::Vec3 w_loop = sc.bias_estimation ? ekf.corrected_rate(raw, enc.theta_m_rad) : raw;
-    const JointRateEstimate jr = joint_rates.step(enc.psi_m_rad, enc.theta_m_rad);
+    const ctl::JointRateEstimate jr = joint_rates.step(enc.psi_m_rad, enc.theta_m_rad);
     const ctl::StabilizerOutput u = stabilizer.step(stabilizer_input(w_loop, enc, jr));
     if (u.status != ctl::StabilizerStatus::kOk) {
       return std::unexpected(diverged(t, "the stabilizer input"));

@@ -9,9 +9,9 @@
 #include <numbers>
 #include <optional>
 
-#include "gimbal/closed_loop/joint_rate_filter.hpp"
 #include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/closed_loop/truth_figures.hpp"
+#include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/drivers/can/can_port.hpp"
@@ -174,7 +174,7 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
   if (ekf.configure(config.estimator) != est::EkfStatus::kOk) {
     return std::unexpected("estimator: configuration refused");
   }
-  JointRateFilter joint_rates(kJointRateCutoff_hz, 1.0 / T);
+  ctl::JointRateFilter joint_rates(ctl::kJointRateCutoff_hz, 1.0 / T);
 
   // Boot: bring the drivers up with the gimbal held at its initial state.
   const Eigen::Vector3d w0 = dyn.kinematics(state, sim::base_motion(ms0)).w_m_0_m_rad_s;
@@ -336,7 +336,7 @@ std::expected<DriverRunOutput, std::string> run_closed_loop_through_drivers(
 
     // Stabilizer on the corrected rates; torques through the amplifiers.
     const est::Vec3 w_loop = sc.bias_estimation ? ekf.corrected_rate(raw, e.theta_m_rad) : raw;
-    const JointRateEstimate jr = joint_rates.step(e.psi_m_rad, e.theta_m_rad);
+    const ctl::JointRateEstimate jr = joint_rates.step(e.psi_m_rad, e.theta_m_rad);
     const ctl::StabilizerOutput u = stabilizer.step(stabilizer_input(w_loop, e, jr));
     if (u.status != ctl::StabilizerStatus::kOk) {
       return std::unexpected(diverged(t, "the stabilizer input"));

@@ -10,8 +10,7 @@ std::uint64_t monotonic_ns() {
   timespec t{};
   // CLOCK_MONOTONIC cannot fail with a valid pointer (POSIX: EINVAL only for a bad clock id).
   (void)clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000U +
-         static_cast<std::uint64_t>(t.tv_nsec);
+  return ns_of(t);
 }
 
 std::int64_t realtime_minus_monotonic_ns() {

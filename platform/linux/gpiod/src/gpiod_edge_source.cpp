@@ -8,19 +8,10 @@
 #include <gpiod.h>
 #include <utility>
 
+#include "gimbal/platform/linux/monotonic_clock.hpp"
+
 namespace gimbal::platform::gpiod {
 namespace {
-
-std::uint64_t to_ns(const timespec& ts) {
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ULL +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-std::uint64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return to_ns(ts);
-}
 
 std::string where(const GpiodLineConfig& l) {
   return "chip '" + l.chip + "' line " + std::to_string(l.offset);
@@ -97,7 +88,7 @@ std::expected<std::size_t, hal::Error> GpiodEdgeSource::DoReadEvents(
     return std::unexpected(hal::Error::kNotConfigured);
   }
   // Everything stamped up to now is in the kernel's queues once we read them.
-  const std::uint64_t cutoff_ns = monotonic_now_ns();
+  const std::uint64_t cutoff_ns = linux_os::monotonic_ns();
   const timespec zero{0, 0};
   std::array<::gpiod_line_event, kKernelQueue> buf{};
   for (std::size_t i = 0; i < lines_.size(); ++i) {
@@ -121,7 +112,7 @@ std::expected<std::size_t, hal::Error> GpiodEdgeSource::DoReadEvents(
       for (int k = 0; k < n; ++k) {
         const auto& e = buf[static_cast<std::size_t>(k)];
         merge_[merged_++] =
-            hal::EdgeEvent{to_ns(e.ts), static_cast<std::uint8_t>(i),
+            hal::EdgeEvent{linux_os::ns_of(e.ts), static_cast<std::uint8_t>(i),
                            e.event_type == GPIOD_LINE_EVENT_RISING_EDGE ? hal::Edge::kRising
                                                                         : hal::Edge::kFalling};
       }

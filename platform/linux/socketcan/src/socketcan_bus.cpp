@@ -20,17 +20,6 @@ namespace {
 
 constexpr std::uint8_t kPassiveLevel = 128;  // TEC/REC at or above: error-passive
 
-std::uint64_t to_ns(const timespec& t) {
-  return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000U +
-         static_cast<std::uint64_t>(t.tv_nsec);
-}
-
-std::uint64_t monotonic_now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return to_ns(t);
-}
-
 bool all_below_passive(const CanErrorTracking& t) {
   return t.tx_error_counter < kPassiveLevel && t.rx_error_counter < kPassiveLevel;
 }
@@ -220,7 +209,7 @@ std::expected<hal::CanFrame, hal::Error> SocketCanBus::DoReceive() {
       if (c->cmsg_type == SCM_TIMESTAMPNS) {
         timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-        rx_real_ns = to_ns(ts);
+        rx_real_ns = ns_of(ts);
       } else if (c->cmsg_type == SO_RXQ_OVFL) {
         std::uint32_t dropped = 0;
         std::memcpy(&dropped, CMSG_DATA(c), sizeof(dropped));
@@ -240,7 +229,7 @@ std::expected<hal::CanFrame, hal::Error> SocketCanBus::DoReceive() {
     out.id = in.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
     out.dlc = std::min<std::uint8_t>(in.len, 8);
     std::copy_n(std::begin(in.data), out.dlc, out.data.begin());
-    const std::uint64_t now_ns = monotonic_now_ns();
+    const std::uint64_t now_ns = monotonic_ns();
     if (rx_real_ns == 0U) {
       out.rx_time_ns = now_ns;  // no timestamp delivered: the read time is the best bound
     } else {

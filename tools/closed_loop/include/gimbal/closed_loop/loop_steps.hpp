@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "gimbal/closed_loop/joint_rate_filter.hpp"
+#include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/plant/integrator.hpp"
@@ -45,7 +45,7 @@ class DueTimes {
 /// Eq. (32)'s inputs: the bias-corrected q_m, r_m, the encoder angles and the joint rates.
 [[nodiscard]] inline ctl::StabilizerInput stabilizer_input(const est::Vec3& w_loop_rad_s,
                                                            const est::JointAngles& encoders,
-                                                           const JointRateEstimate& rates) {
+                                                           const ctl::JointRateEstimate& rates) {
   ctl::StabilizerInput in;
   in.q_m_rad_s = w_loop_rad_s.y();
   in.r_m_rad_s = w_loop_rad_s.z();

@@ -1,4 +1,4 @@
-// The paper's closed loop through the firmware itself (issue 4, deliverable 8): firmware/app's
+// The paper's closed loop through the firmware itself: firmware/app's
 // Firmware on its Scheduler, in lock-step with a SimBoard (the plant, the byte-level devices,
 // the INS on a simulated CAN wire), faster than real time and deterministic for a seed.
 //

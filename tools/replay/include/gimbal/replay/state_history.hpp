@@ -1,5 +1,5 @@
 // The estimator's state history as CSV, and its comparison with a committed golden file
-// (issue 5, deliverable 4; docs/tools/replay.md, "Golden files").
+// (docs/tools/replay.md, "Golden files").
 //
 // The golden file holds the state at fixed intervals of the replay's time (the first step at
 // or after each multiple of the interval): time, the Euler angles of C_n_m, the three biases

@@ -244,7 +244,6 @@ class Firmware {
   // Estimator.
   bool align_requested_ = true;
   std::uint32_t estimator_step_ = 0;
-  bool last_fused_ = false;
   double last_nis_ = 0.0;
 
   // Commands.
@@ -253,9 +252,6 @@ class Firmware {
   std::uint32_t cmd_can_rejects_seen_ = 0;
   std::uint32_t cmd_can_range_seen_ = 0;
   drivers::can::CmdResult last_cmd_result_ = drivers::can::CmdResult::kNone;
-
-  // Health inputs.
-  std::uint64_t can_recover_last_ns_ = 0;
 
   FirmwareCounters counters_{};
 };

@@ -1,4 +1,4 @@
-// INS latency compensation around the attitude and bias EKF (issue 4, deliverable 9): each INS
+// INS latency compensation around the attitude and bias EKF: each INS
 // attitude is fused at its validity time, on a delayed horizon kept in a bounded history, as
 // PX4 EKF2 fuses delayed measurements (docs/firmware/estimation.md).
 //
@@ -20,7 +20,7 @@
 // just after the tick), is kept (kDeferred, up to kMaxPending) and fused at its validity time
 // inside the next propagate(); further ahead it is kBadInput (the time bases disagree).
 //
-// Gap rule (issue 4, "Bad input"): the estimator coasts through an INS silence (propagation
+// Gap rule: the estimator coasts through an INS silence (propagation
 // only; with the default bias_state_tau_s = inf the bias estimate is constant). The first
 // measurement valid more than gap_ns after the last fused one is fused attitude-only
 // (est::AttitudeBiasEkf::update_attitude_only, bias rows of the gain zeroed): it re-anchors the

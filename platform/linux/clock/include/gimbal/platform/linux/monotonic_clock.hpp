@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <ctime>
 
 #include "gimbal/hal/clock.hpp"
 
@@ -13,8 +14,19 @@ class LinuxMonotonicClock final : public hal::MonotonicClock {
   std::uint64_t DoNowNs() override;
 };
 
-/// CLOCK_MONOTONIC now, in nanoseconds (the same reading LinuxMonotonicClock returns).
+/// CLOCK_MONOTONIC now, in nanoseconds (the same reading LinuxMonotonicClock returns). The
+/// Linux platform's one reading of the clock: the SocketCAN and GPIO adapters use it too.
 [[nodiscard]] std::uint64_t monotonic_ns();
+
+/// A kernel timespec (a clock reading, a receive or edge timestamp) in nanoseconds; a negative
+/// field (never from the kernel's clocks) reads as 0.
+[[nodiscard]] constexpr std::uint64_t ns_of(const timespec& t) {
+  if (t.tv_sec < 0 || t.tv_nsec < 0) {
+    return 0;
+  }
+  return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000U +
+         static_cast<std::uint64_t>(t.tv_nsec);
+}
 
 /// CLOCK_REALTIME minus CLOCK_MONOTONIC now, in ns: the realtime clock read between two
 /// monotonic reads, against their midpoint. A read whose window is wider than 20 us (the thread
