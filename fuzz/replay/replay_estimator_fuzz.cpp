@@ -35,8 +35,9 @@
 //   whose group it broke), 8 fewer aligned states (a re-alignment at the next INS sample, 4
 //   steps at most), 12 fewer fused steps (a wrong frame at the alignment step: the firmware
 //   re-aligns after 10 gated fusions in a row); a base that replays does not fail with the
-//   outliers unless it had at most 12 fused steps per outlier to lose. Checked only when the
-//   base replays. Found defect 4 (one CRC-valid GMB_EstTime with its step time ahead: the
+//   outliers unless it had at most 12 fused steps per outlier to lose (for a refusal for want
+//   of fusions: at most 12 fusions, alignments not counted). Checked only when the base
+//   replays. Found defect 4 (one CRC-valid GMB_EstTime with its step time ahead: the
 //   clock offset was the minimum over all of them, every INS frame stale).
 // docs/fuzzing.md: how long each find took, the minimized inputs (committed as regression
 // seeds in corpus/regression_*, which pass since the fixes). For a person: GIMBAL_FUZZ_VERBOSE=1
@@ -293,7 +294,9 @@ struct Outcome {
   std::uint32_t ins_accepted = 0;
   std::size_t states = 0;
   std::size_t aligned_states = 0;
-  std::size_t fused_states = 0;
+  std::size_t fused_states = 0;    ///< states with fused > 0: alignments and fusions
+  std::uint64_t fusions = 0;       ///< INS attitudes fused after an alignment
+  bool refused_no_fusion = false;  ///< refused as "no INS attitude was fused after the alignment"
 };
 
 bool finite_nonneg(const double (&a)[3]) {
@@ -312,11 +315,13 @@ Outcome replay(const std::string& text, const gimbal::fw::FirmwareConfig& config
       std::fprintf(stderr, "replay_estimator_fuzz: refused: %s\n", r.error().c_str());
     }
     check(!r.error().empty(), "a capture the replay refuses gets a message");
+    o.refused_no_fusion = r.error().starts_with("no INS attitude was fused after the alignment");
     return o;
   }
   o.ok = true;
   o.ins_accepted = r->input.ins_rx.accepted;
   o.states = r->states.size();
+  o.fusions = r->fused;
   const bool print = std::getenv("GIMBAL_FUZZ_STATES") != nullptr;
   for (const rp::StateRecord& s : r->states) {
     if (print) {  // every state, for a person reading a finding
@@ -401,7 +406,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     p = replay(text, config);
     if (!p.ok) {
-      check(b.fused_states <= kFusedLoss * k, "an outlier frame does not make a good replay fail");
+      // A refusal for want of fusions is owed when the base had no more fusions (alignments
+      // excluded: a base that re-aligns every step at +-90 deg may have one) than k outliers may
+      // cost; any other refusal when it had no more fused steps than that.
+      const std::uint64_t had = p.refused_no_fusion ? b.fusions : b.fused_states;
+      check(had <= kFusedLoss * k, "an outlier frame does not make a good replay fail");
     } else {
       check(p.fused_states + kFusedLoss * k >= b.fused_states,
             "one outlier frame costs at most 12 fused steps");
