@@ -23,14 +23,7 @@
 namespace gimbal::capture {
 namespace {
 
-using test::kAsc2log;
-using test::kLog2asc;
-using test::kPython;
-using test::kScript;
-using test::kWork;
-using test::lines_of;
-using test::python_can_available;
-using test::run;
+using namespace test;  // NOLINT(google-build-using-namespace): interop_support.hpp
 
 /// A classic-CAN test set: every length, standard and extended ids at their limits, remote
 /// requests, directions, a bus error frame; timestamps in the present with odd micros.

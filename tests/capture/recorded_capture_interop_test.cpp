@@ -22,13 +22,7 @@
 namespace gimbal::capture {
 namespace {
 
-using test::kLog2asc;
-using test::kPython;
-using test::kScript;
-using test::kWork;
-using test::lines_of;
-using test::python_can_available;
-using test::run;
+using namespace test;  // NOLINT(google-build-using-namespace): interop_support.hpp
 const std::string kData = GIMBAL_TEST_DATA;
 
 std::vector<CaptureFrame> project_frames(const std::string& path) {

@@ -313,8 +313,9 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
     inner_.encoders_referenced = referenced;
     inner_.encoder_uncertainty_rad = uncertainty_rad;
     if (!referenced) {
-      // The joint angles may be off from this tick on: the firmware stops saying aligned now,
-      // not at the next estimator step (which would realign on them, and never fuses them).
+      // The joint angles may be off from this tick on: a fusion would pull the attitude by the
+      // error. The firmware stops saying aligned now, and the estimator step re-aligns only once
+      // the counts are referenced again (an index); it never fuses on them.
       align_requested_ = true;
     }
     if (valid) {
@@ -509,11 +510,6 @@ void Firmware::estimator_task(const TickInfo& tick) {
         fused_rx_ns = s.rx_time_us * 1000U;
       }
     }
-    ins_queue_size_ = 0;
-  } else if (!inner_.encoders_referenced) {
-    // A joint angle that may be off: the measurement (INS and encoders) would pull the attitude
-    // by it. Start again once the counts are referenced (an index), never fuse on them.
-    align_requested_ = true;
     ins_queue_size_ = 0;
   } else {
     est::RateIncrement inc{increment_rad_, dt_s, inner_.encoders.theta_m_rad};

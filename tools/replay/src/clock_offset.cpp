@@ -90,6 +90,15 @@ std::optional<LowestTimes> confirmed_clock(const std::vector<Sample>& s, std::si
   return times;
 }
 
+/// The segment frame `index` is on: the last that starts at or before it (the first one for
+/// frames before it). `s` is not empty.
+std::size_t segment_of(const std::vector<ClockSegment>& s, std::size_t index) {
+  const auto it =
+      std::upper_bound(s.begin(), s.end(), index,
+                       [](std::size_t i, const ClockSegment& g) { return i < g.first_frame; });
+  return it == s.begin() ? 0 : static_cast<std::size_t>(std::prev(it) - s.begin());
+}
+
 void flag_outlier(LoadedCapture& c, LoadedCapture::Frame& f) {
   f.clock_outlier = true;
   if (c.report.clock_outliers++ == 0 || f.line < c.report.clock_outlier_first_line) {
@@ -128,13 +137,11 @@ void segments_from_est_time(LoadedCapture& c, const std::vector<Sample>& s, cons
   // segment's clock after all (a step time ahead of the truth).
   for (const Sample& x : s) {
     LoadedCapture::Frame& f = c.frames[x.frame];
-    if (!f.clock_outlier && x.d_us < clock_offset_at(c.report, x.frame) - r.early_us) {
+    ClockSegment& seg = c.report.clock_segments[segment_of(c.report.clock_segments, x.frame)];
+    if (!f.clock_outlier && x.d_us < seg.offset_us - r.early_us) {
       flag_outlier(c, f);
-      const auto seg =
-          std::find_if(c.report.clock_segments.rbegin(), c.report.clock_segments.rend(),
-                       [&x](const ClockSegment& g) { return g.first_frame <= x.frame; });
-      if (seg != c.report.clock_segments.rend() && seg->est_frames > 0) {
-        --seg->est_frames;
+      if (seg.est_frames > 0) {
+        --seg.est_frames;
       }
     }
   }
@@ -188,11 +195,7 @@ std::int64_t clock_offset_at(const InputReport& report, std::size_t index) {
   if (s.empty()) {
     return report.clock_offset_us;
   }
-  // The last segment that starts at or before index.
-  const auto it =
-      std::upper_bound(s.begin(), s.end(), index,
-                       [](std::size_t i, const ClockSegment& g) { return i < g.first_frame; });
-  return it == s.begin() ? s.front().offset_us : std::prev(it)->offset_us;
+  return s[segment_of(s, index)].offset_us;
 }
 
 }  // namespace gimbal::replay
