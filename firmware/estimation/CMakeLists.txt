@@ -2,9 +2,10 @@
 # INS-gap rule around the attitude and bias EKF (docs/firmware/estimation.md).
 add_library(gimbal_fw_estimation
   src/fusion_estimator.cpp
+  src/estimator_step.cpp
 )
 add_library(gimbal::fw_estimation ALIAS gimbal_fw_estimation)
 target_include_directories(gimbal_fw_estimation PUBLIC include)
 target_link_libraries(gimbal_fw_estimation
-  PUBLIC gimbal::estimator
+  PUBLIC gimbal::estimator gimbal::fw_health
   PRIVATE gimbal::core_flags gimbal::warnings)

@@ -2,9 +2,6 @@ gimbal_add_test(closed_loop_tests
   SOURCES acceptance_test.cpp runner_test.cpp los_metrics_test.cpp truth_figures_test.cpp
     verdict_test.cpp
   LIBS gimbal::closed_loop)
-gimbal_add_test(driver_loop_tests
-  SOURCES driver_loop_test.cpp
-  LIBS gimbal::closed_loop gimbal::sim_clock gimbal::sim_torque gimbal::sim_ins gimbal::sim_can)
 gimbal_add_test(latency_compensation_tests
   SOURCES latency_compensation_test.cpp
   LIBS gimbal::closed_loop)

@@ -4,4 +4,5 @@ gimbal_add_test(lockstep_tests
 # The fault schedule: the injector on the simulated board, and every kind through the firmware.
 gimbal_add_test(lockstep_fault_tests
   SOURCES fault_injector_test.cpp fault_schedule_run_test.cpp sim_board_stops_test.cpp
+    sim_devices_test.cpp
   LIBS gimbal::lockstep)

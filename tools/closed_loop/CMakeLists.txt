@@ -7,15 +7,10 @@ add_library(gimbal_closed_loop
   src/report.cpp
   src/truth_figures.cpp
   src/verdict.cpp
-  src/driver_loop.cpp
 )
 add_library(gimbal::closed_loop ALIAS gimbal_closed_loop)
 target_include_directories(gimbal_closed_loop PUBLIC include)
 target_link_libraries(gimbal_closed_loop
-  PUBLIC gimbal::scenario gimbal::plant gimbal::control gimbal::estimator gimbal::fw_estimation nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC gimbal::scenario gimbal::plant gimbal::control gimbal::estimator gimbal::fw_estimation gimbal::fw_inner_loop nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE gimbal::warnings)
-# The run through platform/sim and the real drivers (driver_loop.hpp).
-target_link_libraries(gimbal_closed_loop
-  PUBLIC gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can gimbal::hal
-  PRIVATE gimbal::sim_dtg gimbal::sim_encoder gimbal::sim_can gimbal::sim_ins gimbal::sim_clock
-    gimbal::sim_torque)
+

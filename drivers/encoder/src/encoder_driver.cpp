@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <span>
 
 #include "gimbal/drivers/encoder/quadrature.hpp"
@@ -197,17 +199,34 @@ void EncoderDriver::dispatch(const hal::EdgeEvent& event) {
                                   .level = event.edge == hal::Edge::kRising});
 }
 
+std::uint64_t EncoderDriver::fault_total() const {
+  const DriverCounters& d = counters_;
+  std::uint64_t n = d.source_overflows + d.read_errors + d.unknown_line_events + d.truncated_polls +
+                    d.reinitializations;
+  for (const QuadratureChannel& ch : channels_) {
+    const ChannelCounters& c = ch.counters();
+    n += c.illegal_no_change + c.illegal_both_lines + c.index_rejected + c.index_mismatches +
+         c.storms + c.faults;
+  }
+  return n;
+}
+
 void EncoderDriver::update_readings(bool read_ok) {
   for (std::size_t i = 0; i < kEncoderCount; ++i) {
     const QuadratureChannel& ch = channels_[i];
     EncoderReading& r = readings_[i];
     r.angle_rad = ch.angle_rad();
+    r.continuous_angle_rad = ch.continuous_angle_rad();
     r.rate_rad_s = ch.rate_rad_s();
     r.count = ch.count();
     r.index_seen = ch.index_seen();
     r.fault_since_index = ch.fault_since_index();
     r.referenced = ch.referenced();
     r.uncertainty_counts = ch.uncertainty_counts();
+    r.uncertainty_rad = r.uncertainty_counts == kCountLost
+                            ? std::numeric_limits<double>::infinity()
+                            : static_cast<double>(r.uncertainty_counts) * 2.0 * std::numbers::pi /
+                                  static_cast<double>(ch.config().counts_per_rev());
     r.behind = behind_;
     r.valid = state_ == State::kRun && read_ok && !r.storm && !behind_ &&
               (!ch.config().has_index || ch.index_seen());

@@ -89,6 +89,11 @@ double QuadratureChannel::angle_rad() const {
                              config_.offset_rad);
 }
 
+double QuadratureChannel::continuous_angle_rad() const {
+  return counts_to_continuous_angle_rad(position_, config_.counts_per_rev(), config_.direction,
+                                        config_.offset_rad);
+}
+
 double QuadratureChannel::rate_rad_s() const {
   return counts_to_rate_rad_s(rate_counts_s_, config_.counts_per_rev(), config_.direction);
 }

@@ -2,13 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numbers>
 
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/drivers/can/can_port.hpp"
-#include "gimbal/estimator/frames.hpp"
-#include "gimbal/estimator/rotation.hpp"
 
 namespace gimbal::fw {
 
@@ -19,10 +15,6 @@ namespace enc = drivers::encoder;
 namespace {
 
 constexpr double kSPerNs = 1e-9;
-
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
-
-std::uint32_t low_byte(std::uint64_t n) { return static_cast<std::uint32_t>(n & 0xFFU); }
 
 GuidanceMode guidance_mode(Mode m, bool hold) {
   switch (m) {
@@ -39,30 +31,6 @@ GuidanceMode guidance_mode(Mode m, bool hold) {
 
 }  // namespace
 
-const char* to_string(StartError e) {
-  switch (e) {
-    case StartError::kBadConfig:
-      return "the config was refused";
-    case StartError::kEncoderInit:
-      return "the encoder driver refused its config or its lines";
-    case StartError::kStabilizer:
-      return "the stabilizer refused its config or the gimbal model";
-    case StartError::kEstimator:
-      return "the estimator refused its config";
-    case StartError::kGuidance:
-      return "guidance refused its config";
-    case StartError::kHealth:
-      return "the health monitor refused its config";
-    case StartError::kScheduler:
-      return "the scheduler refused the rates";
-    case StartError::kTorqueLimits:
-      return "the amplifiers refused the torque limits";
-    case StartError::kCanFilters:
-      return "the CAN bus refused the receive filters";
-  }
-  return "unknown start error";
-}
-
 Firmware::Firmware(const FirmwareDevices& devices) : dev_(devices) {}
 
 std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
@@ -74,7 +42,6 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   }
   config_ = config;
   inner_period_ns_ = kNsPerS / config_.rates.inner_hz;
-  estimator_period_ns_ = kNsPerS / config_.rates.estimator_hz;
   dtg_divider_ = dtg_poll_divider(config_);
   const std::uint64_t now_ns = dev_.clock.now_ns();
 
@@ -91,27 +58,30 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   if (!encoders_->init(now_ns)) {
     return std::unexpected(StartError::kEncoderInit);
   }
-  if (stabilizer_.configure(config_.controller, ctl::linearize_at_paper_point(config_.model)) !=
-      ctl::StabilizerStatus::kOk) {
-    return std::unexpected(StartError::kStabilizer);
+  InnerLoopConfig loop_config;
+  loop_config.controller = config_.controller;
+  loop_config.model = ctl::linearize_at_paper_point(config_.model);
+  loop_config.guidance = config_.guidance;
+  loop_config.joint_rate_cutoff_hz = config_.joint_rate_cutoff_hz;
+  loop_config.sample_rate_hz = static_cast<double>(config_.rates.inner_hz);
+  if (auto ok = loop_.configure(loop_config); !ok) {
+    return std::unexpected(ok.error() == InnerLoopError::kGuidance ? StartError::kGuidance
+                                                                   : StartError::kStabilizer);
   }
   if (!dev_.torque.set_limits(config_.controller.tau_max_a_N_m, config_.controller.tau_max_e_N_m)) {
     return std::unexpected(StartError::kTorqueLimits);
   }
   (void)dev_.torque.enable(false);
-  if (!estimator_.configure(config_.estimator, config_.fusion)) {
+  if (!estimator_.configure(
+          {.ekf = config_.estimator,
+           .fusion = config_.fusion,
+           .ins_outage_roll_rate_psd_rad2_s = config_.ins_outage_roll_rate_psd_rad2_s})) {
     return std::unexpected(StartError::kEstimator);
-  }
-  if (guidance_.configure(config_.guidance) != GuidanceStatus::kOk) {
-    return std::unexpected(StartError::kGuidance);
   }
   if (!health_.configure(config_.health)) {
     return std::unexpected(StartError::kHealth);
   }
-  joint_rate_filter_.emplace(config_.joint_rate_cutoff_hz,
-                             static_cast<double>(config_.rates.inner_hz));
-  turret_rate_filter_.emplace(config_.joint_rate_cutoff_hz,
-                              static_cast<double>(config_.rates.inner_hz));
+  ins_.reset(config_.health.ins_timeout_ns);
   modes_.reset(now_ns);
 
   SchedulerConfig sc;
@@ -141,16 +111,9 @@ std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
   have_encoders_ = false;
   drivers_up_ = false;
   held_q_rad_s_ = held_r_rad_s_ = 0.0;
-  increment_rad_.setZero();
-  step_dt_s_ = step_missed_var_rad2_ = 0.0;
-  step_ticks_ = step_ticks_no_ins_rates_ = 0;
   have_inner_index_ = false;
-  dtg_dtheta_q_rad_ = dtg_dtheta_r_rad_ = 0.0;
-  have_ins_ = false;
-  have_ins_r_ = false;
-  ins_queue_size_ = 0;
-  align_requested_ = true;
   counters_ = FirmwareCounters{};
+  telemetry_.reset_counters();
   start_ns_ = now_ns;
   started_ = true;
   return {};
@@ -167,7 +130,7 @@ void Firmware::inner_task(const TickInfo& tick) {
   const std::uint64_t now_ns = dev_.clock.now_ns();
   read_can();
   handle_commands(now_ns);
-  read_dtg(tick, now_ns);
+  read_dtg(tick);
   read_encoders(now_ns);
   drivers_up_ = drivers_up_ || mode_conditions().drivers_ready;
   // The time this tick stands for: one period, or more when the scheduler skipped missed
@@ -177,13 +140,7 @@ void Firmware::inner_task(const TickInfo& tick) {
       have_inner_index_ && tick.index > last_inner_index_ ? tick.index - last_inner_index_ : 1U;
   last_inner_index_ = tick.index;
   have_inner_index_ = true;
-  if (periods > 1U) {
-    const double tau_s = static_cast<double>((periods - 1U) * inner_period_ns_) * kSPerNs;
-    const double err_rad = std::min(config_.missed_tick_accel_rad_s2 * tau_s * tau_s,
-                                    config_.missed_tick_max_error_rad);
-    step_missed_var_rad2_ += err_rad * err_rad;
-  }
-  run_loop(now_ns, static_cast<double>(periods * inner_period_ns_) * kSPerNs);
+  run_loop(now_ns, periods);
 
   health_.on_inner({.now_ns = now_ns,
                     .dtg_valid = inner_.dtg_valid,
@@ -197,6 +154,17 @@ void Firmware::inner_task(const TickInfo& tick) {
                     .loop_stalled = scheduler_.stalled()});
   modes_.step(mode_conditions(), now_ns);
   apply_mode_outputs();
+  sync_counters();
+}
+
+void Firmware::sync_counters() {
+  const InsInputCounters& ic = ins_.counters();
+  counters_.ins_samples = ic.samples;
+  counters_.ins_unusable = ic.unusable;
+  counters_.ins_queue_overflows = ic.queue_overflows;
+  counters_.aligns = estimator_.aligns();
+  counters_.tx_frames = telemetry_.counters().tx_frames;
+  counters_.tx_failures = telemetry_.counters().tx_failures;
 }
 
 void Firmware::read_can() {
@@ -205,34 +173,7 @@ void Firmware::read_can() {
   if (n == config_.can_rx_budget_per_tick) {
     ++counters_.can_budget_exhausted;
   }
-  can::InsSample s;
-  if (assembler_.poll(receiver_, s)) {
-    ++counters_.ins_samples;
-    latest_ins_ = s;
-    have_ins_ = true;
-    ins_last_rx_ns_ = s.rx_time_us * 1000U;
-    if (!ins_usable(s)) {
-      ++counters_.ins_unusable;
-    } else if (ins_queue_size_ < kInsQueue) {
-      ins_queue_[ins_queue_size_++] = s;
-    } else {
-      // Keep the newest: drop the oldest.
-      for (std::size_t i = 1; i < kInsQueue; ++i) {
-        ins_queue_[i - 1] = ins_queue_[i];
-      }
-      ins_queue_[kInsQueue - 1] = s;
-      ++counters_.ins_queue_overflows;
-    }
-  }
-  // INS_Rates2 is the sample's last frame: it may come a tick after the sample was published.
-  if (have_ins_ && !latest_ins_.r_valid) {
-    (void)can::InsSampleAssembler::complete_r(receiver_, latest_ins_);
-  }
-  if (have_ins_ && latest_ins_.r_valid) {
-    ins_r_rad_s_ = latest_ins_.r_rad_s;
-    ins_r_rx_ns_ = latest_ins_.rx_time_us * 1000U;
-    have_ins_r_ = true;
-  }
+  ins_.poll(receiver_);
 }
 
 void Firmware::handle_commands(std::uint64_t now_ns) {
@@ -268,11 +209,11 @@ void Firmware::handle_commands(std::uint64_t now_ns) {
   }
 }
 
-void Firmware::read_dtg(const TickInfo& tick, std::uint64_t now_ns) {
+void Firmware::read_dtg(const TickInfo& tick) {
   if (!dtg_ || tick.index % dtg_divider_ != 0) {
     return;  // between two DTG samples: the last rate holds (no driver before start())
   }
-  const dtg::DtgSample s = dtg_->poll(now_ns);
+  const dtg::DtgSample s = dtg_->poll(dev_.clock.now_ns());
   inner_.dtg_valid = s.valid;
   if (s.valid) {
     held_q_rad_s_ = s.rate_y_rad_s;
@@ -289,7 +230,7 @@ void Firmware::read_dtg(const TickInfo& tick, std::uint64_t now_ns) {
 }
 
 void Firmware::read_encoders(std::uint64_t now_ns) {
-  if (!encoders_ || !joint_rate_filter_ || !turret_rate_filter_) {
+  if (!encoders_) {
     return;  // built by start()
   }
   bool valid = false;
@@ -303,12 +244,7 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
     for (std::size_t i = 0; i < enc::kEncoderCount; ++i) {
       const enc::EncoderReading& r = encoders_->reading(static_cast<enc::Joint>(i));
       referenced = referenced && r.referenced;
-      const double count_rad = 2.0 * std::numbers::pi /
-                               static_cast<double>(config_.encoders.encoders[i].counts_per_rev());
-      uncertainty_rad =
-          std::max(uncertainty_rad, r.uncertainty_counts == enc::kCountLost
-                                        ? std::numeric_limits<double>::infinity()
-                                        : static_cast<double>(r.uncertainty_counts) * count_rad);
+      uncertainty_rad = std::max(uncertainty_rad, r.uncertainty_rad);
     }
     inner_.encoders_referenced = referenced;
     inner_.encoder_uncertainty_rad = uncertainty_rad;
@@ -316,19 +252,11 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
       // The joint angles may be off from this tick on: a fusion would pull the attitude by the
       // error. The firmware stops saying aligned now, and the estimator step re-aligns only once
       // the counts are referenced again (an index); it never fuses on them.
-      align_requested_ = true;
+      estimator_.request_align();
     }
     if (valid) {
-      const std::array<double, 3> wrapped = {rt.angle_rad, ra.angle_rad, re.angle_rad};
-      std::array<double, 3> cont{};
-      const std::array<double, 3> prev = {inner_.encoders.psi_t_rad, inner_.encoders.psi_m_rad,
-                                          inner_.encoders.theta_m_rad};
-      for (std::size_t i = 0; i < 3; ++i) {
-        cont[i] = have_encoders_ ? prev[i] + wrap_pi(wrapped[i] - last_wrapped_[i]) : wrapped[i];
-      }
-      last_wrapped_ = wrapped;
+      inner_.encoders = {rt.continuous_angle_rad, ra.continuous_angle_rad, re.continuous_angle_rad};
       have_encoders_ = true;
-      inner_.encoders = {cont[0], cont[1], cont[2]};
     }
   }
   inner_.encoders_valid = valid;
@@ -338,116 +266,68 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
     ++counters_.encoder_held_ticks;
     ++inner_.encoder_consecutive_invalid;
   }
-  inner_.joint_rates =
-      joint_rate_filter_->step(inner_.encoders.psi_m_rad, inner_.encoders.theta_m_rad);
-  inner_.psi_t_rate_rad_s = turret_rate_filter_->step(inner_.encoders.psi_t_rad, 0.0).psi_m_rad_s;
 }
 
-bool Firmware::ins_usable(const can::InsSample& s) const {
-  return s.attitude_valid && s.heading_valid && s.time_synced;
-}
-
-bool Firmware::ins_within_timeout(std::uint64_t rx_ns, std::uint64_t now_ns) const {
-  return now_ns >= rx_ns && now_ns - rx_ns <= config_.health.ins_timeout_ns;
-}
-
-bool Firmware::ins_fresh(std::uint64_t now_ns) const {
-  return have_ins_ && ins_within_timeout(ins_last_rx_ns_, now_ns);
-}
-
-void Firmware::run_loop(std::uint64_t now_ns, double dt_s) {
-  const est::JointAngles& e = inner_.encoders;
-
-  // Eq. (4): the roll rate of m from the INS p, q (while fresh and valid), the encoders and r_m.
-  const bool ins_rates = ins_fresh(now_ns) && latest_ins_.rates_valid;
-  const double p_ins = ins_rates ? latest_ins_.p_rad_s : 0.0;
-  const double q_ins = ins_rates ? latest_ins_.q_rad_s : 0.0;
-  const double p_m = est::roll_rate_from_kinematics(p_ins, q_ins, held_r_rad_s_, e);
-  const est::Vec3 raw(p_m, held_q_rad_s_, held_r_rad_s_);
-  inner_.raw_w_m_0_m_rad_s = raw;
-  increment_rad_ += raw * dt_s;
-  step_dt_s_ += dt_s;
-  ++step_ticks_;
-  step_ticks_no_ins_rates_ += ins_rates ? 0U : 1U;
-  dtg_dtheta_q_rad_ += held_q_rad_s_ * dt_s;
-  dtg_dtheta_r_rad_ += held_r_rad_s_ * dt_s;
-
+void Firmware::run_loop(std::uint64_t now_ns, std::uint64_t periods) {
+  double missed_var_rad2 = 0.0;
+  if (periods > 1U) {
+    const double tau_s = static_cast<double>((periods - 1U) * inner_period_ns_) * kSPerNs;
+    const double err_rad = std::min(config_.missed_tick_accel_rad_s2 * tau_s * tau_s,
+                                    config_.missed_tick_max_error_rad);
+    missed_var_rad2 = err_rad * err_rad;
+  }
   const ModeOutputs out = modes_.outputs();
-  const est::AttitudeBiasEkf& ekf = estimator_.ekf();
-  const bool aligned = estimator_.aligned();
-  const est::Vec3 w_loop = (config_.bias_correction && out.bias_correction && aligned)
-                               ? ekf.corrected_rate(raw, e.theta_m_rad)
-                               : raw;
-  inner_.loop_w_m_0_m_rad_s = w_loop;
+  InnerLoopInput in;
+  in.dt_ns = periods * inner_period_ns_;
+  in.time_s = static_cast<double>(now_ns - start_ns_) * kSPerNs;
+  in.missed_var_rad2 = missed_var_rad2;
+  in.dtg_q_rad_s = held_q_rad_s_;
+  in.dtg_r_rad_s = held_r_rad_s_;
+  in.joints = inner_.encoders;
+  in.ins = ins_.at(now_ns);
+  in.bias_correction = config_.bias_correction && out.bias_correction;
+  in.torque_enabled = out.torque_enabled;
+  in.mode = guidance_mode(modes_.mode(), out.hold_active);
+  in.earth_fixed = out.earth_fixed;
+  in.slew_q_rad_s = modes_.slew_q_rad_s();
+  in.slew_r_rad_s = modes_.slew_r_rad_s();
+  in.cage_psi_m_rad = modes_.cage_psi_m_rad();
+  in.cage_theta_m_rad = modes_.cage_theta_m_rad();
+  const InnerLoopOutput o = loop_.step(in, estimator_);
+  inner_.raw_w_m_0_m_rad_s = o.raw_w_m_0_m_rad_s;
+  inner_.loop_w_m_0_m_rad_s = o.loop_w_m_0_m_rad_s;
+  inner_.joint_rates = o.joint_rates;
+  inner_.psi_t_rate_rad_s = o.psi_t_rate_rad_s;
+  inner_.setpoint = o.setpoint;
+  inner_.saturated_a = o.torque.saturated_a;
+  inner_.saturated_e = o.torque.saturated_e;
 
   if (!out.torque_enabled) {
     if (dev_.torque.enabled()) {
       (void)dev_.torque.enable(false);
     }
-    stabilizer_.reset();
-    guidance_.reset();
-    inner_.setpoint = RateSetpoint{};
     inner_.torque = hal::TorqueCommand{};
-    inner_.saturated_a = inner_.saturated_e = false;
     return;
   }
-
-  GuidanceInput gi;
-  gi.mode = guidance_mode(modes_.mode(), out.hold_active);
-  gi.earth_fixed = out.earth_fixed;
-  gi.dt_s = dt_s;
-  gi.time_s = static_cast<double>(now_ns - start_ns_) * kSPerNs;
-  gi.attitude_valid = aligned;
-  gi.C_n_m_hat = ekf.C_n_m();
-  gi.joints = e;
-  gi.psi_t_rate_rad_s = inner_.psi_t_rate_rad_s;
-  gi.ins_rates_valid = ins_rates;
-  // r: the newest INS_Rates2 within the INS timeout (the sample before, until this one's
-  // arrives); zero without one, as p and q without INS rates.
-  const bool r_fresh = have_ins_r_ && ins_within_timeout(ins_r_rx_ns_, now_ns);
-  gi.w_b_0_b_rad_s = est::Vec3(p_ins, q_ins, ins_rates && r_fresh ? ins_r_rad_s_ : 0.0);
-  gi.ins_attitude_valid = ins_fresh(now_ns) && ins_usable(latest_ins_);
-  if (gi.ins_attitude_valid) {
-    gi.C_n_b =
-        est::C_n_b_from_euler(latest_ins_.roll_rad, latest_ins_.pitch_rad, latest_ins_.heading_rad);
-  }
-  gi.slew_q_rad_s = modes_.slew_q_rad_s();
-  gi.slew_r_rad_s = modes_.slew_r_rad_s();
-  gi.cage_psi_m_rad = modes_.cage_psi_m_rad();
-  gi.cage_theta_m_rad = modes_.cage_theta_m_rad();
-  inner_.setpoint = guidance_.step(gi);
-
-  ctl::StabilizerInput in;
-  in.q_m_rad_s = w_loop.y();
-  in.r_m_rad_s = w_loop.z();
-  in.q_md_rad_s = inner_.setpoint.q_md_rad_s;
-  in.r_md_rad_s = inner_.setpoint.r_md_rad_s;
-  in.psi_m_rad = e.psi_m_rad;
-  in.theta_m_rad = e.theta_m_rad;
-  in.psi_m_rate_rad_s = inner_.joint_rates.psi_m_rad_s;
-  in.theta_m_rate_rad_s = inner_.joint_rates.theta_m_rad_s;
-  const ctl::StabilizerOutput u = stabilizer_.step(in);
-  if (u.status != ctl::StabilizerStatus::kOk) {
+  if (o.torque.status != ctl::StabilizerStatus::kOk) {
     ++counters_.stabilizer_bad_input;  // zero torque, integrators held
   }
   if (!dev_.torque.enabled() && !dev_.torque.enable(true)) {
     ++counters_.torque_failures;
   }
-  if (!dev_.torque.command({u.tau_a_N_m, u.tau_e_N_m})) {
+  if (!dev_.torque.command({o.torque.tau_a_N_m, o.torque.tau_e_N_m})) {
     ++counters_.torque_failures;  // a failed write disables the amplifiers; re-armed next tick
   }
   inner_.torque = dev_.torque.commanded();
-  inner_.saturated_a = u.saturated_a;
-  inner_.saturated_e = u.saturated_e;
 }
 
 ModeConditions Firmware::mode_conditions() const {
   ModeConditions c;
   c.drivers_ready =
       dtg_ && dtg_->running() && encoders_ && encoders_->initialized() && have_encoders_;
-  c.ins_healthy = have_ins_ && !health_.reactions().estimator_coast;  // live, not the held flag
+  c.ins_healthy = ins_.seen() && !health_.reactions().estimator_coast;  // live, not the held flag
   c.encoders_healthy = inner_.encoders_valid && inner_.encoders_referenced;
-  c.estimator_aligned = estimator_.aligned() && !align_requested_;
+  c.estimator_aligned = estimator_.aligned();
   c.fatal_fault = health_.reactions().fatal;
   return c;
 }
@@ -455,7 +335,7 @@ ModeConditions Firmware::mode_conditions() const {
 void Firmware::apply_mode_outputs() {
   const ModeOutputs out = modes_.outputs();
   if (out.request_align) {
-    align_requested_ = true;
+    estimator_.request_align();
   }
   if (out.request_bias_reset) {
     estimator_.reset_bias();
@@ -476,7 +356,7 @@ void Firmware::restart_drivers() {
   inner_.dtg_consecutive_invalid = 0;
   inner_.encoder_consecutive_invalid = 0;
   health_.acknowledge_fatal();
-  align_requested_ = true;
+  estimator_.request_align();
   ++counters_.driver_restarts;
 }
 
@@ -491,102 +371,28 @@ void Firmware::estimator_task(const TickInfo& tick) {
   // The step stands for the samples of this tick: its deadline (the clock's now in lock-step;
   // on the board, the DTG sample that paced the tick).
   const std::uint64_t now_ns = tick.deadline_ns;
-  const double dt_s = step_dt_s_;  // what the inner ticks integrated since the last step
   const bool coast = health_.reactions().estimator_coast;
-  bool fused = false;
-  std::uint64_t fused_validity_ns = 0;
-  std::uint64_t fused_rx_ns = 0;
-
-  if (align_requested_ || !estimator_.aligned()) {
-    // ALIGN: the newest usable sample and the encoders of now.
-    if (ins_queue_size_ > 0 && inner_.encoders_valid && inner_.encoders_referenced && !coast) {
-      const can::InsSample& s = ins_queue_[ins_queue_size_ - 1];
-      if (estimator_.align(now_ns, {s.roll_rad, s.pitch_rad, s.heading_rad}, inner_.encoders) ==
-          est::EkfStatus::kOk) {
-        align_requested_ = false;
-        ++counters_.aligns;
-        fused = true;
-        fused_validity_ns = s.validity_time_us * 1000U;
-        fused_rx_ns = s.rx_time_us * 1000U;
-      }
-    }
-    ins_queue_size_ = 0;
-  } else {
-    est::RateIncrement inc{increment_rad_, dt_s, inner_.encoders.theta_m_rad};
-    if (step_ticks_no_ins_rates_ > 0 && step_ticks_ > 0) {
-      inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s *
-                                      static_cast<double>(step_ticks_no_ins_rates_) /
-                                      static_cast<double>(step_ticks_);
-    }
-    if (step_missed_var_rad2_ > 0.0 && dt_s > 0.0) {
-      inc.extra_rate_psd_rad2_s.array() += step_missed_var_rad2_ / dt_s;  // variance = psd dt
-    }
-    if (estimator_.propagate(now_ns, inc, inner_.encoders) != est::EkfStatus::kOk) {
-      align_requested_ = true;  // a non-finite increment: start again from the INS
-    }
-    for (std::size_t i = 0; i < ins_queue_size_ && !coast; ++i) {
-      const can::InsSample& s = ins_queue_[i];
-      const FuseOutcome r =
-          estimator_.fuse(s.validity_time_us * 1000U, {s.roll_rad, s.pitch_rad, s.heading_rad});
-      const bool ok = r.verdict == FuseVerdict::kFused;
-      fused = fused || ok;
-      fused_validity_ns = s.validity_time_us * 1000U;
-      fused_rx_ns = s.rx_time_us * 1000U;
-      last_nis_ = r.update.nis;
-      const est::AttitudeBiasEkf& ekf = estimator_.ekf();
-      health_.on_estimator({.now_ns = now_ns,
-                            .fused = ok,
-                            .gated = r.verdict == FuseVerdict::kGated,
-                            .nis = r.update.nis,
-                            .covariance_healthy = ekf.covariance_healthy(),
-                            .attitude_sigma_rad = ekf.attitude_sigma_rad()});
-      if (health_.reactions().estimator_realign) {
-        align_requested_ = true;  // a one-shot of this on_estimator() call
-        break;
-      }
-    }
-    ins_queue_size_ = 0;
+  const est::RateIncrement inc = estimator_.take_increment(inner_.encoders.theta_m_rad);
+  const EstimatorStepContext ctx{
+      .encoders = inner_.encoders,
+      .may_align = inner_.encoders_valid && inner_.encoders_referenced && !coast,
+      .may_fuse = !coast};
+  const EstimatorStepResult r = estimator_.step(now_ns, inc, ctx, ins_.fixes(), &health_);
+  ins_.clear_fixes();
+  if (r.tried > 0) {
+    last_nis_ = r.nis_last_tried;
   }
-  increment_rad_.setZero();
-  step_dt_s_ = 0.0;
-  step_missed_var_rad2_ = 0.0;
-  step_ticks_ = 0;
-  step_ticks_no_ins_rates_ = 0;
   if (config_.publish_estimator_inputs) {
-    publish_estimator_inputs(now_ns, dt_s, fused, fused_validity_ns, fused_rx_ns);
+    telemetry_.publish_estimator_inputs(dev_.can, {.step = estimator_step_,
+                                                   .step_ns = now_ns,
+                                                   .increment = inc,
+                                                   .encoders = inner_.encoders,
+                                                   .fused = r.aligned || r.fused > 0,
+                                                   .fix_validity_ns = r.fix_validity_ns,
+                                                   .fix_rx_ns = r.fix_rx_ns});
   }
-  dtg_dtheta_q_rad_ = dtg_dtheta_r_rad_ = 0.0;
   ++estimator_step_;
-}
-
-template <class Msg>
-void Firmware::send(const Msg& m) {
-  if (dev_.can.send(can::to_hal(transmitter_.template encode_next<Msg>(m)))) {
-    ++counters_.tx_frames;
-  } else {
-    ++counters_.tx_failures;
-  }
-}
-
-void Firmware::publish_estimator_inputs(std::uint64_t step_ns, double step_dt_s, bool fused,
-                                        std::uint64_t validity_ns, std::uint64_t rx_ns) {
-  const std::uint32_t step = estimator_step_ % 16U;
-  send(can::EstDtg{
-      .step = step, .dtheta_q_rad = dtg_dtheta_q_rad_, .dtheta_r_rad = dtg_dtheta_r_rad_});
-  send(can::EstEncoders{.step = step,
-                        .psi_t_rad = wrap_pi(inner_.encoders.psi_t_rad),
-                        .psi_m_rad = wrap_pi(inner_.encoders.psi_m_rad),
-                        .theta_m_rad = inner_.encoders.theta_m_rad});
-  send(can::EstTime{.step = step,
-                    .step_time_us = static_cast<std::uint32_t>((step_ns / 1000U) & 0xFFFFFFFFU),
-                    .step_dt_us = static_cast<std::uint32_t>(std::llround(step_dt_s * 1e6))});
-  const double latency_s =
-      rx_ns >= validity_ns ? static_cast<double>(rx_ns - validity_ns) * kSPerNs : 0.0;
-  send(can::EstIns{
-      .step = step,
-      .ins_valid_time_us = static_cast<std::uint32_t>((validity_ns / 1000U) & 0xFFFFFFFFU),
-      .ins_fused = fused,
-      .ins_rx_latency_s = latency_s});
+  sync_counters();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -599,63 +405,29 @@ void Firmware::telemetry_task(const TickInfo& tick) {
   }
   ++counters_.telemetry_runs;
   const std::uint64_t now_ns = dev_.clock.now_ns();
-  const est::AttitudeBiasEkf& ekf = estimator_.ekf();
-  const est::Vec3 euler = est::euler_from_C_n_b(ekf.C_n_m());
-  send(can::TlmAttitude{.roll_rad = euler.x(), .pitch_rad = euler.y(), .yaw_rad = euler.z()});
-  const est::Vec3 b = ekf.bias_rad_s();
-  send(can::TlmBias{.bx_rad_s = b.x(), .by_rad_s = b.y(), .bz_rad_s = b.z()});
-  const est::Vec3 bs = ekf.bias_sigma_rad_s();
-  send(can::TlmBiasStd{.bx_std_rad_s = bs.x(), .by_std_rad_s = bs.y(), .bz_std_rad_s = bs.z()});
-  send(can::TlmJoints{.psi_t_rad = wrap_pi(inner_.encoders.psi_t_rad),
-                      .psi_m_rad = wrap_pi(inner_.encoders.psi_m_rad),
-                      .theta_m_rad = inner_.encoders.theta_m_rad});
-  send(can::TlmJointRates{.psi_t_rate_rad_s = inner_.psi_t_rate_rad_s,
-                          .psi_m_rate_rad_s = inner_.joint_rates.psi_m_rad_s,
-                          .theta_m_rate_rad_s = inner_.joint_rates.theta_m_rad_s});
-
-  const HealthFlags& f = health_.flags();
   const ModeOutputs out = modes_.outputs();
-  can::TlmStatus st;
-  st.mode = static_cast<std::uint32_t>(modes_.mode());
-  st.ins_silent = f.ins_silent;
-  st.ins_invalid = f.ins_invalid;
-  st.dtg_fault = f.dtg_fault;
-  st.encoder_fault = f.encoder_fault;
-  st.encoder_unreferenced = f.encoder_unreferenced;
-  st.overrun = f.overrun;
-  st.can_bus_off = f.can_bus_off;
-  st.torque_sat_az = f.torque_sat_az;
-  st.torque_sat_el = f.torque_sat_el;
-  st.est_divergence = f.est_divergence;
-  st.can_rx_errors = f.can_rx_errors;
-  st.cmd_rejected = f.cmd_rejected;
-  st.aligned = estimator_.aligned() && !align_requested_;
-  st.hold_active = out.hold_active && guidance_.hold_engaged();
-  st.earth_fixed = out.earth_fixed;
-  st.last_cmd_result = static_cast<std::uint32_t>(last_cmd_result_);
-  st.cmd_reject_count = low_byte(counters_.commands_rejected);
-  st.uptime_s = static_cast<std::uint32_t>(((now_ns - start_ns_) / kNsPerS) & 0xFFFFFU);
-  send(st);
-
-  const HealthCounters& hc = health_.counters();
-  const can::RxCounters& rx = receiver_.counters();
-  const SchedulerCounters& sc = scheduler_.counters();
-  send(can::TlmFaults{.dtg_faults = low_byte(hc.dtg_fault_events),
-                      .encoder_faults = low_byte(hc.encoder_fault_events),
-                      .ins_rejects = low_byte(ins_rejects_seen_),
-                      .can_rx_rejects = low_byte(rx.rejected()),
-                      .overruns = low_byte(sc.overruns),
-                      .bus_off_events = low_byte(hc.bus_off_events)});
-
-  const TimingStats& inner_exec = scheduler_.task_exec(kInnerTask);
-  const TimingStats& est_exec = scheduler_.task_exec(kEstimatorTask);
-  const TimingStats& late = scheduler_.lateness();
-  send(can::TlmTiming{.inner_exec_max_s = static_cast<double>(inner_exec.max_ns) * kSPerNs,
-                      .inner_late_max_s = static_cast<double>(late.max_ns) * kSPerNs,
-                      .est_exec_max_s = static_cast<double>(est_exec.max_ns) * kSPerNs});
-  send(can::TlmTimingMean{.inner_exec_mean_s = inner_exec.mean_ns() * kSPerNs,
-                          .inner_late_mean_s = late.mean_ns() * kSPerNs,
-                          .est_exec_mean_s = est_exec.mean_ns() * kSPerNs});
+  TelemetrySnapshot s;
+  s.ekf = &estimator_.ekf();
+  s.encoders = inner_.encoders;
+  s.psi_t_rate_rad_s = inner_.psi_t_rate_rad_s;
+  s.joint_rates = inner_.joint_rates;
+  s.mode = static_cast<std::uint32_t>(modes_.mode());
+  s.flags = health_.flags();
+  s.aligned = estimator_.aligned();
+  s.hold_active = out.hold_active && loop_.guidance().hold_engaged();
+  s.earth_fixed = out.earth_fixed;
+  s.last_cmd_result = static_cast<std::uint32_t>(last_cmd_result_);
+  s.commands_rejected = counters_.commands_rejected;
+  s.uptime_ns = now_ns - start_ns_;
+  s.health = &health_.counters();
+  s.ins_rejects = ins_rejects_seen_;
+  s.can_rx_rejects = receiver_.counters().rejected();
+  s.overruns = scheduler_.counters().overruns;
+  s.inner_exec = &scheduler_.task_exec(kInnerTask);
+  s.estimator_exec = &scheduler_.task_exec(kEstimatorTask);
+  s.lateness = &scheduler_.lateness();
+  telemetry_.publish(dev_.can, s);
+  sync_counters();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -669,42 +441,25 @@ void Firmware::health_task(const TickInfo& tick) {
   ++counters_.health_runs;
   const std::uint64_t now_ns = dev_.clock.now_ns();
   const can::RxCounters& rx = receiver_.counters();
-  std::uint64_t ins_rejected = 0;
-  ins_rejected += receiver_.counters_of<can::InsAttitude1>().rejected();
-  ins_rejected += receiver_.counters_of<can::InsAttitude2>().rejected();
-  ins_rejected += receiver_.counters_of<can::InsRates1>().rejected();
-  ins_rejected += receiver_.counters_of<can::InsRates2>().rejected();
+  const std::uint64_t ins_rejected = InsInput::rejected_total(receiver_);
   ins_rejects_seen_ = ins_rejected;
   if (!dtg_ || !encoders_) {
     return;  // built by start()
   }
-  const dtg::DtgHealth& dh = dtg_->health();
-  const std::uint64_t dtg_faults =
-      static_cast<std::uint64_t>(dh.bus_errors) + dh.all_zero_frames + dh.all_one_frames +
-      dh.crc_errors + dh.marker_errors + dh.repeated_samples + dh.not_ready + dh.over_range +
-      dh.temperature_faults + dh.self_test_failures + dh.config_mismatches;
-  const enc::DriverCounters& ec = encoders_->counters();
-  std::uint64_t enc_faults = ec.source_overflows + ec.read_errors + ec.unknown_line_events +
-                             ec.truncated_polls + ec.reinitializations;
-  for (std::size_t i = 0; i < enc::kEncoderCount; ++i) {
-    const enc::ChannelCounters& c = encoders_->counters(static_cast<enc::Joint>(i));
-    enc_faults += c.illegal_no_change + c.illegal_both_lines + c.index_rejected +
-                  c.index_mismatches + c.storms + c.faults;
-  }
   const hal::CanCounters bus = dev_.can.counters();
   SlowHealthSample s;
   s.now_ns = now_ns;
-  s.ins_seen = have_ins_;
-  s.ins_last_rx_ns = ins_last_rx_ns_;
-  s.ins_attitude_valid = have_ins_ && ins_usable(latest_ins_);
-  s.ins_rates_valid = have_ins_ && latest_ins_.rates_valid;
+  s.ins_seen = ins_.seen();
+  s.ins_last_rx_ns = ins_.last_rx_ns();
+  s.ins_attitude_valid = ins_.latest_usable();
+  s.ins_rates_valid = ins_.seen() && ins_.latest().rates_valid;
   s.ins_rejected_total = ins_rejected;
   s.can_rx_rejected_total = rx.rejected();
   s.bus_state = dev_.can.state();
   s.bus_off_events = bus.bus_off_events;
   s.overruns_total = scheduler_.counters().overruns;
-  s.dtg_faults_total = dtg_faults;
-  s.encoder_faults_total = enc_faults;
+  s.dtg_faults_total = dtg_->health().rejected_total();
+  s.encoder_faults_total = encoders_->fault_total();
   s.commands_rejected_total = counters_.commands_rejected;
   health_.on_slow(s);
   if (health_.reactions().can_recover) {

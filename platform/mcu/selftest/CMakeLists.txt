@@ -39,7 +39,7 @@ add_library(gimbal_selftest STATIC
 add_library(gimbal::selftest ALIAS gimbal_selftest)
 target_include_directories(gimbal_selftest PUBLIC include)
 target_link_libraries(gimbal_selftest
-  PUBLIC gimbal::fw_estimation gimbal::control gimbal::estimator gimbal::selftest_models
+  PUBLIC gimbal::fw_estimation gimbal::fw_inner_loop gimbal::control gimbal::estimator gimbal::selftest_models
   PRIVATE gimbal::core_flags)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")

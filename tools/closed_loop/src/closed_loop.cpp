@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -10,10 +11,11 @@
 #include "gimbal/closed_loop/truth_figures.hpp"
 #include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/control/linear_model.hpp"
-#include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf.hpp"
-#include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/estimation/estimator_step.hpp"
+#include "gimbal/firmware/inner_loop/inner_loop_step.hpp"
 #include "gimbal/plant/integrator.hpp"
+#include "gimbal/scenario/firmware_inputs.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
 #include "gimbal/scenario/sensors/encoder_model.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
@@ -23,13 +25,7 @@ namespace gimbal::loop {
 static_assert(sim::kMaxFusionHistorySteps == fw::kMaxHistorySteps,
               "the config's fusion.history_steps range must be the firmware's");
 
-namespace {
-
-/// Simulation seconds to the estimator's ns time base (the same mapping for the step times
-/// and the INS validity times, so that a message valid at a tick is valid at that step).
-std::uint64_t to_ns(double t_s) { return static_cast<std::uint64_t>(std::llround(t_s * 1e9)); }
-
-}  // namespace
+namespace {}  // namespace
 
 std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& config,
                                                       const RunOptions& options) {
@@ -51,22 +47,25 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   sim::InsModel ins(config.sensors.ins, sc.seed);
   sim::EncoderModel encoders(config.sensors.encoders, sc.seed);
 
-  // Firmware side: controller and estimator.
-  ctl::Stabilizer stabilizer;
-  if (stabilizer.configure(config.controller, ctl::linearize_at_paper_point(config.plant)) !=
-      ctl::StabilizerStatus::kOk) {
+  // Firmware side: the inner-loop step and the estimator step, as the firmware runs them.
+  const std::uint64_t T_ns = sim::to_ns(T);
+  auto loop = std::make_unique<fw::InnerLoopStep>();
+  if (!loop->configure({.controller = config.controller,
+                        .model = ctl::linearize_at_paper_point(config.plant),
+                        .guidance = {},
+                        .joint_rate_cutoff_hz = ctl::kJointRateCutoff_hz,
+                        .sample_rate_hz = 1.0 / T})) {
     return std::unexpected("controller: configuration refused (rate, gains, limits or model)");
   }
   fw::FusionConfig fusion_config;
   fusion_config.latency_compensation = config.fusion.latency_compensation;
   fusion_config.history_steps = config.fusion.history_steps;
-  fusion_config.step_period_ns = to_ns(T * steps_per_est);
-  fw::FusionEstimator fusion;
-  if (!fusion.configure(config.estimator, fusion_config)) {
+  fusion_config.step_period_ns = sim::to_ns(T * steps_per_est);
+  auto estimator = std::make_unique<fw::EstimatorStep>();
+  if (!estimator->configure({.ekf = config.estimator, .fusion = fusion_config})) {
     return std::unexpected("estimator: configuration refused");
   }
-  const est::AttitudeBiasEkf& ekf = fusion.ekf();
-  ctl::JointRateFilter joint_rates(ctl::kJointRateCutoff_hz, 1.0 / T);
+  const est::AttitudeBiasEkf& ekf = estimator->ekf();
 
   plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
                            sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};
@@ -84,11 +83,10 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   double last_nis = 0.0;
 
   std::optional<sim::InsSample> latest_ins;
-  // Messages received since the last estimator tick, fused (in arrival order) after its
+  // Attitudes received since the last estimator tick, fused (in arrival order) after its
   // propagation; more than one only when the INS is faster than the estimator.
-  std::vector<sim::InsSample> pending_ins;
+  std::vector<fw::InsFix> pending_ins;
   pending_ins.reserve(8);
-  est::Vec3 increment = est::Vec3::Zero();
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
 
   for (std::uint64_t k = 0; k <= total_steps; ++k) {
@@ -103,34 +101,31 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     bool aligned_now = false;
     if (auto msg = ins.poll(t, motion)) {
       latest_ins = *msg;
-      if (!fusion.aligned()) {
-        if (fusion.align(to_ns(t), {msg->roll_rad, msg->pitch_rad, msg->yaw_rad}, enc) !=
-            est::EkfStatus::kOk) {
+      const fw::InsFix fix = sim::fix_of(*msg);
+      if (!estimator->fusion().aligned()) {
+        if (estimator->align_now(sim::to_ns(t), fix, enc) != est::EkfStatus::kOk) {
           return std::unexpected(diverged(t, "the first attitude measurement"));
         }
-        increment.setZero();
         aligned_now = true;
       } else {
-        pending_ins.push_back(*msg);
+        pending_ins.push_back(fix);
       }
     }
 
     // 2. Estimator tick: propagate over [t_k - T_est, t_k), then fuse what arrived by t_k,
     //    each message at its validity time (fusion.latency_compensation) or at t_k.
-    if (k > 0 && k % static_cast<std::uint64_t>(steps_per_est) == 0 && fusion.aligned() &&
-        !aligned_now) {
-      if (fusion.propagate(to_ns(t), {increment, T * steps_per_est, enc.theta_m_rad}, enc) !=
-          est::EkfStatus::kOk) {
+    if (k > 0 && k % static_cast<std::uint64_t>(steps_per_est) == 0 &&
+        estimator->fusion().aligned() && !aligned_now) {
+      const est::RateIncrement inc = estimator->take_increment(enc.theta_m_rad);
+      const fw::EstimatorStepResult r =
+          estimator->step(sim::to_ns(t), inc, {.encoders = enc}, pending_ins, nullptr);
+      if (r.propagate_status != est::EkfStatus::kOk) {
         return std::unexpected(diverged(t, "the estimator's rate increment"));
       }
-      increment.setZero();
-      for (const sim::InsSample& m : pending_ins) {
-        const fw::FuseOutcome r =
-            fusion.fuse(to_ns(m.validity_time_s), {m.roll_rad, m.pitch_rad, m.yaw_rad});
-        if (r.verdict == fw::FuseVerdict::kFused || r.verdict == fw::FuseVerdict::kGated) {
-          (r.verdict == fw::FuseVerdict::kFused ? s.updates_accepted : s.updates_rejected) += 1;
-          last_nis = r.update.nis;
-        }
+      s.updates_accepted += r.fused;
+      s.updates_rejected += r.gated;
+      if (r.fused + r.gated > 0) {
+        last_nis = r.nis_last_decided;
       }
       pending_ins.clear();
       if (!ekf.C_n_m().allFinite() || !ekf.covariance().allFinite()) {
@@ -138,12 +133,13 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
       }
     }
 
-    // 3. DTG, eq. (4) with the latest INS p, q, and the raw increment for the estimator.
+    // 3. DTG, and the inner-loop step: eq. (4) with the latest INS p, q, the raw increment,
+    //    the bias correction, the joint rates, guidance (STABILIZE: zero inertial rate) and
+    //    the stabilizer.
     const sim::DtgReading gyro = dtg.measure(kin.w_m_0_m_rad_s);
-    const est::Vec3 w_ins = latest_ins ? latest_ins->w_b_0_b_rad_s : est::Vec3::Zero();
-    const double p_m = est::roll_rate_from_kinematics(w_ins.x(), w_ins.y(), gyro.r_m_rad_s, enc);
-    const est::Vec3 raw(p_m, gyro.q_m_rad_s, gyro.r_m_rad_s);
-    increment += raw * T;
+    const fw::InnerLoopInput in =
+        sim::inner_input(T_ns, t, gyro, enc, latest_ins, sc.bias_estimation);
+    const ctl::StabilizerOutput u = loop->step(in, *estimator).torque;
 
     // Truth figures at t_k.
     const Eigen::Matrix3d c_0_n = motion.C_0_n(t);
@@ -151,10 +147,6 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     const TruthAt truth{t, c_0_n, ms, joints_true, b_true};
     figures.observe(truth, ekf);
 
-    // 4. Stabilizer on the corrected rates.
-    const est::Vec3 w_loop = sc.bias_estimation ? ekf.corrected_rate(raw, enc.theta_m_rad) : raw;
-    const ctl::JointRateEstimate jr = joint_rates.step(enc.psi_m_rad, enc.theta_m_rad);
-    const ctl::StabilizerOutput u = stabilizer.step(stabilizer_input(w_loop, enc, jr));
     if (u.status != ctl::StabilizerStatus::kOk) {
       return std::unexpected(diverged(t, "the stabilizer input"));
     }

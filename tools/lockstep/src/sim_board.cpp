@@ -88,7 +88,7 @@ std::expected<std::unique_ptr<SimBoard>, std::string> SimBoard::create(const sim
 
 SimBoard::EncoderSetup SimBoard::encoder_setup(const std::array<double, 3>& angles0_rad) {
   // Encoders without index, each disk mounted so that the start angle is a cell centre; the
-  // driver's offset is that cell's lower boundary (as run_closed_loop_through_drivers).
+  // driver's offset is that cell's lower boundary.
   const double count_rad = 2.0 * std::numbers::pi / (4.0 * kEncoderLines);
   EncoderSetup s;
   for (std::size_t i = 0; i < enc::kEncoderCount; ++i) {

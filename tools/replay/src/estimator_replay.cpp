@@ -11,8 +11,9 @@
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
-#include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
+#include "gimbal/firmware/ins/ins_input.hpp"
 
 namespace gimbal::replay {
 
@@ -36,20 +37,16 @@ struct StepGroup {
   [[nodiscard]] bool complete() const { return have_dtg && have_enc && have_time && have_ins; }
 };
 
-bool ins_usable(const can::InsSample& s) {
-  return s.attitude_valid && s.heading_valid && s.time_synced;
-}
-
 class Replayer {
  public:
   Replayer(const fw::FirmwareConfig& config, EstimatorReplayResult& out)
       : config_(config),
         out_(out),
         ins_rx_(config.can_rx),
-        est_(std::make_unique<fw::FusionEstimator>()) {}
+        est_(std::make_unique<fw::EstimatorStep>()) {}
 
   std::expected<void, std::string> configure() {
-    if (!est_->configure(config_.estimator, config_.fusion)) {
+    if (!est_->configure({.ekf = config_.estimator, .fusion = config_.fusion})) {
       return std::unexpected("the estimator refused the config's EKF or fusion settings");
     }
     if (!health_.configure(config_.health)) {
@@ -72,8 +69,10 @@ class Replayer {
         ++out_.ins_samples;
         latest_ins_ = s;
         have_ins_ = true;
-        if (ins_usable(s)) {
-          pending_.push_back(s);
+        if (fw::InsInput::usable(s)) {
+          pending_.push_back({.attitude = {s.roll_rad, s.pitch_rad, s.heading_rad},
+                              .validity_ns = s.validity_time_us * 1000U,
+                              .rx_ns = s.rx_time_us * 1000U});
         } else {
           ++out_.ins_unusable;
         }
@@ -111,7 +110,7 @@ class Replayer {
     }
     out_.input.ins_rx = ins_rx_.counters();
     out_.input.host_rx = host_rx_.counters();
-    const fw::FusionCounters& c = est_->counters();
+    const fw::FusionCounters& c = est_->fusion().counters();
     out_.fused = c.fused;
     out_.gated = c.gated;
     out_.too_old = c.too_old;
@@ -214,90 +213,65 @@ class Replayer {
     have_step_ = true;
     last_step_us_ = step_us;
     const std::uint64_t step_ns = step_us * 1000U;
-    // Propagate over the time that passed, the lost steps' too (docs/tools/replay.md, "Lost
-    // steps"): eq. (4) rebuilds their roll rate as this step's, and their DTG increments are
-    // taken as the bias the loop held (it holds the bias-corrected rate at zero).
-    const double dt_s = step_dt_s + lost_s;
     const est::JointAngles enc = continuous(g.enc);
     if (std::abs(enc.theta_m_rad) > config_.controller.max_elevation_rad &&
         out_.beyond_elevation_limit++ == 0) {
       out_.beyond_elevation_first_line = g.line;
     }
 
-    std::uint32_t fused = 0;
-    std::uint32_t gated = 0;
-    double nis = 0.0;
-    if (align_requested_ || !est_->aligned()) {
-      if (!pending_.empty()) {
-        const can::InsSample& s = pending_.back();
-        if (est_->align(step_ns, {s.roll_rad, s.pitch_rad, s.heading_rad}, enc) ==
-            est::EkfStatus::kOk) {
-          align_requested_ = false;
-          ++out_.aligns;
-          fused = 1;
-        }
-      }
-    } else {
-      const double r_m = step_dt_s > 0.0 ? g.dtg.dtheta_r_rad / step_dt_s : 0.0;
-      const bool fresh =
-          have_ins_ && latest_ins_.rates_valid && step_us >= latest_ins_.rx_time_us &&
-          (step_us - latest_ins_.rx_time_us) * 1000U <= config_.health.ins_timeout_ns;
-      const double p = fresh ? latest_ins_.p_rad_s : 0.0;
-      const double q = fresh ? latest_ins_.q_rad_s : 0.0;
-      const double p_m = est::roll_rate_from_kinematics(p, q, r_m, enc);
-      // Over lost steps: eq. (4)'s roll rate is held from this step's INS for as long as the
-      // firmware holds INS rates fresh (health.ins_timeout_ns); past that, as in an INS
-      // silence, without p, q and with the outage noise. The DTG axes: the bias the loop held.
-      const double hold_s =
-          fresh ? std::min(lost_s, static_cast<double>(config_.health.ins_timeout_ns) * 1e-9) : 0.0;
-      const double blind_s = dt_s - step_dt_s - hold_s;
-      const double p_m_blind = est::roll_rate_from_kinematics(0.0, 0.0, r_m, enc);
-      const est::Vec3 held =
-          est_->ekf().coupling(enc.theta_m_rad) * est_->ekf().bias_rad_s() * lost_s;
-      est::RateIncrement inc{
-          est::Vec3(lost_s > 0.0 ? p_m * (step_dt_s + hold_s) + p_m_blind * blind_s : p_m * dt_s,
-                    g.dtg.dtheta_q_rad + held.y(), g.dtg.dtheta_r_rad + held.z()),
-          dt_s, enc.theta_m_rad};
-      if (!fresh) {
-        inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s;
-      } else if (blind_s > 0.0) {
-        inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s * blind_s / dt_s;
-      }
-      const est::EkfStatus st = est_->propagate(step_ns, inc, enc);
-      if (st != est::EkfStatus::kOk) {
-        align_requested_ = true;  // as the firmware does (firmware/app: estimator_task)
-        if (st == est::EkfStatus::kSingularGeometry && out_.singular_steps++ == 0) {
-          out_.singular_first_line = g.line;
-        }
-      }
-      for (const can::InsSample& s : pending_) {
-        const fw::FuseOutcome r =
-            est_->fuse(s.validity_time_us * 1000U, {s.roll_rad, s.pitch_rad, s.heading_rad});
-        const bool ok = r.verdict == fw::FuseVerdict::kFused;
-        fused += ok ? 1U : 0U;
-        gated += r.verdict == fw::FuseVerdict::kGated ? 1U : 0U;
-        if (ok || r.verdict == fw::FuseVerdict::kGated) {
-          nis = r.update.nis;
-        }
-        // The firmware's divergence rule (HealthConfig::divergence_consecutive gated or
-        // high-NIS fusions in a row, a sick covariance): re-align from the next INS sample.
-        const est::AttitudeBiasEkf& ekf = est_->ekf();
-        health_.on_estimator({.now_ns = step_ns,
-                              .fused = ok,
-                              .gated = r.verdict == fw::FuseVerdict::kGated,
-                              .nis = r.update.nis,
-                              .covariance_healthy = ekf.covariance_healthy(),
-                              .attitude_sigma_rad = ekf.attitude_sigma_rad()});
-        if (health_.reactions().estimator_realign) {
-          align_requested_ = true;
-          ++out_.divergence_realigns;
-          break;
-        }
-      }
+    // The firmware's own estimator step, on the increment the firmware propagated (rebuilt
+    // from the recorded frames; ALIGN does not need one) and the health monitor's divergence
+    // rule.
+    est::RateIncrement inc;
+    if (est_->aligned()) {
+      inc = recorded_increment(g, step_us, step_dt_s, lost_s, enc);
     }
+    const fw::EstimatorStepResult r =
+        est_->step(step_ns, inc, {.encoders = enc}, pending_, &health_);
+    if (r.propagated && r.propagate_status == est::EkfStatus::kSingularGeometry &&
+        out_.singular_steps++ == 0) {
+      out_.singular_first_line = g.line;
+    }
+    out_.aligns += r.aligned ? 1U : 0U;
+    out_.divergence_realigns += r.divergence_realign ? 1U : 0U;
+    const std::uint32_t fused = r.aligned ? 1U : r.fused;
     pending_.clear();
     ((fused > 0) == g.ins.ins_fused ? out_.fused_agree : out_.fused_disagree) += 1;
-    record(step_us, fused, gated, nis, g.ins.ins_fused);
+    record(step_us, fused, r.gated, r.nis_last_decided, g.ins.ins_fused);
+  }
+
+  /// The step's increment from its GMB_EstDtg frame, over the time that passed, the lost steps'
+  /// too (docs/tools/replay.md, "Lost steps"): eq. (4) rebuilds their roll rate as this step's,
+  /// and their DTG increments are taken as the bias the loop held (it holds the bias-corrected
+  /// rate at zero).
+  est::RateIncrement recorded_increment(const StepGroup& g, std::uint64_t step_us, double step_dt_s,
+                                        double lost_s, const est::JointAngles& enc) const {
+    const double dt_s = step_dt_s + lost_s;
+    const double r_m = step_dt_s > 0.0 ? g.dtg.dtheta_r_rad / step_dt_s : 0.0;
+    const bool fresh = have_ins_ && latest_ins_.rates_valid && step_us >= latest_ins_.rx_time_us &&
+                       (step_us - latest_ins_.rx_time_us) * 1000U <= config_.health.ins_timeout_ns;
+    const double p = fresh ? latest_ins_.p_rad_s : 0.0;
+    const double q = fresh ? latest_ins_.q_rad_s : 0.0;
+    const double p_m = est::roll_rate_from_kinematics(p, q, r_m, enc);
+    // Over lost steps: eq. (4)'s roll rate is held from this step's INS for as long as the
+    // firmware holds INS rates fresh (health.ins_timeout_ns); past that, as in an INS
+    // silence, without p, q and with the outage noise. The DTG axes: the bias the loop held.
+    const double hold_s =
+        fresh ? std::min(lost_s, static_cast<double>(config_.health.ins_timeout_ns) * 1e-9) : 0.0;
+    const double blind_s = dt_s - step_dt_s - hold_s;
+    const double p_m_blind = est::roll_rate_from_kinematics(0.0, 0.0, r_m, enc);
+    const est::Vec3 held =
+        est_->ekf().coupling(enc.theta_m_rad) * est_->ekf().bias_rad_s() * lost_s;
+    est::RateIncrement inc{
+        est::Vec3(lost_s > 0.0 ? p_m * (step_dt_s + hold_s) + p_m_blind * blind_s : p_m * dt_s,
+                  g.dtg.dtheta_q_rad + held.y(), g.dtg.dtheta_r_rad + held.z()),
+        dt_s, enc.theta_m_rad};
+    if (!fresh) {
+      inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s;
+    } else if (blind_s > 0.0) {
+      inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s * blind_s / dt_s;
+    }
+    return inc;
   }
 
   void record(std::uint64_t step_us, std::uint32_t fused, std::uint32_t gated, double nis,
@@ -306,7 +280,7 @@ class Replayer {
     StateRecord r;
     r.t_s = static_cast<double>(step_us - first_step_us_) * 1e-6;
     r.step_time_us = step_us;
-    r.aligned = est_->aligned() && !align_requested_;
+    r.aligned = est_->aligned();
     if (r.aligned) {
       const est::Vec3 e = est::euler_from_C_n_b(ekf.C_n_m()) / kDeg;
       r.roll_deg = e.x();
@@ -352,15 +326,14 @@ class Replayer {
   can::GimbalReceiver ins_rx_;
   can::HostReceiver host_rx_;
   can::InsSampleAssembler assembler_;
-  std::unique_ptr<fw::FusionEstimator> est_;
-  std::vector<can::InsSample> pending_;
+  std::unique_ptr<fw::EstimatorStep> est_;
+  std::vector<fw::InsFix> pending_;
   can::InsSample latest_ins_{};
   bool have_ins_ = false;
   StepGroup group_;
   est::JointAngles enc_{};
   bool have_enc_ = false;
   bool have_step_ = false;
-  bool align_requested_ = false;
   fw::HealthMonitor health_;  ///< its estimator rules only: on_estimator() as the firmware calls it
   std::uint64_t last_step_us_ = 0;
   std::uint64_t first_step_us_ = 0;

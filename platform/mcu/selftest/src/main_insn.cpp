@@ -4,7 +4,7 @@
 // board's, under qemu user-mode emulation with tools/insn-count/insn_marks.c loaded: every
 // call to a gimbal_insn_mark_* function below is one translated block, and the plugin counts
 // the guest instructions executed between a begin mark and the end mark.
-//   - the sections of a 5-s run (FusionEstimator::propagate, ::fuse, the inner step): every
+//   - the sections of a 5-s run (EstimatorStep::step, InnerLoopStep::step): every
 //     call of the run, as the image's SysTick probe times them;
 //   - the bare EKF (AttitudeBiasEkf::propagate, ::update) on a copy of the final filter, 200
 //     calls each, as the image does;
@@ -23,8 +23,7 @@
 // and no_icf), C names so that the plugin finds them in the symbol table.
 #define GIMBAL_INSN_MARK(name) \
   extern "C" __attribute__((noipa)) void name() { asm volatile(""); }
-GIMBAL_INSN_MARK(gimbal_insn_mark_begin__fusion_propagate)
-GIMBAL_INSN_MARK(gimbal_insn_mark_begin__fusion_fuse)
+GIMBAL_INSN_MARK(gimbal_insn_mark_begin__estimator_step)
 GIMBAL_INSN_MARK(gimbal_insn_mark_begin__inner_step)
 GIMBAL_INSN_MARK(gimbal_insn_mark_begin__ekf_propagate)
 GIMBAL_INSN_MARK(gimbal_insn_mark_begin__ekf_update)
@@ -50,11 +49,8 @@ class MarkProbe final : public st::SectionProbe {
       return;
     }
     switch (s) {
-      case st::Section::kPropagate:
-        gimbal_insn_mark_begin__fusion_propagate();
-        break;
-      case st::Section::kFuse:
-        gimbal_insn_mark_begin__fusion_fuse();
+      case st::Section::kEstimatorStep:
+        gimbal_insn_mark_begin__estimator_step();
         break;
       case st::Section::kInnerStep:
         gimbal_insn_mark_begin__inner_step();

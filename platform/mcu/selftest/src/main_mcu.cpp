@@ -160,12 +160,12 @@ extern "C" int gimbal_mcu_main() {
   put("core_clock_hz", kCoreClockHz);
   put_d("calibration_insn_for_200000", ticks_to_insn(static_cast<double>(calib_ticks)));
   put_d("run_insn", ticks_to_insn(static_cast<double>(run_ticks)));
-  put_section("fusion_propagate (FusionEstimator::propagate: EKF propagate + history)",
-              probe.stats(st::Section::kPropagate), overhead);
-  put_section("fusion_fuse (FusionEstimator::fuse: EKF update at the validity time)",
-              probe.stats(st::Section::kFuse), overhead);
-  put_section("inner_step (eq. 4, bias correction, joint rates, Stabilizer::step)",
-              probe.stats(st::Section::kInnerStep), overhead);
+  put_section("estimator_step (EstimatorStep::step: EKF propagate + history, INS fusions)",
+              probe.stats(st::Section::kEstimatorStep), overhead);
+  put_section(
+      "inner_step (InnerLoopStep::step: eq. 4, bias correction, joint rates, guidance, "
+      "Stabilizer::step)",
+      probe.stats(st::Section::kInnerStep), overhead);
   put_d("ekf_propagate_insn_per_call", ticks_to_insn(t_prop));
   put("ekf_propagate_stack_bytes", stack_prop);
   put_d("ekf_update_insn_per_call", ticks_to_insn(t_upd));

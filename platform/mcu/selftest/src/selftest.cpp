@@ -4,11 +4,13 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/plant/integrator.hpp"
+#include "gimbal/scenario/firmware_inputs.hpp"
 
 namespace gimbal::selftest {
 
@@ -17,9 +19,6 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kRadSToDegH = kRadToDeg * 3600.0;
 constexpr std::size_t kMaxPendingIns = 8;
-
-/// Simulation seconds to the estimator's ns time base (as tools/closed_loop does).
-std::uint64_t to_ns(double t_s) { return static_cast<std::uint64_t>(std::llround(t_s * 1e9)); }
 
 struct AzEl {
   double az_rad;
@@ -31,7 +30,7 @@ AzEl az_el_of(const Eigen::Vector3d& d) {
 
 fw::FusionConfig fusion_config(const SelftestConfig& c) {
   fw::FusionConfig f;
-  f.step_period_ns = to_ns(1.0 / c.estimator_rate_hz);
+  f.step_period_ns = sim::to_ns(1.0 / c.estimator_rate_hz);
   return f;
 }
 
@@ -64,17 +63,18 @@ ClosedLoopSelftest::ClosedLoopSelftest(const SelftestConfig& config)
       dyn_(ctl::GimbalParams{}),
       dtg_(sim::DtgConfig{}, 1.0 / config.inner_rate_hz, config.seed),
       ins_(sim::InsConfig{}, config.seed),
-      encoders_(sim::EncoderConfig{}, config.seed),
-      joint_rates_(ctl::kJointRateCutoff_hz, config.inner_rate_hz) {
-  ctl::StabilizerConfig sc;
-  sc.rate_hz = config_.inner_rate_hz;
-  if (stabilizer_.configure(sc, ctl::linearize_at_paper_point(dyn_.params())) !=
-      ctl::StabilizerStatus::kOk) {
+      encoders_(sim::EncoderConfig{}, config.seed) {
+  fw::InnerLoopConfig lc;
+  lc.controller.rate_hz = config_.inner_rate_hz;
+  lc.model = ctl::linearize_at_paper_point(dyn_.params());
+  lc.sample_rate_hz = config_.inner_rate_hz;
+  if (!loop_.configure(lc)) {
     setup_failure_ = "the stabilizer refused its config";
   }
-  est::EkfConfig ec;
-  ec.rate_hz = config_.estimator_rate_hz;
-  if (!fusion_.configure(ec, fusion_config(config_))) {
+  fw::EstimatorStepConfig ec;
+  ec.ekf.rate_hz = config_.estimator_rate_hz;
+  ec.fusion = fusion_config(config_);
+  if (!estimator_.configure(ec)) {
     setup_failure_ = "the estimator refused its config";
   }
 }
@@ -89,14 +89,14 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
   const auto steps_per_est =
       static_cast<std::uint64_t>(std::llround(config_.inner_rate_hz / config_.estimator_rate_hz));
   const auto total_steps = static_cast<std::uint64_t>(std::llround(config_.duration_s / T));
-  const est::AttitudeBiasEkf& ekf = fusion_.ekf();
+  const est::AttitudeBiasEkf& ekf = estimator_.ekf();
+  const std::uint64_t T_ns = sim::to_ns(T);
   auto base_at = [this](double t_s) { return sim::base_motion(motion_.sample(t_s)); };
 
   plant::GimbalState state{};
   std::optional<sim::InsSample> latest_ins;
-  std::array<sim::InsSample, kMaxPendingIns> pending{};
+  std::array<fw::InsFix, kMaxPendingIns> pending{};
   std::size_t n_pending = 0;
-  est::Vec3 increment = est::Vec3::Zero();
 
   Eigen::Vector3d los_start = Eigen::Vector3d::UnitX();
   AzEl start_ae{0.0, 0.0};
@@ -127,39 +127,33 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
       ++s.ins_messages;
       latest_ins = *msg;
       last_z_ = {msg->roll_rad, msg->pitch_rad, msg->yaw_rad, enc};
-      if (!fusion_.aligned()) {
-        if (fusion_.align(to_ns(t), {msg->roll_rad, msg->pitch_rad, msg->yaw_rad}, enc) !=
-            est::EkfStatus::kOk) {
+      const fw::InsFix fix = sim::fix_of(*msg);
+      if (!estimator_.fusion().aligned()) {
+        if (estimator_.align_now(sim::to_ns(t), fix, enc) != est::EkfStatus::kOk) {
           return fail("the first attitude measurement was refused");
         }
-        increment.setZero();
         aligned_now = true;
       } else if (n_pending < kMaxPendingIns) {
-        pending[n_pending++] = *msg;
+        pending[n_pending++] = fix;
       }
     }
 
     // 2. Estimator tick: propagate over [t_k - T_est, t_k), then fuse what arrived by t_k.
-    if (k > 0 && k % steps_per_est == 0 && fusion_.aligned() && !aligned_now) {
-      last_inc_ = {increment, T * static_cast<double>(steps_per_est), enc.theta_m_rad};
+    if (k > 0 && k % steps_per_est == 0 && estimator_.fusion().aligned() && !aligned_now) {
+      last_inc_ = estimator_.take_increment(enc.theta_m_rad);
+      fw::EstimatorStepResult r;
       {
-        const ScopedSection timed(probe, Section::kPropagate);
-        if (fusion_.propagate(to_ns(t), last_inc_, enc) != est::EkfStatus::kOk) {
-          return fail("the estimator refused its rate increment");
-        }
+        const ScopedSection timed(probe, Section::kEstimatorStep);
+        r = estimator_.step(sim::to_ns(t), last_inc_, {.encoders = enc},
+                            std::span<const fw::InsFix>(pending.data(), n_pending), nullptr);
       }
-      increment.setZero();
-      for (std::size_t i = 0; i < n_pending; ++i) {
-        const sim::InsSample& m = pending[i];
-        fw::FuseOutcome r;
-        {
-          const ScopedSection timed(probe, Section::kFuse);
-          r = fusion_.fuse(to_ns(m.validity_time_s), {m.roll_rad, m.pitch_rad, m.yaw_rad});
-        }
-        if (r.verdict == fw::FuseVerdict::kFused || r.verdict == fw::FuseVerdict::kGated) {
-          (r.verdict == fw::FuseVerdict::kFused ? s.updates_accepted : s.updates_rejected) += 1;
-          s.last_nis = r.update.nis;
-        }
+      if (r.propagate_status != est::EkfStatus::kOk) {
+        return fail("the estimator refused its rate increment");
+      }
+      s.updates_accepted += r.fused;
+      s.updates_rejected += r.gated;
+      if (r.fused + r.gated > 0) {
+        s.last_nis = r.nis_last_decided;
       }
       n_pending = 0;
       if (!ekf.C_n_m().allFinite() || !ekf.covariance().allFinite()) {
@@ -167,27 +161,15 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
       }
     }
 
-    // 3.-4. The inner step of the core: DTG, eq. (4) with the latest INS p, q, the raw
-    //       increment, the bias correction, the joint rates and the stabilizer.
+    // 3.-4. The inner-loop step of the core: eq. (4) with the latest INS p, q, the raw
+    //       increment, the bias correction, the joint rates, guidance and the stabilizer.
     const sim::DtgReading gyro = dtg_.measure(kin.w_m_0_m_rad_s);
+    const fw::InnerLoopInput in =
+        sim::inner_input(T_ns, t, gyro, enc, latest_ins, config_.bias_estimation);
     ctl::StabilizerOutput u;
     {
       const ScopedSection timed(probe, Section::kInnerStep);
-      const est::Vec3 w_ins = latest_ins ? latest_ins->w_b_0_b_rad_s : est::Vec3::Zero();
-      const double p_m = est::roll_rate_from_kinematics(w_ins.x(), w_ins.y(), gyro.r_m_rad_s, enc);
-      const est::Vec3 raw(p_m, gyro.q_m_rad_s, gyro.r_m_rad_s);
-      increment += raw * T;
-      const est::Vec3 w_loop =
-          config_.bias_estimation ? ekf.corrected_rate(raw, enc.theta_m_rad) : raw;
-      const ctl::JointRateEstimate jr = joint_rates_.step(enc.psi_m_rad, enc.theta_m_rad);
-      ctl::StabilizerInput in;
-      in.q_m_rad_s = w_loop.y();
-      in.r_m_rad_s = w_loop.z();
-      in.psi_m_rad = enc.psi_m_rad;
-      in.theta_m_rad = enc.theta_m_rad;
-      in.psi_m_rate_rad_s = jr.psi_m_rad_s;
-      in.theta_m_rate_rad_s = jr.theta_m_rad_s;
-      u = stabilizer_.step(in);
+      u = loop_.step(in, estimator_).torque;
     }
     if (u.status != ctl::StabilizerStatus::kOk) {
       return fail("the stabilizer refused its input");
@@ -208,7 +190,7 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
     s.los_drift_total_deg = std::atan2(los_start.cross(los).norm(), los_start.dot(los)) * kRadToDeg;
     s.los_drift_max_deg = std::max(s.los_drift_max_deg, s.los_drift_total_deg);
     const Eigen::Vector2d b_true = dtg_.true_bias_rad_s();
-    if (fusion_.aligned() && t >= window_start_s) {
+    if (estimator_.fusion().aligned() && t >= window_start_s) {
       const double ey = (ekf.bias_rad_s().y() - b_true.x()) * kRadSToDegH;
       const double ez = (ekf.bias_rad_s().z() - b_true.y()) * kRadSToDegH;
       err_sq_y += ey * ey;

@@ -6,14 +6,16 @@
 // Timing of one inner step k (t_k = k / inner_rate):
 //   1. read the encoders at t_k; take the INS message received at t_k, if any (the first one
 //      aligns the filter: ALIGN);
-//   2. at an estimator tick (k multiple of inner/estimator), propagate the EKF with the raw
-//      increments accumulated over [t_k - T_est, t_k), then fuse the INS message received by
-//      t_k with the encoder angles read at t_k;
-//   3. sample the DTG (true w_m_0_m of the plant at t_k), rebuild p_m (eq. 4) from the latest
-//      INS p, q, and accumulate the raw increment;
-//   4. stabilizer step with the bias-corrected q_m, r_m (raw ones when bias estimation is off);
-//   5. integrate the plant from t_k to t_k+1 (RK4, plant_substeps steps, torque held).
-// driver_loop.hpp runs the same loop with every input read through the drivers.
+//   2. at an estimator tick (k multiple of inner/estimator), the firmware's estimator step
+//      (fw::EstimatorStep): propagate the EKF with the raw increments accumulated over
+//      [t_k - T_est, t_k), then fuse the INS messages received by t_k;
+//   3. sample the DTG (true w_m_0_m of the plant at t_k) and take the firmware's inner-loop
+//      step (fw::InnerLoopStep): p_m (eq. 4) from the latest INS p, q, the raw increment, the
+//      bias-corrected q_m, r_m (raw ones when bias estimation is off), guidance (STABILIZE)
+//      and the stabilizer;
+//   4. integrate the plant from t_k to t_k+1 (RK4, plant_substeps steps, torque held).
+// The same steps run through the real drivers and the firmware's scheduler on the lock-step
+// board (tools/lockstep/firmware_loop.hpp).
 // Host-only (tools/): it allocates the output series and reads a wall clock for wall_s.
 #pragma once
 

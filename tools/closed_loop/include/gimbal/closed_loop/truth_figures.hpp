@@ -1,5 +1,6 @@
 // The truth side of a closed-loop run, shared by both runners (closed_loop.hpp, with the
-// sensor models read directly, and driver_loop.hpp, through the drivers): sight-line drift in
+// sensor models read directly, and tools/lockstep's firmware_loop.hpp, through the firmware on
+// the simulated board): sight-line drift in
 // inertial space, jitter above 5 Hz and the base tones' amplitudes, the bias error's RMS and
 // convergence, torque RMS, the estimator's largest attitude error, the elevation joint's
 // largest angle and when it reached 90 deg; and the decimated series record. Host-only.

@@ -3,7 +3,7 @@
 // the INS on a simulated CAN wire), faster than real time and deterministic for a seed.
 //
 //   SimTickWaiter.wait_until(t_k) -> SimBoard.advance_to(t_k) -> the firmware's due tasks at t_k
-//   -> the truth figures at t_k (the same TruthFigures as the other two runners)
+//   -> the truth figures at t_k (the same TruthFigures as run_closed_loop)
 //
 // The firmware boots (BOOT: the DTG's start-up, the encoders) with the world held; the tick at
 // which it first enables the amplifiers (ALIGN) is scenario t = 0; the first INS message then

@@ -19,7 +19,7 @@
 // - real time (gimbal-fw --platform sim): start_scenario() is called before the first tick
 //   with the agreed epoch, and the world runs from then on at scenario t = clock - epoch
 //   (negative before the epoch: the motion is analytic).
-// Per step (as run_closed_loop_through_drivers): the plant from the last time to t with the
+// Per step: the plant from the last time to t with the
 // torque the amplifiers apply (the joints resting on the gimbal's mechanical stops, elevation
 // -20..+60 deg and azimuth +-170 deg as fw::ModeConfig names them, if they get there), then the DTG
 // over the step with the trapezoid of w_m_0_m, the encoder edges up to t, and the INS message due

@@ -81,6 +81,14 @@ struct DtgHealth {
   std::uint32_t timeouts = 0;            ///< self-test or start did not end in time
   std::uint32_t resets = 0;              ///< times the driver went back to reset after a fault
   std::uint32_t consecutive_faults = 0;  ///< current run of rejected frames
+
+  /// The frames and samples rejected for a fault (frame-level and sample-level counts): what
+  /// the health monitor watches grow.
+  [[nodiscard]] std::uint64_t rejected_total() const {
+    return static_cast<std::uint64_t>(bus_errors) + all_zero_frames + all_one_frames + crc_errors +
+           marker_errors + repeated_samples + not_ready + over_range + temperature_faults +
+           self_test_failures + config_mismatches;
+  }
 };
 
 struct DtgSample {

@@ -39,6 +39,8 @@ namespace gimbal::drivers::encoder {
 
 struct EncoderReading {
   double angle_rad = 0.0;  ///< [-pi, pi), centre of the count cell
+  /// The same angle continuous over revolutions (from the running count, never wrapped).
+  double continuous_angle_rad = 0.0;
   double rate_rad_s = 0.0;
   std::uint32_t count = 0;  ///< within the revolution, [0, counts_per_rev)
   bool index_seen = false;
@@ -48,6 +50,8 @@ struct EncoderReading {
   bool fault_since_index = false;
   bool referenced = false;
   std::uint32_t uncertainty_counts = 0;
+  /// uncertainty_counts as an angle; +inf when a count was lost (kCountLost).
+  double uncertainty_rad = 0.0;
 };
 
 struct DriverCounters {
@@ -79,6 +83,10 @@ class EncoderDriver {
     return channels_[static_cast<std::size_t>(joint)].counters();
   }
   [[nodiscard]] const DriverCounters& counters() const { return counters_; }
+  /// Every fault the driver and its channels counted (lost or unknown events, read errors,
+  /// truncated polls, re-initializations; illegal transitions, rejected or mismatched index
+  /// pulses, storms, count faults): what the health monitor watches grow.
+  [[nodiscard]] std::uint64_t fault_total() const;
   [[nodiscard]] const QuadratureChannel& channel(Joint joint) const {
     return channels_[static_cast<std::size_t>(joint)];
   }

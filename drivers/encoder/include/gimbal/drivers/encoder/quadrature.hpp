@@ -74,6 +74,16 @@ inline constexpr std::array<std::array<std::int8_t, 4>, 4> kTransition = {{
                  static_cast<double>(direction) * (static_cast<double>(c) + 0.5) * step_rad);
 }
 
+/// A count to the joint angle, continuous over revolutions (the centre of the count cell).
+[[nodiscard]] inline double counts_to_continuous_angle_rad(std::int64_t count,
+                                                           std::uint32_t counts_per_rev,
+                                                           std::int8_t direction,
+                                                           double offset_rad) {
+  const double step_rad = 2.0 * std::numbers::pi / static_cast<double>(counts_per_rev);
+  return offset_rad +
+         static_cast<double>(direction) * (static_cast<double>(count) + 0.5) * step_rad;
+}
+
 /// Count rate (counts/s) to joint rate.
 [[nodiscard]] inline double counts_to_rate_rad_s(double counts_per_s, std::uint32_t counts_per_rev,
                                                  std::int8_t direction) {

@@ -88,6 +88,8 @@ class QuadratureChannel {
   /// Count within the revolution, [0, counts_per_rev).
   [[nodiscard]] std::uint32_t count() const;
   [[nodiscard]] double angle_rad() const;
+  /// angle_rad() continuous over revolutions.
+  [[nodiscard]] double continuous_angle_rad() const;
   [[nodiscard]] double rate_rad_s() const;
   [[nodiscard]] bool index_seen() const { return index_seen_; }
   [[nodiscard]] bool fault_since_index() const { return fault_since_index_; }

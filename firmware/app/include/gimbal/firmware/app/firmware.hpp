@@ -1,17 +1,20 @@
-// The firmware application: the drivers, the estimator, guidance and the stabilizer wired into
-// four fixed-rate tasks on one scheduler (docs/firmware/app.md).
+// The firmware application: the drivers and the steps of the portable core wired into four
+// fixed-rate tasks on one scheduler (docs/firmware/app.md, docs/architecture.md).
 //
-//   inner     (2 kHz)  CAN drain (bounded) -> commands, INS samples; DTG read; encoders;
-//                      eq. (4); bias correction; guidance; PI with dynamic inversion; torque out;
-//                      fast health (DTG, encoders, saturation); mode step
-//   estimator (200 Hz) align / propagate the increments / fuse each INS sample at its
-//                      validity time; the estimator-input frames (GMB_Est*)
-//   telemetry (50 Hz)  GMB_Tlm* frames: attitude, biases and sigmas, joints, mode, health,
-//                      timing
+//   inner     (2 kHz)  CAN drain (bounded) -> commands, the INS input; DTG read; encoders;
+//                      the inner-loop step (eq. 4, the increment, bias correction, guidance,
+//                      PI with dynamic inversion); torque out; fast health; mode step
+//   estimator (200 Hz) the estimator step (align / propagate the increment / fuse each INS
+//                      attitude at its validity time); the estimator-input frames (GMB_Est*)
+//   telemetry (50 Hz)  the telemetry publisher's GMB_Tlm* frames
 //   health    (10 Hz)  INS silence and validity, CAN errors and bus-off, overruns; reactions
 //                      (SAFE, coast, realign, bus recovery)
 // In one tick the tasks run in that order, so the estimator sees the increment through this
 // tick's DTG sample, and telemetry the estimate of this tick.
+//
+// The steps (InsInput, InnerLoopStep, EstimatorStep, TelemetryPublisher) are the same ones
+// the model-level closed loop, the Cortex-M7 self-test and the replay call; Firmware reads the
+// drivers, wires the steps and applies the mode machine's outputs.
 //
 // Portable: every device comes in through a hal interface, time from the injected clock, no
 // heap (drivers are built in place at start()), no exceptions.
@@ -23,18 +26,20 @@
 #include <optional>
 
 #include "gimbal/control/joint_rate_filter.hpp"
-#include "gimbal/control/stabilizer.hpp"
-#include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/drivers/can/ins_sample.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/drivers/dtg/dtg_driver.hpp"
 #include "gimbal/drivers/encoder/encoder_driver.hpp"
 #include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
+#include "gimbal/firmware/inner_loop/inner_loop_step.hpp"
+#include "gimbal/firmware/ins/ins_input.hpp"
 #include "gimbal/firmware/modes/mode_machine.hpp"
 #include "gimbal/firmware/scheduler/scheduler.hpp"
+#include "gimbal/firmware/telemetry/telemetry_publisher.hpp"
 #include "gimbal/hal/can_bus.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/hal/gpio_edges.hpp"
@@ -133,8 +138,8 @@ class Firmware {
   [[nodiscard]] Mode mode() const { return modes_.mode(); }
   [[nodiscard]] const ModeMachine& modes() const { return modes_; }
   [[nodiscard]] const HealthMonitor& health() const { return health_; }
-  [[nodiscard]] const FusionEstimator& estimator() const { return estimator_; }
-  [[nodiscard]] const Guidance& guidance() const { return guidance_; }
+  [[nodiscard]] const FusionEstimator& estimator() const { return estimator_.fusion(); }
+  [[nodiscard]] const Guidance& guidance() const { return loop_.guidance(); }
   [[nodiscard]] const InnerState& inner() const { return inner_; }
   [[nodiscard]] const FirmwareCounters& counters() const { return counters_; }
   [[nodiscard]] const drivers::can::GimbalReceiver& receiver() const { return receiver_; }
@@ -146,8 +151,8 @@ class Firmware {
   [[nodiscard]] const FirmwareConfig& config() const { return config_; }
   [[nodiscard]] double last_nis() const { return last_nis_; }
   /// The last complete INS sample (valid once counters().ins_samples > 0).
-  [[nodiscard]] const drivers::can::InsSample& latest_ins() const { return latest_ins_; }
-  [[nodiscard]] bool aligned() const { return estimator_.aligned() && !align_requested_; }
+  [[nodiscard]] const drivers::can::InsSample& latest_ins() const { return ins_.latest(); }
+  [[nodiscard]] bool aligned() const { return estimator_.aligned(); }
 
   /// Task indices in the scheduler (registration order).
   static constexpr std::size_t kInnerTask = 0;
@@ -166,24 +171,16 @@ class Firmware {
     Firmware& fw_;
   };
 
-  static constexpr std::size_t kInsQueue = 8;
-
   void read_can();
   void handle_commands(std::uint64_t now_ns);
-  void read_dtg(const TickInfo& tick, std::uint64_t now_ns);
+  void read_dtg(const TickInfo& tick);
   void read_encoders(std::uint64_t now_ns);
-  void run_loop(std::uint64_t now_ns, double dt_s);
+  void run_loop(std::uint64_t now_ns, std::uint64_t periods);
   void apply_mode_outputs();
-  [[nodiscard]] ModeConditions mode_conditions() const;
-  [[nodiscard]] bool ins_usable(const drivers::can::InsSample& s) const;
-  [[nodiscard]] bool ins_fresh(std::uint64_t now_ns) const;
-  /// A frame received at rx_ns is within the INS timeout at now_ns.
-  [[nodiscard]] bool ins_within_timeout(std::uint64_t rx_ns, std::uint64_t now_ns) const;
-  void publish_estimator_inputs(std::uint64_t step_ns, double step_dt_s, bool fused,
-                                std::uint64_t validity_ns, std::uint64_t rx_ns);
-  template <class Msg>
-  void send(const Msg& m);
   void restart_drivers();
+  [[nodiscard]] ModeConditions mode_conditions() const;
+  /// The steps' counters into counters_.
+  void sync_counters();
 
   FirmwareDevices dev_;
   FirmwareConfig config_{};
@@ -191,19 +188,15 @@ class Firmware {
   bool started_ = false;
   std::uint64_t start_ns_ = 0;
   std::uint64_t inner_period_ns_ = 0;
-  std::uint64_t estimator_period_ns_ = 0;
   std::uint32_t dtg_divider_ = 1;
 
   std::optional<drivers::dtg::DtgDriver> dtg_;
   std::optional<drivers::encoder::EncoderDriver> encoders_;
   drivers::can::GimbalReceiver receiver_;
-  drivers::can::InsSampleAssembler assembler_;
-  drivers::can::GimbalTransmitter transmitter_;
-  FusionEstimator estimator_;
-  ctl::Stabilizer stabilizer_;
-  std::optional<ctl::JointRateFilter> joint_rate_filter_;
-  std::optional<ctl::JointRateFilter> turret_rate_filter_;
-  Guidance guidance_;
+  InsInput ins_;
+  InnerLoopStep loop_;
+  EstimatorStep estimator_;
+  TelemetryPublisher telemetry_;
   ModeMachine modes_;
   HealthMonitor health_;
   Scheduler scheduler_;
@@ -214,37 +207,16 @@ class Firmware {
 
   // Inner-loop state.
   InnerState inner_{};
-  std::array<double, 3> last_wrapped_{};  ///< encoder readings in [-pi, pi), for unwrapping
   bool have_encoders_ = false;
   bool drivers_up_ = false;  ///< the drivers have been ready since the last (re)start
   double held_q_rad_s_ = 0.0;
   double held_r_rad_s_ = 0.0;
-  est::Vec3 increment_rad_ = est::Vec3::Zero();  ///< int raw w dt since the last estimator step
   std::uint64_t last_inner_index_ = 0;
   bool have_inner_index_ = false;
-  double step_dt_s_ = 0.0;                     ///< the time the increment covers
-  double step_missed_var_rad2_ = 0.0;          ///< attitude variance of the stalls in this step
-  std::uint32_t step_ticks_ = 0;               ///< inner ticks since the last estimator step
-  std::uint32_t step_ticks_no_ins_rates_ = 0;  ///< of which eq. (4) had no INS p, q
-  double dtg_dtheta_q_rad_ = 0.0;              ///< DTG increments since the last step
-  double dtg_dtheta_r_rad_ = 0.0;
 
-  // INS.
-  drivers::can::InsSample latest_ins_{};
-  bool have_ins_ = false;
-  std::uint64_t ins_last_rx_ns_ = 0;
-  // The newest INS r (INS_Rates2), held while a newer sample waits for its own (it comes last).
-  double ins_r_rad_s_ = 0.0;
-  std::uint64_t ins_r_rx_ns_ = 0;
-  bool have_ins_r_ = false;
-  std::array<drivers::can::InsSample, kInsQueue> ins_queue_{};
-  std::size_t ins_queue_size_ = 0;
-  std::uint64_t ins_rejects_seen_ = 0;
-
-  // Estimator.
-  bool align_requested_ = true;
   std::uint32_t estimator_step_ = 0;
   double last_nis_ = 0.0;
+  std::uint64_t ins_rejects_seen_ = 0;
 
   // Commands.
   std::uint32_t cmd_mode_updates_ = 0;

@@ -19,7 +19,9 @@
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/attitude_measurement.hpp"
 #include "gimbal/estimator/ekf.hpp"
+#include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
+#include "gimbal/firmware/inner_loop/inner_loop_step.hpp"
 #include "gimbal/plant/gimbal_dynamics.hpp"
 #include "gimbal/scenario/motion.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
@@ -67,7 +69,9 @@ struct SelftestSummary {
 };
 
 /// The parts of an inner period the image times and measures the stack of.
-enum class Section : std::uint8_t { kPropagate, kFuse, kInnerStep };
+/// kEstimatorStep: fw::EstimatorStep::step (the EKF propagate with its history and the fusion of
+/// the INS attitudes received since the last step); kInnerStep: fw::InnerLoopStep::step.
+enum class Section : std::uint8_t { kEstimatorStep, kInnerStep };
 
 /// Optional instrumentation around each Section (the image's SysTick and stack probes).
 class SectionProbe {
@@ -86,7 +90,7 @@ class ClosedLoopSelftest {
   /// Runs the scenario once (call once). No heap.
   [[nodiscard]] SelftestSummary run(SectionProbe* probe = nullptr);
 
-  [[nodiscard]] const fw::FusionEstimator& estimator() const { return fusion_; }
+  [[nodiscard]] const fw::FusionEstimator& estimator() const { return estimator_.fusion(); }
   /// The last INS measurement with its encoder angles and the last estimator increment (for the
   /// image's per-call figures on a copy of the filter).
   [[nodiscard]] const est::AttitudeMeasurement& last_measurement() const { return last_z_; }
@@ -100,9 +104,8 @@ class ClosedLoopSelftest {
   sim::DtgModel dtg_;
   sim::InsModel ins_;
   sim::EncoderModel encoders_;
-  ctl::Stabilizer stabilizer_;
-  fw::FusionEstimator fusion_;
-  ctl::JointRateFilter joint_rates_;
+  fw::InnerLoopStep loop_;
+  fw::EstimatorStep estimator_;
   const char* setup_failure_ = nullptr;
   est::AttitudeMeasurement last_z_{};
   est::RateIncrement last_inc_{};

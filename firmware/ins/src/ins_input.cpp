@@ -1,0 +1,96 @@
+#include "gimbal/firmware/ins/ins_input.hpp"
+
+#include "gimbal/drivers/can/messages.hpp"
+#include "gimbal/estimator/rotation.hpp"
+
+namespace gimbal::fw {
+
+namespace can = drivers::can;
+
+namespace {
+
+constexpr std::uint64_t kNsPerUs = 1000U;
+
+}  // namespace
+
+void InsInput::reset(std::uint64_t timeout_ns) {
+  timeout_ns_ = timeout_ns;
+  have_sample_ = false;
+  have_r_ = false;
+  queue_size_ = 0;
+  counters_ = InsInputCounters{};
+}
+
+void InsInput::poll(const can::GimbalReceiver& rx) {
+  can::InsSample s;
+  if (assembler_.poll(rx, s)) {
+    ++counters_.samples;
+    latest_ = s;
+    have_sample_ = true;
+    last_rx_ns_ = s.rx_time_us * kNsPerUs;
+    if (!usable(s)) {
+      ++counters_.unusable;
+    } else {
+      enqueue({.attitude = {s.roll_rad, s.pitch_rad, s.heading_rad},
+               .validity_ns = s.validity_time_us * kNsPerUs,
+               .rx_ns = s.rx_time_us * kNsPerUs});
+    }
+  }
+  // INS_Rates2 is the sample's last frame: it may come a tick after the sample was published.
+  if (have_sample_ && !latest_.r_valid) {
+    (void)can::InsSampleAssembler::complete_r(rx, latest_);
+  }
+  if (have_sample_ && latest_.r_valid) {
+    r_rad_s_ = latest_.r_rad_s;
+    r_rx_ns_ = latest_.rx_time_us * kNsPerUs;
+    have_r_ = true;
+  }
+}
+
+void InsInput::enqueue(const InsFix& fix) {
+  if (queue_size_ < kQueue) {
+    queue_[queue_size_++] = fix;
+    return;
+  }
+  // Keep the newest: drop the oldest.
+  for (std::size_t i = 1; i < kQueue; ++i) {
+    queue_[i - 1] = queue_[i];
+  }
+  queue_[kQueue - 1] = fix;
+  ++counters_.queue_overflows;
+}
+
+bool InsInput::fresh(std::uint64_t now_ns) const {
+  return have_sample_ && within_timeout(last_rx_ns_, now_ns);
+}
+
+InsNow InsInput::at(std::uint64_t now_ns) const {
+  InsNow n;
+  n.fresh = fresh(now_ns);
+  n.rates_valid = n.fresh && latest_.rates_valid;
+  if (n.rates_valid) {
+    n.p_rad_s = latest_.p_rad_s;
+    n.q_rad_s = latest_.q_rad_s;
+    // r: the newest INS_Rates2 within the timeout (the sample before, until this one's
+    // arrives); zero without one, as p and q without INS rates.
+    if (have_r_ && within_timeout(r_rx_ns_, now_ns)) {
+      n.r_rad_s = r_rad_s_;
+    }
+  }
+  n.attitude_valid = n.fresh && usable(latest_);
+  if (n.attitude_valid) {
+    n.C_n_b = est::C_n_b_from_euler(latest_.roll_rad, latest_.pitch_rad, latest_.heading_rad);
+  }
+  return n;
+}
+
+std::uint64_t InsInput::rejected_total(const can::GimbalReceiver& rx) {
+  std::uint64_t n = 0;
+  n += rx.counters_of<can::InsAttitude1>().rejected();
+  n += rx.counters_of<can::InsAttitude2>().rejected();
+  n += rx.counters_of<can::InsRates1>().rejected();
+  n += rx.counters_of<can::InsRates2>().rejected();
+  return n;
+}
+
+}  // namespace gimbal::fw
