@@ -26,9 +26,12 @@ add_subdirectory(hal)
 add_subdirectory(drivers)
 add_subdirectory(firmware)
 # Bare metal (toolchain/arm-none-eabi-cortex-m7.cmake sets CMAKE_SYSTEM_NAME Generic): the
-# portable core above and platform/mcu only. tools/, tests/, benchmarks/, platform/linux and
-# platform/sim need an OS and are not configured.
+# portable core above, the simulated world's portable models (the self-test's plant, motion
+# and sensors) and platform/mcu only. tools/, tests/, benchmarks/, platform/linux and the rest
+# of platform/sim need an OS and are not configured.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(platform/sim/plant)
+  add_subdirectory(platform/sim/models)
   add_subdirectory(platform/mcu)
   return()
 endif()

@@ -1,6 +1,6 @@
 include_guard(GLOBAL)
 # toml++ through pkg-config, as one GLOBAL imported target (PkgConfig::TOMLPLUSPLUS) for every
-# folder that reads TOML (tools/scenario, tools/fw_config). pkg-config does not mark include
+# folder that reads TOML (platform/sim/scenario, tools/fw_config). pkg-config does not mark include
 # directories as system ones: done here, so that toml++'s headers are not compiled with the
 # project's warnings-as-errors.
 find_package(PkgConfig REQUIRED)

@@ -9,6 +9,6 @@ set(GIMBAL_CROSS_QEMU qemu-arm)
 include(${CMAKE_CURRENT_LIST_DIR}/debian-multiarch-linux.cmake)
 # GCC 12's -Wrestrict false positive in libstdc++'s std::string concatenation (GCC PR 105329,
 # fixed in GCC 13), which on 32-bit targets fires wherever operator+ on strings is inlined
-# (first seen in tools/scenario/src/config_load.cpp). Only that warning; -Werror stays for the
+# (first seen in platform/sim/scenario/src/config_load.cpp). Only that warning; -Werror stays for the
 # rest (the Cortex-M7 build turns it off for one file, tests/CMakeLists.txt for gtest).
 string(APPEND CMAKE_CXX_FLAGS_INIT " -Wno-restrict")

@@ -1,4 +1,4 @@
-# Tests of the scenario, sensor models and configuration (tools/scenario).
+# Tests of the scenario, sensor models and configuration (platform/sim/models, platform/sim/scenario).
 gimbal_add_test(scenario_random_test SOURCES random_test.cpp LIBS gimbal::scenario)
 gimbal_add_test(scenario_noise_process_test SOURCES noise_process_test.cpp LIBS gimbal::scenario)
 gimbal_add_test(scenario_sensors_test SOURCES sensors_test.cpp LIBS gimbal::scenario)

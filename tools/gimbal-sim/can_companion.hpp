@@ -1,5 +1,5 @@
 // gimbal-sim --can IFACE: the scenario's INS on a real CAN interface, in real time, for a
-// gimbal-fw (--platform sim --can IFACE) that runs the plant (docs/firmware/app.md). It sends
+// gimbal-fw-sim (--can IFACE) that runs the plant (docs/firmware/app.md). It sends
 // each INS message of the scenario's INS model at its receive time (validity + latency) on
 // CLOCK_MONOTONIC, with scenario t = 0 at --start-at (both processes take the same value, so
 // the INS and the plant's base motion agree), and reads the gimbal's telemetry back: the bias

@@ -1,5 +1,5 @@
 // gimbal-sim --record FILE (without --can): the scenario through the firmware in lock-step
-// (tools/lockstep, as tests/lockstep runs it), with every CAN frame the firmware sends and
+// (platform/sim/lockstep, as tests/lockstep runs it), with every CAN frame the firmware sends and
 // receives written to FILE: the INS messages, the telemetry and the estimator's raw inputs
 // (GMB_Est*). The capture's times are the simulated board clock in microseconds; a comment
 // line gives the scenario epoch. Deterministic for a seed: the captures under tests/data are

@@ -1,5 +1,5 @@
 #!/bin/sh
-# gimbal-fw (--platform sim) and gimbal-sim (--can) on one CAN interface, in real time: the
+# gimbal-fw-sim and gimbal-sim (--can) on one CAN interface, in real time: the
 # INS of the scenario from gimbal-sim, the plant, the DTG, the encoders and the firmware in
 # gimbal-fw. gimbal-sim checks from the telemetry that the bias estimates converged and that
 # the loop timing is reported; gimbal-fw, which has the truth, that the estimate is within

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Real-time replay of a capture on a CAN interface (issue 5, deliverable 5): canplayer plays a
-# capture's INS frames into the interface while gimbal-fw --platform sim runs the firmware and
+# capture's INS frames into the interface while gimbal-fw-sim runs the firmware and
 # the plant against them, and candump records the bus; the telemetry it recorded must show the
 # estimator converging (gimbal-replay telemetry --check-converged). The capture must be of the
 # same scenario and seed as gimbal-fw's config (its INS must agree with gimbal-fw's plant): the

@@ -1,37 +1,8 @@
-# platform/mcu/selftest: the closed-loop self-test (docs/mcu.md): the portable core's
-# FusionEstimator and Stabilizer against the host simulator's plant, motion and sensor models
-# (tools/plant, tools/scenario), a summary without printf. The MCU build compiles those model
-# sources unchanged (the list must follow the motion and sensor files of
-# tools/scenario/CMakeLists.txt); the host links the libraries built from them.
+# platform/mcu/selftest: the closed-loop self-test (docs/mcu.md): the firmware's inner-loop and
+# estimator steps against the simulated world's plant, motion and sensor models
+# (platform/sim/plant, platform/sim/models, linked as targets on both builds), a summary
+# without printf.
 # Host: gimbal-selftest. Cortex-M7: gimbal-selftest.elf (+ .map, .bin, size figures).
-if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
-  set(_tools ${PROJECT_SOURCE_DIR}/tools)
-  add_library(gimbal_selftest_models STATIC
-    ${_tools}/plant/src/gimbal_dynamics.cpp
-    ${_tools}/scenario/src/motion.cpp
-    ${_tools}/scenario/src/motion_presets.cpp
-    ${_tools}/scenario/src/motion_track.cpp
-    ${_tools}/scenario/src/sensors/dtg_model.cpp
-    ${_tools}/scenario/src/sensors/ins_model.cpp
-    ${_tools}/scenario/src/sensors/encoder_model.cpp
-  )
-  # GCC 12 at -O3 with newlib's libstdc++ reports a false -Wrestrict inside std::string's
-  # operator+ (GCC PR 105329, fixed in GCC 13) in MotionTrack::build's error messages, which
-  # the image never calls. Only for this file; every other warning stays an error.
-  set_source_files_properties(${_tools}/scenario/src/motion_track.cpp PROPERTIES
-    COMPILE_OPTIONS "-Wno-restrict")
-  add_library(gimbal::selftest_models ALIAS gimbal_selftest_models)
-  target_include_directories(gimbal_selftest_models PUBLIC ${_tools}/plant/include
-                                                            ${_tools}/scenario/include)
-  target_link_libraries(gimbal_selftest_models PUBLIC gimbal::control gimbal::estimator
-                        Eigen3::Eigen PRIVATE gimbal::core_flags)
-else()
-  # The host builds the same sources as tools/plant and tools/scenario already.
-  add_library(gimbal_selftest_models INTERFACE)
-  add_library(gimbal::selftest_models ALIAS gimbal_selftest_models)
-  target_link_libraries(gimbal_selftest_models INTERFACE gimbal::plant gimbal::scenario)
-endif()
-
 add_library(gimbal_selftest STATIC
   src/selftest.cpp
   src/summary_format.cpp
@@ -39,7 +10,8 @@ add_library(gimbal_selftest STATIC
 add_library(gimbal::selftest ALIAS gimbal_selftest)
 target_include_directories(gimbal_selftest PUBLIC include)
 target_link_libraries(gimbal_selftest
-  PUBLIC gimbal::fw_estimation gimbal::fw_inner_loop gimbal::control gimbal::estimator gimbal::selftest_models
+  PUBLIC gimbal::fw_estimation gimbal::fw_inner_loop gimbal::control gimbal::estimator gimbal::sim_models
+         gimbal::plant
   PRIVATE gimbal::core_flags)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")

@@ -1,4 +1,4 @@
-// A firmware on a simulated board, ticked in lock-step by the tests (tools/lockstep): the
+// A firmware on a simulated board, ticked in lock-step by the tests (platform/sim/lockstep): the
 // board's world is held until the firmware enables the amplifiers, then runs the scenario.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Rigid-body parameters of the two gimbals (Section 4). The same struct feeds the controller's
-// linear model (control/linear_model.hpp) and the simulated plant (tools/plant), so the model
-// the controller inverts and the plant it drives cannot drift apart silently.
+// linear model (control/linear_model.hpp) and the simulated plant (platform/sim/plant), so the
+// model the controller inverts and the plant it drives cannot drift apart silently.
 //
 // Geometry (all lengths in metres, each vector in the frame named by its last suffix):
 //   point t: origin of the revolving base frame (on the azimuth axis);

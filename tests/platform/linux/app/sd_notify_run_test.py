@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """gimbal-fw under a stand-in for systemd: it binds the notification socket (abstract, as
-systemd's is), runs `gimbal-fw --platform sim` with NOTIFY_SOCKET and WATCHDOG_USEC set, and
+systemd's is), runs `gimbal-fw-sim` with NOTIFY_SOCKET and WATCHDOG_USEC set, and
 checks the datagrams: READY=1 first (with a STATUS line), WATCHDOG=1 from the running loop at
 most once per WATCHDOG_USEC/2 and at least a few times, STOPPING=1 last; with WATCHDOG_PID
 naming another process, no WATCHDOG=1 at all.

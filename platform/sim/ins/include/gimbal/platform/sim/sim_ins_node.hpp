@@ -1,5 +1,5 @@
 // SimInsNode: the host vehicle's INS on the CAN bus of a simulation. It takes sim::InsModel
-// samples (tools/scenario) and sends each as the DBC's four INS frames, back to back in
+// samples (platform/sim/models) and sends each as the DBC's four INS frames, back to back in
 // identifier order (INS_Attitude1, INS_Attitude2, INS_Rates1, INS_Rates2; docs/protocols/
 // can.md), through the drivers/can encoder side: its own rolling counter per message, E2E
 // profile-11 CRC, and the sample's validity time as the 20-bit InsTimeTag.

@@ -1,11 +1,11 @@
-// The closed-loop self-test: a shortened paper scenario (docs/mcu.md) that runs the portable
-// core's estimator (firmware/estimation's FusionEstimator around the EKF) and stabilizer
-// against the host simulator's own plant, motion and sensor models (tools/plant,
-// tools/scenario: compiled unchanged for the MCU), and reports a summary. The same source
+// The closed-loop self-test: a shortened paper scenario (docs/mcu.md) that runs the firmware's
+// own steps (fw::InnerLoopStep, fw::EstimatorStep) against the simulated world's plant, motion
+// and sensor models (platform/sim/plant, platform/sim/models: portable libraries, linked by
+// the MCU image too), and reports a summary. The same source
 // builds for the host (gimbal-selftest) and for the Cortex-M7 image (gimbal-selftest.elf);
 // tools/run-mcu-selftest compares the two summaries.
 //
-// Loop: the timing of tools/closed_loop's run_closed_loop (its header lists the five steps of
+// Loop: the timing of platform/sim/closed_loop's run_closed_loop (its header lists the steps of
 // an inner period), with the summary's figures computed here (no std::vector, no I/O).
 //
 // Memory: the constructor allocates (the motion profile's term lists, std::vector); run()

@@ -1,7 +1,7 @@
 // The fault schedule of a run: faults at scenario times, each with a kind and its parameters
 // (the TOML [faults] section: docs/config.md, "[faults]"; what each does to the firmware:
-// docs/firmware/faults.md). tools/lockstep's FaultInjector applies it to the simulated board in
-// the lock-step runs and in gimbal-fw --platform sim.
+// docs/firmware/faults.md). platform/sim/lockstep's FaultInjector applies it to the simulated board
+// in the lock-step runs and in gimbal-fw-sim.
 //
 // Timing: an event applies before the first tick at or after its time_s (scenario time, t = 0
 // at the tick the firmware first enables the amplifiers); events at the same time apply in the

@@ -1,5 +1,5 @@
 // FaultInjector: applies a sim::FaultSchedule ([faults], docs/firmware/faults.md) to a SimBoard,
-// once before every tick, in the lock-step runs and in gimbal-fw --platform sim.
+// once before every tick, in the lock-step runs and in gimbal-fw-sim.
 //
 //   auto faults = FaultInjector::create(board, config.faults);    // lock-step (board.cpu())
 //   ...before each tick:  faults->before_tick(t_next_s)            // scenario time of that tick

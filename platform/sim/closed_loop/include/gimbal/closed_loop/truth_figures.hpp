@@ -1,9 +1,9 @@
 // The truth side of a closed-loop run, shared by both runners (closed_loop.hpp, with the
-// sensor models read directly, and tools/lockstep's firmware_loop.hpp, through the firmware on
-// the simulated board): sight-line drift in
-// inertial space, jitter above 5 Hz and the base tones' amplitudes, the bias error's RMS and
-// convergence, torque RMS, the estimator's largest attitude error, the elevation joint's
-// largest angle and when it reached 90 deg; and the decimated series record. Host-only.
+// sensor models read directly, and platform/sim/lockstep's firmware_loop.hpp, through the firmware
+// on the simulated board): sight-line drift in inertial space, jitter above 5 Hz and the base
+// tones' amplitudes, the bias error's RMS and convergence, torque RMS, the estimator's largest
+// attitude error, the elevation joint's largest angle and when it reached 90 deg; and the decimated
+// series record. Host-only.
 //
 // Jitter: the true sight frame's rotation about its own elevation and azimuth axes, summed
 // step by step (SightLineMotion) and high-passed at 5 Hz; the base tones the same of the

@@ -1,20 +1,5 @@
-// gimbal-fw: the firmware as a Linux process (docs/firmware/app.md, "gimbal-fw").
-//
-//   --platform sim    the simulated DTG, encoders, amplifiers and plant in this process
-//                     (tools/lockstep SimBoard), in real time on CLOCK_MONOTONIC; the INS and
-//                     the host on the CAN interface given by --can (e.g. vcan0: gimbal-sim
-//                     --can vcan0 sends the scenario's INS), or, without --can, on a simulated
-//                     wire in process with the scenario's INS model
-//   --platform linux  the board's devices from the config's [board] section; a device that is
-//                     missing stops the start with its name
-//
-// Both run the same firmware/app on the same scheduler, with the real-time set-up of
-// [realtime] (a warning, not a failure, where the process lacks the rights). The run ends
-// --duration seconds of CLOCK_MONOTONIC after the firmware started, or on SIGINT/SIGTERM,
-// however slow the ticks are (the simulated world is moved in slices that look at both), and
-// prints (and with --stats-json writes) the loop timing, the estimator's state, every health
-// counter, and how long the stop took. Exit status: 0 done, 1 a run-time failure (a device, a
-// file), 2 a bad command line or config (refused before anything runs), 3 a --check failed.
+#include "fw_program.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -27,31 +12,15 @@
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
-#include "board_devices.hpp"
-#include "gimbal/capture/file_recording.hpp"
-#include "gimbal/closed_loop/truth_figures.hpp"
-#include "gimbal/firmware/app/firmware.hpp"
-#include "gimbal/fw_config/host_config.hpp"
-#include "gimbal/lockstep/firmware_loop.hpp"
-#include "gimbal/lockstep/real_time_world_waiter.hpp"
-#include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/platform/linux/command_line.hpp"
-#include "gimbal/platform/linux/gpiod_edge_source.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/number_checks.hpp"
-#include "gimbal/platform/linux/pwm_torque_output.hpp"
 #include "gimbal/platform/linux/realtime.hpp"
-#include "gimbal/platform/linux/socketcan_bus.hpp"
-#include "gimbal/platform/linux/spidev_device.hpp"
-#include "gimbal/platform/linux/tick_waiter.hpp"
-#include "service.hpp"
+
+namespace gimbal::app {
 
 namespace {
 
-using namespace gimbal;  // NOLINT(google-build-using-namespace): a main file
 namespace lx = platform::linux_os;
 
 constexpr double kMaxDurationS = 366.0 * 86400.0;
@@ -65,37 +34,6 @@ void on_signal(int /*sig*/) {
     g_stop_asked_ns.store(lx::monotonic_ns());
   }
 }
-
-struct Options {
-  std::string config_path;
-  std::string platform = "sim";
-  std::string can;
-  double duration_s = 0.0;
-  double start_at_unix_s = 0.0;
-  bool print_config = false;
-  bool quiet = false;
-  std::string stats_json;
-  double check_bias_error_deg_h = 0.0;   ///< sim: fail when the final bias error exceeds it
-  double check_bias_error_sigmas = 0.0;  ///< sim: ... or exceeds this many of its own sigmas
-  unsigned trace_ins = 0;                ///< sim: print the first N INS samples against the truth
-  std::string record;                    ///< capture file for the CAN traffic ("" = none)
-};
-
-/// The run's end: the stop request, or stop_at_ns on the platform clock (0: none).
-struct RunEnd {
-  std::uint64_t stop_at_ns = 0;
-  [[nodiscard]] bool reached(std::uint64_t now_ns) const {
-    if (g_stop.load()) {
-      return true;
-    }
-    if (stop_at_ns != 0 && now_ns >= stop_at_ns) {
-      std::uint64_t none = 0;
-      (void)g_stop_asked_ns.compare_exchange_strong(none, stop_at_ns);
-      return true;
-    }
-    return false;
-  }
-};
 
 /// The stop's latency: from the request (or the duration's end) to the loop's exit, in s.
 double stop_latency_s(std::uint64_t exit_ns) {
@@ -114,8 +52,8 @@ nlohmann::json timing_json(const fw::TimingStats& t) {
           {"max_us", us(static_cast<double>(t.max_ns))}};
 }
 
-/// What the process reports at the end (and the optional truth of the sim platform).
-nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep::SimBoard* board) {
+/// What the process reports at the end.
+nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
   const fw::Scheduler& s = f.scheduler();
   const est::AttitudeBiasEkf& ekf = f.estimator().ekf();
   const fw::FirmwareCounters& c = f.counters();
@@ -168,12 +106,6 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks, const lockstep
                    {"dtg_held_ticks", c.dtg_held_ticks},
                    {"encoder_held_ticks", c.encoder_held_ticks},
                    {"stabilizer_bad_input", c.stabilizer_bad_input}};
-  if (board != nullptr) {
-    const Eigen::Vector2d bt = board->dtg_bias_rad_s() / est::units::kDegPerHour;
-    j["truth"] = {{"dtg_bias_deg_h", {bt.x(), bt.y()}},
-                  {"bias_error_deg_h", {b.y() - bt.x(), b.z() - bt.y()}},
-                  {"scenario_time_s", board->scenario_time_s()}};
-  }
   return j;
 }
 
@@ -234,34 +166,27 @@ void print_report(const nlohmann::json& j) {
   }
 }
 
-/// Ticks the firmware until the run's end (the duration on the clock, or a signal); the
-/// waiter may end a wait early for the same reasons. exit_ns: the clock when the loop ended.
-template <class AfterTick>
-int run_loop(fw::Firmware& f, hal::TickWaiter& waiter, hal::MonotonicClock& clock,
-             const RunEnd& end, std::uint64_t& ticks, std::uint64_t& exit_ns,
-             AfterTick&& after_tick) {
-  int rc = 0;
-  while (!end.reached(clock.now_ns())) {
-    auto r = f.scheduler().run_once(waiter, clock);
-    if (!r) {
-      if (end.reached(clock.now_ns())) {
-        break;  // the waiter gave up its wait for the run's end
-      }
-      std::fprintf(stderr, "gimbal-fw: scheduler: %s\n", fw::to_string(r.error()));
-      rc = 1;
-      break;
-    }
-    ++ticks;
-    after_tick();
+}  // namespace
+
+bool RunEnd::reached(std::uint64_t now_ns) const {
+  if (g_stop.load()) {
+    return true;
   }
-  exit_ns = clock.now_ns();
-  return rc;
+  if (stop_at_ns != 0 && now_ns >= stop_at_ns) {
+    std::uint64_t none = 0;
+    (void)g_stop_asked_ns.compare_exchange_strong(none, stop_at_ns);
+    return true;
+  }
+  return false;
 }
 
 int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks, std::uint64_t exit_ns,
-           const lockstep::SimBoard* board, capture::FileRecording& rec) {
+           capture::FileRecording& rec, const std::optional<nlohmann::json>& truth) {
   const bool recorded = rec.close();
-  nlohmann::json j = report(f, ticks, board);
+  nlohmann::json j = report(f, ticks);
+  if (truth) {
+    j["truth"] = *truth;
+  }
   j["stop_latency_s"] = stop_latency_s(exit_ns);
   if (rec.active()) {
     const capture::RecorderStats c = rec.stats();
@@ -296,7 +221,6 @@ int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks, std::ui
   return 0;
 }
 
-/// The run's end: --duration seconds after now on the platform clock (none for 0).
 RunEnd run_end(const Options& o, hal::MonotonicClock& clock) {
   RunEnd e;
   if (o.duration_s > 0.0) {
@@ -304,6 +228,10 @@ RunEnd run_end(const Options& o, hal::MonotonicClock& clock) {
   }
   return e;
 }
+
+void stop() { g_stop.store(true); }
+
+const std::atomic<bool>* stop_flag() { return &g_stop; }
 
 int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t min_period_ns) {
   if (auto ok = f.start(c, min_period_ns); !ok) {
@@ -317,181 +245,11 @@ int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t m
   return 0;
 }
 
-int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
-  const bool external = !o.can.empty();
-  auto made = lockstep::SimBoard::create(
-      hc.sim, external ? lockstep::SimBoard::Can::kExternal : lockstep::SimBoard::Can::kSimulated);
-  if (!made) {
-    std::fprintf(stderr, "gimbal-fw: %s\n", made.error().c_str());
-    return lx::kExitBadCommandLine;  // the scenario's config cannot make a board
-  }
-  lockstep::SimBoard& board = **made;
-  lx::LinuxMonotonicClock clock;
-  lx::LinuxTickWaiter linux_waiter;
-  std::optional<lx::SocketCanBus> bus;
-  if (external) {
-    bus.emplace(lx::SocketCanConfig{.interface = o.can});
-    if (!bus->open()) {
-      std::fprintf(stderr, "gimbal-fw: %s\n", bus->error_message().c_str());
-      return 1;
-    }
-  }
-  board.begin_at(clock.now_ns());
-  if (external) {
-    // The INS comes from elsewhere: the world runs from the agreed epoch (default: now).
-    const std::uint64_t epoch =
-        o.start_at_unix_s > 0.0 ? lx::monotonic_ns_of_unix_s(o.start_at_unix_s) : clock.now_ns();
-    board.start_scenario(epoch);
-  }
-  lockstep::RealTimeWorldWaiter waiter(linux_waiter, clock, board, {.stop = &g_stop});
-  capture::FileRecording rec;
-  auto can = rec.open(o.record, external ? o.can : "sim0",
-                      external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(), clock);
-  if (!can) {
-    std::fprintf(stderr, "gimbal-fw: %s\n", can.error().c_str());
-    return 1;
-  }
-  rec.comment(fmt::format("gimbal: source=gimbal-fw platform=sim seed={} clock=monotonic_us",
-                          hc.sim.scenario.seed));
-  if (external) {
-    rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
-  }
-  fw::Firmware f({.dtg_spi = board.dtg_spi(),
-                  .encoder_edges = board.encoder_edges(),
-                  .can = **can,
-                  .torque = board.torque(),
-                  .clock = clock});
-  fw::FirmwareConfig fc = lockstep::firmware_config_for(hc.sim, board);
-  hostcfg::apply_firmware_settings(hc.firmware, fc);
-  if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
-    return rc;
-  }
-  // A world too slow to reach a deadline wakes the firmware at its stall limit, as a board's
-  // timer would, and the scheduler judges the stall (0: the limit is off, and so is this).
-  waiter.set_wake_late_ns(fc.fatal_tick_lateness_ns);
-  auto faults = lockstep::FaultInjector::create(board, hc.sim.faults, lockstep::busy_stall(clock));
-  if (!faults) {  // [faults] (docs/config.md): applied once per tick, from scenario t = 0
-    std::fprintf(stderr, "gimbal-fw: %s\n", faults.error().c_str());
-    return lx::kExitBadCommandLine;
-  }
-  const RunEnd end = run_end(o, clock);
-  waiter.set_stop_at_ns(end.stop_at_ns);
-  if (!o.quiet) {
-    std::printf("gimbal-fw: platform sim, CAN %s, inner %u Hz, estimator %u Hz\n",
-                external ? o.can.c_str() : "simulated in process", fc.rates.inner_hz,
-                fc.rates.estimator_hz);
-    std::fflush(stdout);  // a pipe reader (a test, a supervisor) sees the start at once
-  }
-  app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
-  service.ready("sim", fc);
-  std::uint64_t ticks = 0;
-  std::uint64_t traced = 0;
-  std::uint64_t exit_ns = 0;
-  const int rc = run_loop(f, waiter, clock, end, ticks, exit_ns, [&] {
-    service.after_tick(f, clock);
-    if (!board.started() && board.torque().enabled()) {
-      board.start_scenario(board.clock().time_ns());
-      rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
-    }
-    if (auto applied = faults->before_next_tick(); !applied) {
-      std::fprintf(stderr, "gimbal-fw: %s\n", applied.error().c_str());
-      g_stop.store(true);
-    }
-    if (traced < o.trace_ins && f.counters().ins_samples > traced) {
-      traced = f.counters().ins_samples;
-      const drivers::can::InsSample& s = f.latest_ins();
-      const double epoch = static_cast<double>(board.epoch_ns());
-      const double tv = (static_cast<double>(s.validity_time_us) * 1e3 - epoch) * 1e-9;
-      const double tr = (static_cast<double>(s.rx_time_us) * 1e3 - epoch) * 1e-9;
-      const sim::MotionSample m = board.motion().sample(tv);
-      constexpr double kDeg = 1.0 / est::units::kDeg;  // rad -> deg
-      std::printf(
-          "ins %llu: valid t %.6f s, rx %+.3f ms, board %+.3f ms; roll %.4f (truth %.4f) "
-          "pitch %.4f (%.4f) heading %.4f (%.4f) deg\n",
-          static_cast<unsigned long long>(traced), tv, (tr - tv) * 1e3,
-          (board.scenario_time_s() - tv) * 1e3, s.roll_rad * kDeg, m.roll.angle_rad * kDeg,
-          s.pitch_rad * kDeg, m.pitch.angle_rad * kDeg, s.heading_rad * kDeg,
-          m.yaw.angle_rad * kDeg);
-    }
-  });
-  service.stopping();
-  const int rc2 = finish(o, f, ticks, exit_ns, &board, rec);
-  if (rc != 0 || rc2 != 0) {
-    return rc != 0 ? rc : rc2;
-  }
-  if (o.check_bias_error_deg_h > 0.0 || o.check_bias_error_sigmas > 0.0) {
-    const est::Vec3 b = f.estimator().ekf().bias_rad_s() / est::units::kDegPerHour;
-    const est::Vec3 sigma = f.estimator().ekf().bias_sigma_rad_s() / est::units::kDegPerHour;
-    const Eigen::Vector2d bt = board.dtg_bias_rad_s() / est::units::kDegPerHour;
-    const double err_y = std::abs(b.y() - bt.x());
-    const double err_z = std::abs(b.z() - bt.y());
-    const double err = std::max(err_y, err_z);
-    // In sigmas: each DTG axis's error over that axis's own 1-sigma (y, z of the m axes).
-    const double err_sigmas = std::max(err_y / sigma.y(), err_z / sigma.z());
-    bool ok = f.mode() == fw::Mode::kStabilize && f.aligned();
-    if (o.check_bias_error_deg_h > 0.0) {
-      ok = ok && err <= o.check_bias_error_deg_h;
-      std::printf("gimbal-fw: check: mode %s, bias error %.2f deg/h (limit %.2f)\n",
-                  fw::to_string(f.mode()), err, o.check_bias_error_deg_h);
-    }
-    if (o.check_bias_error_sigmas > 0.0) {
-      ok = ok && err_sigmas <= o.check_bias_error_sigmas;
-      std::printf(
-          "gimbal-fw: check: mode %s, bias error %.2f sigmas (y %.2f / %.2f, z %.2f / "
-          "%.2f deg/h; limit %g sigmas)\n",
-          fw::to_string(f.mode()), err_sigmas, err_y, sigma.y(), err_z, sigma.z(),
-          o.check_bias_error_sigmas);
-    }
-    std::printf("gimbal-fw: check: %s\n", ok ? "PASS" : "FAIL");
-    return ok ? 0 : 3;
-  }
-  return 0;
-}
-
-int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
-  const hostcfg::BoardConfig& b = hc.board;
-  app::BoardDevices dev(b, o.can);  // opens all four, names every missing one
-  if (auto opened = dev.open_all(); !opened) {
-    std::fprintf(stderr, "gimbal-fw: %s\n", opened.error().c_str());
-    return 1;
-  }
-  lx::SocketCanBus& bus = dev.can;
-  lx::SpidevDevice& spi = dev.spi;
-  platform::gpiod::GpiodEdgeSource& gpio = dev.gpio;
-  lx::PwmTorqueOutput& pwm = dev.pwm;
-  lx::LinuxMonotonicClock clock;
-  lx::LinuxTickWaiter waiter;
-  capture::FileRecording rec;
-  auto can = rec.open(o.record, o.can.empty() ? b.can_interface : o.can, bus, clock);
-  if (!can) {
-    std::fprintf(stderr, "gimbal-fw: %s\n", can.error().c_str());
-    return 1;
-  }
-  rec.comment("gimbal: source=gimbal-fw platform=linux clock=monotonic_us");
-  fw::Firmware f(
-      {.dtg_spi = spi, .encoder_edges = gpio, .can = **can, .torque = pwm, .clock = clock});
-  const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
-  if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
-    return rc;
-  }
-  const RunEnd end = run_end(o, clock);
-  app::FirmwareService service;  // systemd: READY=1, WATCHDOG=1 while healthy
-  service.ready("linux", fc);
-  std::uint64_t ticks = 0;
-  std::uint64_t exit_ns = 0;
-  const int rc =
-      run_loop(f, waiter, clock, end, ticks, exit_ns, [&] { service.after_tick(f, clock); });
-  service.stopping();
-  (void)pwm.enable(false);
-  const int rc2 = finish(o, f, ticks, exit_ns, nullptr, rec);
-  return rc != 0 ? rc : rc2;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_program(int argc, char** argv, Platform& p) {
   Options o;
-  CLI::App app{"gimbal-fw: the gimbal stabilization firmware as a Linux process"};
+  o.platform = p.name();
+  CLI::App app{fmt::format("{}: the gimbal stabilization firmware as a Linux process ({} platform)",
+                           p.program(), p.name())};
   app.add_option("--config", o.config_path,
                  "TOML config (scenario, [firmware], [realtime], [board])")
       ->check(CLI::ExistingFile);
@@ -525,6 +283,13 @@ int main(int argc, char** argv) {
       ->check(lx::decimal_in(0, 1'000'000));
   if (const auto rc = lx::parse_command_line(app, argc, argv)) {
     return *rc;
+  }
+  if (o.platform != p.name()) {
+    std::fprintf(stderr,
+                 "%s: --platform %s is the program %s (the board's gimbal-fw links no "
+                 "simulator; gimbal-fw-sim runs the firmware on the simulated platform)\n",
+                 p.program(), o.platform.c_str(), p.other_program());
+    return lx::kExitBadCommandLine;
   }
   if (o.platform == "linux" &&
       (o.check_bias_error_deg_h > 0.0 || o.check_bias_error_sigmas > 0.0 || o.trace_ins > 0)) {
@@ -572,5 +337,7 @@ int main(int argc, char** argv) {
   if (!o.quiet) {
     std::printf("gimbal-fw: real-time set-up: %s\n", rt->summary().c_str());
   }
-  return o.platform == "sim" ? run_sim(o, *hc) : run_linux(o, *hc);
+  return p.run(o, *hc);
 }
+
+}  // namespace gimbal::app

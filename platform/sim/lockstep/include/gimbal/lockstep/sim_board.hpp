@@ -1,6 +1,6 @@
 // SimBoard: the gimbal electronics and the world around them, for the firmware to run on.
-// It owns the plant (tools/plant), the vehicle motion and the byte-level simulated devices of
-// platform/sim, and offers them through the hal interfaces the firmware takes:
+// It owns the plant (platform/sim/plant), the vehicle motion and the byte-level simulated devices
+// of platform/sim, and offers them through the hal interfaces the firmware takes:
 //
 //   dtg_spi()        SimDtgDevice  (hal::SpiDevice), fed with the plant's w_m_0_m, sampling
 //                    at the highest ODR whose period is a whole multiple of the inner period
@@ -16,7 +16,7 @@
 // - lock-step: the world is held at the scenario's initial state (the gimbal unpowered, the
 //   INS silent) until start_scenario(epoch) is called, which the runner does at the tick
 //   the firmware first enables the amplifiers; that tick is scenario t = 0;
-// - real time (gimbal-fw --platform sim): start_scenario() is called before the first tick
+// - real time (gimbal-fw-sim): start_scenario() is called before the first tick
 //   with the agreed epoch, and the world runs from then on at scenario t = clock - epoch
 //   (negative before the epoch: the motion is analytic).
 // Per step: the plant from the last time to t with the

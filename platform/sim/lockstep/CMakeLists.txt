@@ -1,4 +1,4 @@
-# tools/lockstep: the firmware (firmware/app) on a simulated board (plant, byte-level devices,
+# platform/sim/lockstep: the firmware (firmware/app) on a simulated board (plant, byte-level devices,
 # INS on a simulated CAN wire), in lock-step or in real time. Host-only.
 find_package(fmt REQUIRED)
 add_library(gimbal_lockstep

@@ -15,7 +15,7 @@
 //      and the stabilizer;
 //   4. integrate the plant from t_k to t_k+1 (RK4, plant_substeps steps, torque held).
 // The same steps run through the real drivers and the firmware's scheduler on the lock-step
-// board (tools/lockstep/firmware_loop.hpp).
+// board (platform/sim/lockstep/firmware_loop.hpp).
 // Host-only (tools/): it allocates the output series and reads a wall clock for wall_s.
 #pragma once
 

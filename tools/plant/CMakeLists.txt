@@ -1,6 +1,0 @@
-add_library(gimbal_plant
-  src/gimbal_dynamics.cpp
-)
-add_library(gimbal::plant ALIAS gimbal_plant)
-target_include_directories(gimbal_plant PUBLIC include)
-target_link_libraries(gimbal_plant PUBLIC gimbal::control gimbal::estimator Eigen3::Eigen PRIVATE gimbal::warnings)
