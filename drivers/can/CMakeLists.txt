@@ -9,5 +9,5 @@ add_library(gimbal_driver_can
 )
 add_library(gimbal::driver_can ALIAS gimbal_driver_can)
 target_include_directories(gimbal_driver_can PUBLIC include)
-target_link_libraries(gimbal_driver_can PUBLIC gimbal::hal PRIVATE gimbal::core_flags)
+target_link_libraries(gimbal_driver_can PUBLIC gimbal::hal gimbal::estimator PRIVATE gimbal::core_flags)
 set(GIMBAL_CAN_DBC ${CMAKE_CURRENT_SOURCE_DIR}/gimbal.dbc CACHE INTERNAL "the gimbal's DBC file")

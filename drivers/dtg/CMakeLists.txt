@@ -6,4 +6,4 @@ add_library(gimbal_driver_dtg
 )
 add_library(gimbal::driver_dtg ALIAS gimbal_driver_dtg)
 target_include_directories(gimbal_driver_dtg PUBLIC include)
-target_link_libraries(gimbal_driver_dtg PUBLIC gimbal::hal PRIVATE gimbal::core_flags)
+target_link_libraries(gimbal_driver_dtg PUBLIC gimbal::hal gimbal::estimator PRIVATE gimbal::core_flags)

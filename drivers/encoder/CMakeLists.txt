@@ -6,4 +6,4 @@ add_library(gimbal_driver_encoder
 )
 add_library(gimbal::driver_encoder ALIAS gimbal_driver_encoder)
 target_include_directories(gimbal_driver_encoder PUBLIC include)
-target_link_libraries(gimbal_driver_encoder PUBLIC gimbal::hal PRIVATE gimbal::core_flags)
+target_link_libraries(gimbal_driver_encoder PUBLIC gimbal::hal gimbal::estimator PRIVATE gimbal::core_flags)

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "fw_program.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/lockstep/fault_injector.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 #include "gimbal/lockstep/real_time_world_waiter.hpp"
@@ -65,7 +66,8 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
   rec.comment(fmt::format("gimbal: source=gimbal-fw platform=sim seed={} clock=monotonic_us",
                           hc.sim.scenario.seed));
   if (external) {
-    rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+    rec.comment(
+        fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
   }
   fw::Firmware f({.dtg_spi = board.dtg_spi(),
                   .encoder_edges = board.encoder_edges(),
@@ -102,7 +104,8 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     service.after_tick(f, clock);
     if (!board.started() && board.torque().enabled()) {
       board.start_scenario(board.clock().time_ns());
-      rec.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+      rec.comment(
+          fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
     }
     if (auto applied = faults->before_next_tick(); !applied) {
       std::fprintf(stderr, "gimbal-fw: %s\n", applied.error().c_str());
@@ -112,8 +115,10 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
       traced = f.counters().ins_samples;
       const drivers::can::InsSample& s = f.latest_ins();
       const double epoch = static_cast<double>(board.epoch_ns());
-      const double tv = (static_cast<double>(s.validity_time_us) * 1e3 - epoch) * 1e-9;
-      const double tr = (static_cast<double>(s.rx_time_us) * 1e3 - epoch) * 1e-9;
+      const double tv = (static_cast<double>(s.validity_time_us * est::units::kNsPerUs) - epoch) *
+                        est::units::kSPerNs;
+      const double tr =
+          (static_cast<double>(s.rx_time_us * est::units::kNsPerUs) - epoch) * est::units::kSPerNs;
       const sim::MotionSample m = board.motion().sample(tv);
       constexpr double kDeg = 1.0 / est::units::kDeg;  // rad -> deg
       std::printf(

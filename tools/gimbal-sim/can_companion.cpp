@@ -12,6 +12,7 @@
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
@@ -61,7 +62,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
   sim::InsModel ins(config.sensors.ins, config.scenario.seed);
   recording.comment(
       fmt::format("gimbal: source=gimbal-sim-can seed={} clock=monotonic_us scenario_epoch_us={}",
-                  config.scenario.seed, epoch_ns / 1000U));
+                  config.scenario.seed, epoch_ns / est::units::kNsPerUs));
   platform::sim::SimInsNode node(io, {.scenario_epoch_ns = epoch_ns});
   can::HostReceiver rx(can::RxConfig{});
   if (!o.quiet) {

@@ -10,6 +10,7 @@
 #include "gimbal/capture/recorder.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/closed_loop/verdict.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 
 namespace gimbal::companion {
@@ -41,7 +42,8 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
   rec.queue = queue.get();
   rec.after_tick = [&](const lockstep::SimBoard& board) {
     if (!epoch_written && board.started()) {
-      recorder.comment(fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / 1000U));
+      recorder.comment(
+          fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
       const Eigen::Vector2d b = board.dtg_bias_rad_s() / est::units::kDegPerHour;
       recorder.comment(fmt::format("gimbal: true_dtg_bias_deg_h={:.6f},{:.6f}", b.x(), b.y()));
       epoch_written = true;

@@ -10,7 +10,7 @@ add_library(gimbal_rt_latency src/latency_histogram.cpp src/cyclictest_output.cp
   src/phase_plan.cpp)
 add_library(gimbal::rt_latency ALIAS gimbal_rt_latency)
 target_include_directories(gimbal_rt_latency PUBLIC include)
-target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal::warnings)
+target_link_libraries(gimbal_rt_latency PRIVATE fmt::fmt gimbal::estimator gimbal::warnings)
 
 add_executable(gimbal-rt-latency src/main.cpp)
 target_link_libraries(gimbal-rt-latency PRIVATE gimbal::rt_latency gimbal::fw_scheduler

@@ -14,7 +14,7 @@ namespace enc = drivers::encoder;
 
 namespace {
 
-constexpr double kSPerNs = 1e-9;
+using est::units::kSPerNs;
 
 GuidanceMode guidance_mode(Mode m, bool hold) {
   switch (m) {

@@ -1,12 +1,8 @@
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::fw {
-
-namespace {
-
-constexpr double kSPerNs = 1e-9;
-
-}  // namespace
 
 bool EstimatorStep::configure(const EstimatorStepConfig& config) {
   if (!fusion_.configure(config.ekf, config.fusion)) {
@@ -21,7 +17,7 @@ bool EstimatorStep::configure(const EstimatorStepConfig& config) {
 
 void EstimatorStep::integrate(const est::Vec3& raw_w_m_0_m_rad_s, std::uint64_t dt_ns,
                               bool ins_rates, double missed_var_rad2) {
-  increment_rad_ += raw_w_m_0_m_rad_s * (static_cast<double>(dt_ns) * kSPerNs);
+  increment_rad_ += raw_w_m_0_m_rad_s * est::units::seconds(dt_ns);
   dt_ns_ += dt_ns;
   missed_var_rad2_ += missed_var_rad2;
   ++ticks_;
@@ -29,7 +25,7 @@ void EstimatorStep::integrate(const est::Vec3& raw_w_m_0_m_rad_s, std::uint64_t 
 }
 
 est::RateIncrement EstimatorStep::take_increment(double theta_m_rad) {
-  const double dt_s = static_cast<double>(dt_ns_) * kSPerNs;
+  const double dt_s = est::units::seconds(dt_ns_);
   est::RateIncrement inc{increment_rad_, dt_s, theta_m_rad};
   if (ticks_without_ins_rates_ > 0 && ticks_ > 0) {
     inc.extra_rate_psd_rad2_s.x() = config_.ins_outage_roll_rate_psd_rad2_s *

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::fw {
 
 namespace {
@@ -17,9 +19,7 @@ bool finite(const est::JointAngles& j) {
 }
 
 /// a + f (b - a) along the shorter way round (an encoder angle may wrap between two steps).
-double lerp_angle(double a, double b, double f) {
-  return a + f * std::remainder(b - a, 2.0 * std::numbers::pi);
-}
+double lerp_angle(double a, double b, double f) { return a + f * est::wrap_pi(b - a); }
 
 est::JointAngles lerp(const est::JointAngles& a, const est::JointAngles& b, double f) {
   return {lerp_angle(a.psi_t_rad, b.psi_t_rad, f), lerp_angle(a.psi_m_rad, b.psi_m_rad, f),

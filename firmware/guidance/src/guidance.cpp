@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::fw {
 namespace {
 
@@ -25,11 +27,7 @@ constexpr double kPi = std::numbers::pi;
   return v;
 }
 
-/// Angle wrapped into [-pi, pi).
-[[nodiscard]] double wrap_pi(double a_rad) {
-  const double w = std::remainder(a_rad, 2.0 * kPi);
-  return w >= kPi ? w - 2.0 * kPi : w;
-}
+using est::wrap_pi;
 
 [[nodiscard]] bool is_rotation(const Mat3& c) {
   if (!c.allFinite()) {

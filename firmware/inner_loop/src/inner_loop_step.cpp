@@ -2,11 +2,11 @@
 
 #include <cmath>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::fw {
 
 namespace {
-
-constexpr double kSPerNs = 1e-9;
 
 bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -57,7 +57,7 @@ InnerLoopOutput InnerLoopStep::step(const InnerLoopInput& in, EstimatorStep& est
   GuidanceInput gi;
   gi.mode = in.mode;
   gi.earth_fixed = in.earth_fixed;
-  gi.dt_s = static_cast<double>(in.dt_ns) * kSPerNs;
+  gi.dt_s = est::units::seconds(in.dt_ns);
   gi.time_s = in.time_s;
   gi.attitude_valid = aligned;
   gi.C_n_m_hat = ekf.C_n_m();

@@ -2,16 +2,13 @@
 
 #include "gimbal/drivers/can/messages.hpp"
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/estimator/units.hpp"
 
 namespace gimbal::fw {
 
 namespace can = drivers::can;
 
-namespace {
-
-constexpr std::uint64_t kNsPerUs = 1000U;
-
-}  // namespace
+using est::units::kNsPerUs;
 
 void InsInput::reset(std::uint64_t timeout_ns) {
   timeout_ns_ = timeout_ns;

@@ -6,6 +6,7 @@
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/messages.hpp"
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/estimator/units.hpp"
 
 namespace gimbal::fw {
 
@@ -13,11 +14,10 @@ namespace can = drivers::can;
 
 namespace {
 
-constexpr double kSPerNs = 1e-9;
-constexpr std::uint64_t kNsPerUs = 1000U;
-constexpr std::uint64_t kNsPerS = 1'000'000'000U;
-
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+using est::wrap_pi;
+using est::units::kNsPerS;
+using est::units::kNsPerUs;
+using est::units::kSPerNs;
 
 std::uint32_t low_byte(std::uint64_t n) { return static_cast<std::uint32_t>(n & 0xFFU); }
 std::uint32_t low_32(std::uint64_t n) { return static_cast<std::uint32_t>(n & 0xFFFFFFFFU); }

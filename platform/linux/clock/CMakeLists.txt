@@ -3,4 +3,4 @@
 add_library(gimbal_platform_clock src/monotonic_clock.cpp src/tick_waiter.cpp)
 add_library(gimbal::platform_clock ALIAS gimbal_platform_clock)
 target_include_directories(gimbal_platform_clock PUBLIC include)
-target_link_libraries(gimbal_platform_clock PUBLIC gimbal::hal PRIVATE gimbal::warnings)
+target_link_libraries(gimbal_platform_clock PUBLIC gimbal::hal gimbal::estimator PRIVATE gimbal::warnings)

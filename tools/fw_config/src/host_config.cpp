@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/fw_config/firmware_check.hpp"
 
 namespace gimbal::hostcfg {
@@ -398,7 +399,7 @@ fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
   // DTG rate fits), with the widest filter the DTG accepts at it (bandwidth <= ODR / 4,
   // docs/protocols/dtg-spi.md): the driver's default 500 Hz is too wide below 2 kHz.
   if (f.rates.inner_hz > 0 && drivers::dtg::highest_odr_for_inner_period_ns(
-                                  1'000'000'000ULL / f.rates.inner_hz, f.dtg.odr)) {
+                                  est::units::kNsPerS / f.rates.inner_hz, f.dtg.odr)) {
     f.dtg.filter = drivers::dtg::widest_filter_for(f.dtg.odr);
   }
   for (std::size_t i = 0; i < drivers::encoder::kEncoderCount; ++i) {

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::tools::rt_latency {
 
 namespace {
 constexpr std::uint64_t kUsPerS = 1'000'000;
-constexpr std::uint64_t kNsPerS = 1'000'000'000;
+using est::units::kNsPerS;
 constexpr std::uint64_t kNsPerUs = 1'000;
 }  // namespace
 

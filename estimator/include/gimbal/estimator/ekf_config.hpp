@@ -8,13 +8,9 @@
 #include <limits>
 #include <numbers>
 
-namespace gimbal::est {
+#include "gimbal/estimator/units.hpp"
 
-namespace units {
-inline constexpr double kDeg = std::numbers::pi / 180.0;
-inline constexpr double kDegPerHour = kDeg / 3600.0;    ///< deg/h -> rad/s
-inline constexpr double kDegPerSqrtHour = kDeg / 60.0;  ///< deg/sqrt(h) -> rad/sqrt(s)
-}  // namespace units
+namespace gimbal::est {
 
 struct EkfConfig {
   double rate_hz = 200.0;  ///< propagation rate of the estimator task

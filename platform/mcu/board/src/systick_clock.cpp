@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::platform::mcu {
 
 namespace {
@@ -13,7 +15,7 @@ constexpr std::uint32_t kReload = 0x00FF'FFFFU;  // 24 bits
 constexpr std::uint32_t kCsrEnable = 1U << 0U;
 constexpr std::uint32_t kCsrTickInt = 1U << 1U;
 constexpr std::uint32_t kCsrProcessorClock = 1U << 2U;
-constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
+using est::units::kNsPerS;
 
 volatile std::uint32_t& reg(std::uintptr_t address) {
   return *reinterpret_cast<volatile std::uint32_t*>(address);

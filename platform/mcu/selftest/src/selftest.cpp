@@ -9,6 +9,7 @@
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/plant/integrator.hpp"
 #include "gimbal/scenario/firmware_inputs.hpp"
 
@@ -184,8 +185,7 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
       cos_el0 = std::cos(start_ae.el_rad);
     }
     const AzEl ae = az_el_of(los);
-    s.los_drift_az_deg =
-        std::remainder(ae.az_rad - start_ae.az_rad, 2.0 * std::numbers::pi) * cos_el0 * kRadToDeg;
+    s.los_drift_az_deg = est::wrap_pi(ae.az_rad - start_ae.az_rad) * cos_el0 * kRadToDeg;
     s.los_drift_el_deg = (ae.el_rad - start_ae.el_rad) * kRadToDeg;
     s.los_drift_total_deg = std::atan2(los_start.cross(los).norm(), los_start.dot(los)) * kRadToDeg;
     s.los_drift_max_deg = std::max(s.los_drift_max_deg, s.los_drift_total_deg);

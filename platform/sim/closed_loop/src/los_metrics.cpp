@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/estimator/units.hpp"
 
 namespace gimbal::loop {
 
@@ -21,7 +22,7 @@ DriftSample DriftTracker::sample(const Eigen::Vector3d& los_0) const {
   const Eigen::Vector3d d = los_0.normalized();
   const AzEl ae = az_el_of(d);
   DriftSample s;
-  s.az_rad = std::remainder(ae.az_rad - start_az_el_.az_rad, 2.0 * std::numbers::pi);
+  s.az_rad = est::wrap_pi(ae.az_rad - start_az_el_.az_rad);
   s.el_rad = ae.el_rad - start_az_el_.el_rad;
   s.total_rad = std::atan2(start_.cross(d).norm(), start_.dot(d));
   return s;

@@ -6,12 +6,14 @@
 #include <numbers>
 #include <utility>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::platform::sim {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double wrap_pi(double a) { return a - kTwoPi * std::floor((a + std::numbers::pi) / kTwoPi); }
+using est::wrap_pi;
 
 std::int64_t cell_mod4(std::int64_t n) { return ((n % 4) + 4) % 4; }
 bool a_of_cell(std::int64_t n) { return cell_mod4(n) <= 1; }

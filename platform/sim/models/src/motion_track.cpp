@@ -7,6 +7,8 @@
 #include <numbers>
 #include <utility>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::sim {
 
 namespace {
@@ -208,8 +210,7 @@ std::expected<MotionTrack, std::string> MotionTrack::build(std::span<const Track
   const auto make_axis = [&](auto get, int half) {
     raw[0] = get(samples[0]);
     for (std::size_t i = 1; i < n; ++i) {
-      raw[i] = raw[i - 1] +
-               std::remainder(get(samples[i]) - get(samples[i - 1]), 2.0 * std::numbers::pi);
+      raw[i] = raw[i - 1] + est::wrap_pi(get(samples[i]) - get(samples[i - 1]));
     }
     std::size_t j = 0;
     for (std::size_t k = 0; k < nodes; ++k) {

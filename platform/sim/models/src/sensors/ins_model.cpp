@@ -3,16 +3,15 @@
 #include <cmath>
 #include <numbers>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::sim {
 
 namespace {
 
 constexpr double kTimeTolerance_s = 1e-9;
 
-double wrap_pi(double a) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  return a - kTwoPi * std::floor((a + std::numbers::pi) / kTwoPi);
-}
+using est::wrap_pi;
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "gimbal/drivers/can/codec.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/hal/can_bus.hpp"
 
 namespace gimbal::drivers::can {
@@ -33,7 +34,7 @@ std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames) {
     }
     ++n;
     (void)rx.receive(frame->id, frame->extended, frame->data.data(), frame->dlc,
-                     frame->rx_time_ns / 1000U);
+                     frame->rx_time_ns / est::units::kNsPerUs);
   }
   return n;
 }

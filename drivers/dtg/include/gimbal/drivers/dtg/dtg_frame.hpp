@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <span>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::drivers::dtg {
 
 inline constexpr std::size_t kFrameBytes = 20;
@@ -85,7 +87,7 @@ enum class Filter : std::uint8_t { k125Hz = 0, k250Hz = 1, k500Hz = 2, k1000Hz =
 }
 /// The widest anti-alias filter the device accepts at an ODR (bandwidth <= ODR / 4).
 [[nodiscard]] constexpr Filter widest_filter_for(Odr odr) {
-  const std::uint64_t odr_hz = 1'000'000'000ULL / odr_period_ns(odr);
+  const std::uint64_t odr_hz = est::units::kNsPerS / odr_period_ns(odr);
   Filter best = Filter::k125Hz;
   for (Filter f : {Filter::k125Hz, Filter::k250Hz, Filter::k500Hz, Filter::k1000Hz}) {
     if (4ULL * filter_bandwidth_hz(f) <= odr_hz) {

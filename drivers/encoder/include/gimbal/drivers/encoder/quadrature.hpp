@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "gimbal/estimator/units.hpp"
+
 namespace gimbal::drivers::encoder {
 
 inline constexpr std::uint8_t kBitA = 0b10;
@@ -35,11 +37,8 @@ inline constexpr std::array<std::array<std::int8_t, 4>, 4> kTransition = {{
   return static_cast<std::uint8_t>(level ? (state | bit) : (state & ~bit & 3U));
 }
 
-/// Wraps an angle into [-pi, pi).
-[[nodiscard]] inline double wrap_pi(double angle_rad) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  return angle_rad - kTwoPi * std::floor((angle_rad + std::numbers::pi) / kTwoPi);
-}
+/// Wraps an angle into [-pi, pi) (the project's one wrap).
+using est::wrap_pi;
 
 /// Wraps a count into [0, counts_per_rev).
 [[nodiscard]] constexpr std::int64_t wrap_count(std::int64_t count, std::int64_t counts_per_rev) {

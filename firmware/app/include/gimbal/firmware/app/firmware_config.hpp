@@ -21,7 +21,7 @@
 
 namespace gimbal::fw {
 
-inline constexpr std::uint64_t kNsPerS = 1'000'000'000ULL;
+inline constexpr std::uint64_t kNsPerS = est::units::kNsPerS;
 
 /// Task rates. The inner rate is the scheduler's tick; every other rate must divide it.
 struct TaskRates {

@@ -24,6 +24,7 @@
 #include <cstdint>
 
 #include "gimbal/estimator/rotation.hpp"
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/hal/can_bus.hpp"
 
 namespace gimbal::fw {
@@ -39,7 +40,7 @@ struct HealthConfig {
   double divergence_nis = 30.0;
   std::uint32_t divergence_consecutive = 10;
   double max_attitude_sigma_rad = 0.05;
-  std::uint64_t flag_hold_ns = 1'000'000'000;  ///< how long a transient flag stays up
+  std::uint64_t flag_hold_ns = est::units::kNsPerS;  ///< how long a transient flag stays up
   std::uint64_t bus_off_retry_ns = 100'000'000;
 };
 

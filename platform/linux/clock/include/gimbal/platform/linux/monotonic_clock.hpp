@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <ctime>
 
+#include "gimbal/estimator/units.hpp"
 #include "gimbal/hal/clock.hpp"
 
 namespace gimbal::platform::linux_os {
@@ -24,7 +25,7 @@ class LinuxMonotonicClock final : public hal::MonotonicClock {
   if (t.tv_sec < 0 || t.tv_nsec < 0) {
     return 0;
   }
-  return static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000U +
+  return static_cast<std::uint64_t>(t.tv_sec) * est::units::kNsPerS +
          static_cast<std::uint64_t>(t.tv_nsec);
 }
 
