@@ -44,7 +44,7 @@ class CycleSource final : public gimbal::hal::GpioEdgeSource {
   std::size_t left = 0;
 
  private:
-  std::expected<std::size_t, gimbal::hal::Error> DoReadEvents(
+  gimbal::Result<std::size_t, gimbal::hal::Error> DoReadEvents(
       std::span<gimbal::hal::EdgeEvent> out) override {
     std::size_t n = 0;
     for (; n < out.size() && left > 0; ++n, --left) {
@@ -56,7 +56,7 @@ class CycleSource final : public gimbal::hal::GpioEdgeSource {
     }
     return n;
   }
-  std::expected<bool, gimbal::hal::Error> DoReadLine(std::uint8_t) override { return false; }
+  gimbal::Result<bool, gimbal::hal::Error> DoReadLine(std::uint8_t) override { return false; }
   [[nodiscard]] std::uint8_t DoLineCount() const override { return 9; }
   [[nodiscard]] std::uint64_t DoOverflows() const override { return 0; }
 };

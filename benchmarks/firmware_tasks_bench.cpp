@@ -109,7 +109,7 @@ class WakeStampWaiter final : public hal::TickWaiter {
   [[nodiscard]] std::uint64_t world_allocations() const { return world_allocations_; }
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
     const std::uint64_t before = g_allocations.load(std::memory_order_relaxed);
     auto woke = inner_.wait_until(deadline_ns);
     world_allocations_ += g_allocations.load(std::memory_order_relaxed) - before;

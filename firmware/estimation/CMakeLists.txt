@@ -7,5 +7,5 @@ add_library(gimbal_fw_estimation
 add_library(gimbal::fw_estimation ALIAS gimbal_fw_estimation)
 target_include_directories(gimbal_fw_estimation PUBLIC include)
 target_link_libraries(gimbal_fw_estimation
-  PUBLIC gimbal::estimator gimbal::fw_health
+  PUBLIC gimbal::estimator gimbal::fw_health gimbal::fw_containers
   PRIVATE gimbal::core_flags gimbal::warnings)

@@ -120,7 +120,7 @@ class NullCan final : public CanBus {
     ++sent;
     return {};
   }
-  std::expected<CanFrame, Error> DoReceive() override {
+  gimbal::Result<CanFrame, Error> DoReceive() override {
     return std::unexpected(Error::kWouldBlock);
   }
   Status DoSetFilters(std::span<const CanFilter> /*f*/) override { return {}; }

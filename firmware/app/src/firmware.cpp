@@ -33,8 +33,8 @@ GuidanceMode guidance_mode(Mode m, bool hold) {
 
 Firmware::Firmware(const FirmwareDevices& devices) : dev_(devices) {}
 
-std::expected<void, StartError> Firmware::start(const FirmwareConfig& config,
-                                                std::uint64_t min_period_ns) {
+gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
+                                                 std::uint64_t min_period_ns) {
   started_ = false;
   if (auto ok = validate(config, min_period_ns); !ok) {
     problem_ = ok.error();

@@ -41,8 +41,8 @@ std::uint32_t dtg_poll_divider(const FirmwareConfig& config) {
   return odr_hz == 0 ? 1U : static_cast<std::uint32_t>(config.rates.inner_hz / odr_hz);
 }
 
-std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
-                                            std::uint64_t min_period_ns) {
+gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
+                                             std::uint64_t min_period_ns) {
   const TaskRates& r = config.rates;
   if (r.inner_hz == 0) {
     return problem("rates.inner_hz", "must be > 0");

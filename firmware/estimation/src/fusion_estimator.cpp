@@ -32,8 +32,8 @@ est::AttitudeMeasurement measurement(const InsAttitude& ins, const est::JointAng
 
 }  // namespace
 
-std::expected<void, FusionError> FusionEstimator::configure(const est::EkfConfig& ekf,
-                                                            const FusionConfig& fusion) {
+gimbal::Result<void, FusionError> FusionEstimator::configure(const est::EkfConfig& ekf,
+                                                             const FusionConfig& fusion) {
   configured_ = false;
   aligned_ = false;
   if (fusion.history_steps < 1 || fusion.history_steps > kMaxHistorySteps) {
@@ -50,9 +50,8 @@ std::expected<void, FusionError> FusionEstimator::configure(const est::EkfConfig
   }
   config_ = fusion;
   counters_ = {};
-  head_ = 0;
-  count_ = 0;
-  n_pending_ = 0;
+  history_.set_capacity(fusion.history_steps);
+  pending_.clear();
   configured_ = true;
   return {};
 }
@@ -70,9 +69,8 @@ est::EkfStatus FusionEstimator::align(std::uint64_t t_ns, const InsAttitude& ins
     return st;
   }
   aligned_ = true;
-  head_ = 0;
-  count_ = 0;
-  n_pending_ = 0;
+  history_.clear();
+  pending_.clear();
   last_step_ns_ = t_ns;
   align_ns_ = t_ns;
   last_fused_validity_ns_ = t_ns;
@@ -101,12 +99,7 @@ est::EkfStatus FusionEstimator::propagate(std::uint64_t t_ns, const est::RateInc
   if (st != est::EkfStatus::kOk) {
     return st;
   }
-  if (count_ == config_.history_steps) {
-    head_ = (head_ + 1) % kMaxHistorySteps;
-    --count_;
-  }
-  Step& s = ring_[(head_ + count_) % kMaxHistorySteps];
-  ++count_;
+  Step& s = history_.slot_back_dropping();  // every field set below
   s.t_start_ns = last_step_ns_;
   s.t_end_ns = t_ns;
   s.inc = inc;
@@ -121,10 +114,10 @@ est::EkfStatus FusionEstimator::propagate(std::uint64_t t_ns, const est::RateInc
 }
 
 std::uint64_t FusionEstimator::horizon_ns() const {
-  if (count_ == 0) {
+  if (history_.empty()) {
     return last_step_ns_;
   }
-  return ring_[head_].t_start_ns + 1;
+  return history_[0].t_start_ns + 1;
 }
 
 bool FusionEstimator::is_after_gap(std::uint64_t validity_ns) const {
@@ -168,10 +161,10 @@ FuseOutcome FusionEstimator::fuse(std::uint64_t validity_ns, const InsAttitude& 
     // The paper's way, or a measurement at the last step: no replay (the same bits).
     out = fuse_at_last_step(validity_ns, ins, enc_last_);
   } else if (validity_ns > last_step_ns_) {
-    if (validity_ns - last_step_ns_ > config_.step_period_ns || n_pending_ == kMaxPending) {
+    if (validity_ns - last_step_ns_ > config_.step_period_ns ||
+        !pending_.push_back({validity_ns, ins})) {
       out.verdict = FuseVerdict::kBadInput;
     } else {
-      pending_[n_pending_++] = {validity_ns, ins};
       out.verdict = FuseVerdict::kDeferred;
     }
   } else if (validity_ns < horizon_ns()) {
@@ -188,7 +181,8 @@ FuseOutcome FusionEstimator::fuse_at_last_step(std::uint64_t validity_ns, const 
   FuseOutcome out;
   out.delay_ns = validity_ns <= last_step_ns_ ? last_step_ns_ - validity_ns : 0;
   // Compensation on: the fusion is stored in the last step, so that a later replay keeps it.
-  Step* last = (config_.latency_compensation && count_ > 0) ? &step(count_ - 1) : nullptr;
+  Step* last =
+      (config_.latency_compensation && !history_.empty()) ? &step(history_.size() - 1) : nullptr;
   if (last != nullptr && last->n_fusions == kMaxFusionsPerStep) {
     out.verdict = FuseVerdict::kBadInput;
     return out;
@@ -211,7 +205,7 @@ FuseOutcome FusionEstimator::fuse_in_history(std::uint64_t validity_ns, const In
   out.delay_ns = last_step_ns_ - validity_ns;
   // The step that contains the validity time, t_start < v <= t_end (newest first: the delay
   // is usually a few steps).
-  std::size_t j = count_ - 1;
+  std::size_t j = history_.size() - 1;
   while (j > 0 && step(j).t_start_ns >= validity_ns) {
     --j;
   }
@@ -246,12 +240,12 @@ FuseOutcome FusionEstimator::fuse_in_history(std::uint64_t validity_ns, const In
 est::UpdateResult FusionEstimator::replay(std::size_t first, std::size_t marked) {
   ekf_ = step(first).start;
   est::UpdateResult r = run_step(step(first), marked);
-  for (std::size_t i = first + 1; i < count_; ++i) {
+  for (std::size_t i = first + 1; i < history_.size(); ++i) {
     Step& s = step(i);
     s.start = ekf_;
     static_cast<void>(run_step(s, kMaxFusionsPerStep));
   }
-  counters_.replayed_steps += count_ - first;
+  counters_.replayed_steps += history_.size() - first;
   return r;
 }
 
@@ -291,9 +285,9 @@ est::UpdateResult FusionEstimator::run_step(Step& s, std::size_t marked) {
 
 void FusionEstimator::fuse_pending() {
   // In validity order; the ones still ahead of the last step stay.
-  while (n_pending_ > 0) {
+  while (!pending_.empty()) {
     std::size_t best = 0;
-    for (std::size_t i = 1; i < n_pending_; ++i) {
+    for (std::size_t i = 1; i < pending_.size(); ++i) {
       if (pending_[i].validity_ns < pending_[best].validity_ns) {
         best = i;
       }
@@ -302,7 +296,7 @@ void FusionEstimator::fuse_pending() {
     if (p.validity_ns > last_step_ns_) {
       return;
     }
-    pending_[best] = pending_[--n_pending_];
+    pending_.erase(best);
     FuseOutcome out = p.validity_ns == last_step_ns_
                           ? fuse_at_last_step(p.validity_ns, p.ins, enc_last_)
                           : fuse_in_history(p.validity_ns, p.ins);
@@ -313,8 +307,7 @@ void FusionEstimator::fuse_pending() {
 
 void FusionEstimator::reset_bias() {
   ekf_.reset_bias();
-  head_ = 0;
-  count_ = 0;
+  history_.clear();
 }
 
 }  // namespace gimbal::fw

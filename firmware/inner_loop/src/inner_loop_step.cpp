@@ -12,7 +12,7 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 }  // namespace
 
-std::expected<void, InnerLoopError> InnerLoopStep::configure(const InnerLoopConfig& config) {
+gimbal::Result<void, InnerLoopError> InnerLoopStep::configure(const InnerLoopConfig& config) {
   if (!positive_finite(config.joint_rate_cutoff_hz) || !positive_finite(config.sample_rate_hz)) {
     return std::unexpected(InnerLoopError::kJointRates);
   }

@@ -14,7 +14,7 @@ void InsInput::reset(std::uint64_t timeout_ns) {
   timeout_ns_ = timeout_ns;
   have_sample_ = false;
   have_r_ = false;
-  queue_size_ = 0;
+  queue_.clear();
   counters_ = InsInputCounters{};
 }
 
@@ -28,9 +28,12 @@ void InsInput::poll(const can::GimbalReceiver& rx) {
     if (!usable(s)) {
       ++counters_.unusable;
     } else {
-      enqueue({.attitude = {s.roll_rad, s.pitch_rad, s.heading_rad},
-               .validity_ns = s.validity_time_us * kNsPerUs,
-               .rx_ns = s.rx_time_us * kNsPerUs});
+      // Keep the newest: a full queue drops its oldest.
+      if (queue_.push_back_dropping({.attitude = {s.roll_rad, s.pitch_rad, s.heading_rad},
+                                     .validity_ns = s.validity_time_us * kNsPerUs,
+                                     .rx_ns = s.rx_time_us * kNsPerUs})) {
+        ++counters_.queue_overflows;
+      }
     }
   }
   // INS_Rates2 is the sample's last frame: it may come a tick after the sample was published.
@@ -42,19 +45,6 @@ void InsInput::poll(const can::GimbalReceiver& rx) {
     r_rx_ns_ = latest_.rx_time_us * kNsPerUs;
     have_r_ = true;
   }
-}
-
-void InsInput::enqueue(const InsFix& fix) {
-  if (queue_size_ < kQueue) {
-    queue_[queue_size_++] = fix;
-    return;
-  }
-  // Keep the newest: drop the oldest.
-  for (std::size_t i = 1; i < kQueue; ++i) {
-    queue_[i - 1] = queue_[i];
-  }
-  queue_[kQueue - 1] = fix;
-  ++counters_.queue_overflows;
 }
 
 bool InsInput::fresh(std::uint64_t now_ns) const {

@@ -11,8 +11,8 @@ hal::Status RecordingCanBus::DoSend(const hal::CanFrame& frame) {
   return sent;
 }
 
-std::expected<hal::CanFrame, hal::Error> RecordingCanBus::DoReceive() {
-  std::expected<hal::CanFrame, hal::Error> got = inner_.receive();
+gimbal::Result<hal::CanFrame, hal::Error> RecordingCanBus::DoReceive() {
+  gimbal::Result<hal::CanFrame, hal::Error> got = inner_.receive();
   if (got) {
     (void)queue_.push(
         {.frame = *got, .time_ns = got->rx_time_ns, .direction = FrameDirection::kRx});

@@ -31,8 +31,8 @@ const char* to_string(SchedulerError e) {
   return "unknown scheduler error";
 }
 
-std::expected<void, SchedulerError> Scheduler::configure(const SchedulerConfig& c,
-                                                         std::uint64_t min_period_ns) {
+gimbal::Result<void, SchedulerError> Scheduler::configure(const SchedulerConfig& c,
+                                                          std::uint64_t min_period_ns) {
   if (c.base_period_ns == 0) {
     return std::unexpected(SchedulerError::kBadPeriod);
   }
@@ -51,7 +51,7 @@ std::expected<void, SchedulerError> Scheduler::configure(const SchedulerConfig& 
   return {};
 }
 
-std::expected<std::size_t, SchedulerError> Scheduler::add_task(Task& task, const TaskSpec& spec) {
+gimbal::Result<std::size_t, SchedulerError> Scheduler::add_task(Task& task, const TaskSpec& spec) {
   if (task_count_ >= kMaxTasks) {
     return std::unexpected(SchedulerError::kTooManyTasks);
   }
@@ -99,8 +99,8 @@ void Scheduler::reset_stats() {
   }
 }
 
-std::expected<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& waiter,
-                                                               hal::MonotonicClock& clock) {
+gimbal::Result<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& waiter,
+                                                                hal::MonotonicClock& clock) {
   if (!configured_ || !started_) {
     return std::unexpected(SchedulerError::kNotConfigured);
   }
@@ -181,10 +181,10 @@ std::expected<TickOutcome, SchedulerError> Scheduler::run_once(hal::TickWaiter& 
   return outcome;
 }
 
-std::expected<void, SchedulerError> Scheduler::run(hal::TickWaiter& waiter,
-                                                   hal::MonotonicClock& clock,
-                                                   std::uint64_t max_ticks,
-                                                   const std::atomic<bool>* stop) {
+gimbal::Result<void, SchedulerError> Scheduler::run(hal::TickWaiter& waiter,
+                                                    hal::MonotonicClock& clock,
+                                                    std::uint64_t max_ticks,
+                                                    const std::atomic<bool>* stop) {
   for (std::uint64_t n = 0; max_ticks == kRunForever || n < max_ticks; ++n) {
     if (stop != nullptr && stop->load(std::memory_order_acquire)) {
       return {};

@@ -190,11 +190,11 @@ class FlakySource final : public hal::GpioEdgeSource {
   bool fail = false;
 
  private:
-  std::expected<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override {
+  gimbal::Result<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override {
     if (fail) return std::unexpected(hal::Error::kIo);
     return inner_.read_events(out);
   }
-  std::expected<bool, hal::Error> DoReadLine(std::uint8_t line) override {
+  gimbal::Result<bool, hal::Error> DoReadLine(std::uint8_t line) override {
     if (fail) return std::unexpected(hal::Error::kIo);
     return inner_.read_line(line);
   }

@@ -21,7 +21,7 @@ class CountingWaiter final : public hal::TickWaiter {
   bool armed = false;
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
     if (armed) {
       allocations += gimbal::testing::stop_counting_allocations();
     }

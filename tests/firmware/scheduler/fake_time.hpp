@@ -10,6 +10,7 @@
 
 #include "gimbal/firmware/scheduler/scheduler.hpp"
 #include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
 
 namespace gimbal::fw::test {
@@ -38,7 +39,7 @@ class FakeWaiter final : public hal::TickWaiter {
   std::vector<std::uint64_t> deadlines;
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override {
     if (fail_next > 0) {
       --fail_next;
       return std::unexpected(hal::Error::kTimeout);

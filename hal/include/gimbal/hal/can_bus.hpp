@@ -65,7 +65,7 @@ class CanBus {
     }
     return DoSend(frame);
   }
-  [[nodiscard]] std::expected<CanFrame, Error> receive() { return DoReceive(); }
+  [[nodiscard]] gimbal::Result<CanFrame, Error> receive() { return DoReceive(); }
   [[nodiscard]] Status set_filters(std::span<const CanFilter> filters) {
     if (filters.size() > kMaxFilters) {
       return std::unexpected(Error::kInvalidArgument);
@@ -78,7 +78,7 @@ class CanBus {
 
  private:
   virtual Status DoSend(const CanFrame& frame) = 0;
-  virtual std::expected<CanFrame, Error> DoReceive() = 0;
+  virtual gimbal::Result<CanFrame, Error> DoReceive() = 0;
   virtual Status DoSetFilters(std::span<const CanFilter> filters) = 0;
   [[nodiscard]] virtual BusState DoState() const = 0;
   [[nodiscard]] virtual CanCounters DoCounters() const = 0;

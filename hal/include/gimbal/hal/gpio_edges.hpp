@@ -33,10 +33,10 @@ class GpioEdgeSource {
  public:
   virtual ~GpioEdgeSource() = default;
 
-  [[nodiscard]] std::expected<std::size_t, Error> read_events(std::span<EdgeEvent> out) {
+  [[nodiscard]] gimbal::Result<std::size_t, Error> read_events(std::span<EdgeEvent> out) {
     return DoReadEvents(out);
   }
-  [[nodiscard]] std::expected<bool, Error> read_line(std::uint8_t line) {
+  [[nodiscard]] gimbal::Result<bool, Error> read_line(std::uint8_t line) {
     if (line >= line_count()) {
       return std::unexpected(Error::kInvalidArgument);
     }
@@ -46,8 +46,8 @@ class GpioEdgeSource {
   [[nodiscard]] std::uint64_t overflows() const { return DoOverflows(); }
 
  private:
-  virtual std::expected<std::size_t, Error> DoReadEvents(std::span<EdgeEvent> out) = 0;
-  virtual std::expected<bool, Error> DoReadLine(std::uint8_t line) = 0;
+  virtual gimbal::Result<std::size_t, Error> DoReadEvents(std::span<EdgeEvent> out) = 0;
+  virtual gimbal::Result<bool, Error> DoReadLine(std::uint8_t line) = 0;
   [[nodiscard]] virtual std::uint8_t DoLineCount() const = 0;
   [[nodiscard]] virtual std::uint64_t DoOverflows() const = 0;
 };

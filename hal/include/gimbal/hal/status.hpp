@@ -1,12 +1,15 @@
 // Errors of the hardware abstraction layer: values, never exceptions.
 //
-// Every hal call that can fail returns Status (std::expected<void, Error>) or
-// std::expected<T, Error>. Pure header: it builds for the board, the host and a bare-metal MCU
+// Every hal call that can fail returns Status (Result<void, Error>) or Result<T, Error>
+// (gimbal/hal/result.hpp: std::expected, [[nodiscard]] on the type). Pure header: it builds for the
+// board, the host and a bare-metal MCU
 // (-fno-exceptions: .value() on an error aborts, so callers test has_value() first).
 #pragma once
 
 #include <cstdint>
 #include <expected>
+
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::hal {
 
@@ -21,7 +24,7 @@ enum class Error : std::uint8_t {
   kTimeout,          ///< a bounded wait ran out
 };
 
-using Status = std::expected<void, Error>;
+using Status = Result<void, Error>;
 
 [[nodiscard]] constexpr const char* to_string(Error e) {
   switch (e) {

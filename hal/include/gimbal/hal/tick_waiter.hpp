@@ -27,7 +27,7 @@ class TickWaiter {
   /// Waits until the monotonic time reaches deadline_ns (in simulation: advances the simulated
   /// world to it) and returns the monotonic time read right after waking. A deadline already
   /// past returns at once.
-  [[nodiscard]] std::expected<std::uint64_t, Error> wait_until(std::uint64_t deadline_ns) {
+  [[nodiscard]] gimbal::Result<std::uint64_t, Error> wait_until(std::uint64_t deadline_ns) {
     return DoWaitUntil(deadline_ns);
   }
 
@@ -35,7 +35,7 @@ class TickWaiter {
   [[nodiscard]] std::uint64_t min_period_ns() const { return DoMinPeriodNs(); }
 
  private:
-  virtual std::expected<std::uint64_t, Error> DoWaitUntil(std::uint64_t deadline_ns) = 0;
+  virtual gimbal::Result<std::uint64_t, Error> DoWaitUntil(std::uint64_t deadline_ns) = 0;
   virtual std::uint64_t DoMinPeriodNs() const = 0;
 };
 

@@ -19,7 +19,7 @@ LinuxTickWaiter::LinuxTickWaiter(std::uint64_t min_period_floor_ns) {
   min_period_ns_ = resolution_ns_ > min_period_floor_ns ? resolution_ns_ : min_period_floor_ns;
 }
 
-std::expected<std::uint64_t, hal::Error> LinuxTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
+gimbal::Result<std::uint64_t, hal::Error> LinuxTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
   timespec deadline{};
   deadline.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000U);
   deadline.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000U);

@@ -99,7 +99,7 @@ void SysfsCounter::close() {
   }
 }
 
-std::expected<std::uint64_t, hal::Error> SysfsCounter::read_count() {
+gimbal::Result<std::uint64_t, hal::Error> SysfsCounter::read_count() {
   if (fd_ < 0) {
     return std::unexpected(hal::Error::kNotConfigured);
   }

@@ -82,7 +82,7 @@ std::uint8_t GpiodEdgeSource::DoLineCount() const {
   return static_cast<std::uint8_t>(config_.lines.size());
 }
 
-std::expected<std::size_t, hal::Error> GpiodEdgeSource::DoReadEvents(
+gimbal::Result<std::size_t, hal::Error> GpiodEdgeSource::DoReadEvents(
     std::span<hal::EdgeEvent> out) {
   if (!open_) {
     return std::unexpected(hal::Error::kNotConfigured);
@@ -134,7 +134,7 @@ std::expected<std::size_t, hal::Error> GpiodEdgeSource::DoReadEvents(
   return n;
 }
 
-std::expected<bool, hal::Error> GpiodEdgeSource::DoReadLine(std::uint8_t line) {
+gimbal::Result<bool, hal::Error> GpiodEdgeSource::DoReadLine(std::uint8_t line) {
   if (!open_) {
     return std::unexpected(hal::Error::kNotConfigured);
   }

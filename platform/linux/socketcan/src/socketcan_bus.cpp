@@ -175,7 +175,7 @@ hal::Status SocketCanBus::DoSend(const hal::CanFrame& frame) {
   return fail(err == ENETDOWN ? hal::Error::kUnavailable : hal::Error::kIo, "write", err);
 }
 
-std::expected<hal::CanFrame, hal::Error> SocketCanBus::DoReceive() {
+gimbal::Result<hal::CanFrame, hal::Error> SocketCanBus::DoReceive() {
   if (fd_ < 0) {
     return std::unexpected(hal::Error::kUnavailable);
   }

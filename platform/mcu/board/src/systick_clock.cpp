@@ -48,7 +48,7 @@ std::uint64_t SysTickClock::DoNowNs() {
   return (t / core_clock_hz_) * kNsPerS + (t % core_clock_hz_) * kNsPerS / core_clock_hz_;
 }
 
-std::expected<std::uint64_t, hal::Error> SysTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
+gimbal::Result<std::uint64_t, hal::Error> SysTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
   // Busy wait: SysTick only interrupts at its 0.67 s wrap, too seldom to sleep on. A board
   // would arm a timer compare for the deadline and WFI instead.
   std::uint64_t now = clock_.now_ns();

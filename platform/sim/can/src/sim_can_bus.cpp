@@ -223,7 +223,7 @@ hal::Status SimCanNode::DoSend(const hal::CanFrame& frame) {
   return {};
 }
 
-std::expected<hal::CanFrame, hal::Error> SimCanNode::DoReceive() {
+gimbal::Result<hal::CanFrame, hal::Error> SimCanNode::DoReceive() {
   update_recovery();
   wire_.deliver_due();
   if (rx_count_ == 0) {

@@ -258,7 +258,7 @@ void SimEncoderSource::push(const hal::EdgeEvent& e) {
   ++stats_.edges_queued;
 }
 
-std::expected<std::size_t, hal::Error> SimEncoderSource::DoReadEvents(
+gimbal::Result<std::size_t, hal::Error> SimEncoderSource::DoReadEvents(
     std::span<hal::EdgeEvent> out) {
   std::size_t n = 0;
   while (n < out.size() && !queue_.empty()) {
@@ -268,7 +268,7 @@ std::expected<std::size_t, hal::Error> SimEncoderSource::DoReadEvents(
   return n;
 }
 
-std::expected<bool, hal::Error> SimEncoderSource::DoReadLine(std::uint8_t line) {
+gimbal::Result<bool, hal::Error> SimEncoderSource::DoReadLine(std::uint8_t line) {
   return static_cast<bool>(level_[line]);
 }
 

@@ -11,7 +11,7 @@ bool RealTimeWorldWaiter::stop_now() {
   return stopped_;
 }
 
-std::expected<std::uint64_t, hal::Error> RealTimeWorldWaiter::DoWaitUntil(
+gimbal::Result<std::uint64_t, hal::Error> RealTimeWorldWaiter::DoWaitUntil(
     std::uint64_t deadline_ns) {
   auto woke = real_.wait_until(deadline_ns);
   if (!woke) {

@@ -2,7 +2,7 @@
 
 namespace gimbal::platform::sim {
 
-std::expected<std::uint64_t, hal::Error> SimTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
+gimbal::Result<std::uint64_t, hal::Error> SimTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
   const std::uint64_t now_ns = clock_.time_ns();
   const std::uint64_t stall_ns = cpu_ != nullptr ? cpu_->take_stall() : 0;
   const std::uint64_t from_ns = deadline_ns > now_ns ? deadline_ns : now_ns;

@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "gimbal/hal/result.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
 
 namespace vcan_test {
@@ -29,7 +30,7 @@ inline void open_or_fail(gimbal::platform::linux_os::SocketCanBus& bus) {
 
 /// The next data frame within `limit` (frames written to vcan are delivered asynchronously by
 /// the kernel's receive softirq; the wait is bounded, the result does not depend on it).
-inline std::expected<gimbal::hal::CanFrame, gimbal::hal::Error> receive_within(
+inline gimbal::Result<gimbal::hal::CanFrame, gimbal::hal::Error> receive_within(
     gimbal::hal::CanBus& bus, std::chrono::milliseconds limit = std::chrono::milliseconds(2000)) {
   const auto deadline = std::chrono::steady_clock::now() + limit;
   for (;;) {

@@ -43,6 +43,7 @@
 #include "gimbal/hal/can_bus.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/hal/gpio_edges.hpp"
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/spi_device.hpp"
 #include "gimbal/hal/torque_output.hpp"
 
@@ -122,8 +123,8 @@ class Firmware {
 
   /// Builds the drivers, configures every part and registers the tasks; the scheduler's
   /// grid starts at the clock's now + one period. min_period_ns: the platform waiter's.
-  [[nodiscard]] std::expected<void, StartError> start(const FirmwareConfig& config,
-                                                      std::uint64_t min_period_ns);
+  [[nodiscard]] gimbal::Result<void, StartError> start(const FirmwareConfig& config,
+                                                       std::uint64_t min_period_ns);
   [[nodiscard]] const ConfigProblem& problem() const { return problem_; }
 
   [[nodiscard]] Scheduler& scheduler() { return scheduler_; }

@@ -18,6 +18,7 @@
 #include "gimbal/firmware/guidance/guidance.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
 #include "gimbal/firmware/scheduler/scheduler.hpp"
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::fw {
 
@@ -84,8 +85,8 @@ void apply_derived(FirmwareConfig& config);
 
 /// Checks the rates against each other and against min_period_ns (the shortest period the
 /// platform's clock keeps), then every sub-config. Call after apply_derived().
-[[nodiscard]] std::expected<void, ConfigProblem> validate(const FirmwareConfig& config,
-                                                          std::uint64_t min_period_ns);
+[[nodiscard]] gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
+                                                           std::uint64_t min_period_ns);
 
 /// Inner ticks per DTG output sample (the DTG is read every that many ticks).
 [[nodiscard]] std::uint32_t dtg_poll_divider(const FirmwareConfig& config);

@@ -41,6 +41,8 @@
 #include <expected>
 
 #include "gimbal/estimator/ekf.hpp"
+#include "gimbal/firmware/containers/fixed_ring.hpp"
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::fw {
 
@@ -100,8 +102,8 @@ struct FusionCounters {
 
 class FusionEstimator {
  public:
-  [[nodiscard]] std::expected<void, FusionError> configure(const est::EkfConfig& ekf,
-                                                           const FusionConfig& fusion);
+  [[nodiscard]] gimbal::Result<void, FusionError> configure(const est::EkfConfig& ekf,
+                                                            const FusionConfig& fusion);
   /// Initial attitude (eq. 22) at time t_ns from an INS attitude and the encoder angles at that
   /// time; clears the history.
   [[nodiscard]] est::EkfStatus align(std::uint64_t t_ns, const InsAttitude& ins,
@@ -124,7 +126,7 @@ class FusionEstimator {
   [[nodiscard]] std::uint64_t last_step_ns() const { return last_step_ns_; }
   [[nodiscard]] const FusionConfig& config() const { return config_; }
   /// Steps held in the history (at most config().history_steps).
-  [[nodiscard]] std::size_t history_size() const { return count_; }
+  [[nodiscard]] std::size_t history_size() const { return history_.size(); }
   /// Earliest validity time fusable now (a measurement valid before it is too old).
   [[nodiscard]] std::uint64_t horizon_ns() const;
   [[nodiscard]] const FuseOutcome& last_deferred_outcome() const { return last_deferred_; }
@@ -150,7 +152,7 @@ class FusionEstimator {
     InsAttitude ins{};
   };
 
-  [[nodiscard]] Step& step(std::size_t i) { return ring_[(head_ + i) % kMaxHistorySteps]; }
+  [[nodiscard]] Step& step(std::size_t i) { return history_[i]; }
   [[nodiscard]] FuseOutcome fuse_at_last_step(std::uint64_t validity_ns, const InsAttitude& ins,
                                               const est::JointAngles& enc);
   [[nodiscard]] FuseOutcome fuse_in_history(std::uint64_t validity_ns, const InsAttitude& ins);
@@ -164,11 +166,8 @@ class FusionEstimator {
 
   FusionConfig config_{};
   est::AttitudeBiasEkf ekf_{};
-  std::array<Step, kMaxHistorySteps> ring_{};
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-  std::array<Pending, kMaxPending> pending_{};
-  std::size_t n_pending_ = 0;
+  FixedRing<Step, kMaxHistorySteps> history_;
+  FixedRing<Pending, kMaxPending> pending_;
   std::uint64_t last_step_ns_ = 0;
   std::uint64_t align_ns_ = 0;
   std::uint64_t last_fused_validity_ns_ = 0;

@@ -27,6 +27,7 @@
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
 #include "gimbal/firmware/ins/ins_input.hpp"
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::fw {
 
@@ -75,7 +76,7 @@ struct InnerLoopOutput {
 
 class InnerLoopStep {
  public:
-  [[nodiscard]] std::expected<void, InnerLoopError> configure(const InnerLoopConfig& config);
+  [[nodiscard]] gimbal::Result<void, InnerLoopError> configure(const InnerLoopConfig& config);
   /// One tick; integrates raw * dt into estimator's increment and reads its estimate.
   [[nodiscard]] InnerLoopOutput step(const InnerLoopInput& in, EstimatorStep& estimator);
 

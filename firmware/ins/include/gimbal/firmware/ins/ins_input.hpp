@@ -19,6 +19,7 @@
 #include "gimbal/drivers/can/ins_sample.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/estimator/frames.hpp"
+#include "gimbal/firmware/containers/fixed_ring.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 
 namespace gimbal::fw {
@@ -56,8 +57,8 @@ class InsInput {
   [[nodiscard]] bool fresh(std::uint64_t now_ns) const;
 
   /// The attitudes queued since the last clear, in arrival order (the estimator step's fixes).
-  [[nodiscard]] std::span<const InsFix> fixes() const { return {queue_.data(), queue_size_}; }
-  void clear_fixes() { queue_size_ = 0; }
+  [[nodiscard]] std::span<const InsFix> fixes() { return queue_.contiguous(); }
+  void clear_fixes() { queue_.clear(); }
 
   [[nodiscard]] bool seen() const { return have_sample_; }
   /// The last complete sample (valid once seen()).
@@ -77,8 +78,6 @@ class InsInput {
   [[nodiscard]] bool within_timeout(std::uint64_t rx_ns, std::uint64_t now_ns) const {
     return now_ns >= rx_ns && now_ns - rx_ns <= timeout_ns_;
   }
-  void enqueue(const InsFix& fix);
-
   std::uint64_t timeout_ns_ = 0;
   drivers::can::InsSampleAssembler assembler_;
   drivers::can::InsSample latest_{};
@@ -88,8 +87,7 @@ class InsInput {
   double r_rad_s_ = 0.0;
   std::uint64_t r_rx_ns_ = 0;
   bool have_r_ = false;
-  std::array<InsFix, kQueue> queue_{};
-  std::size_t queue_size_ = 0;
+  FixedRing<InsFix, kQueue> queue_;  ///< drop-oldest
   InsInputCounters counters_{};
 };
 

@@ -12,6 +12,7 @@
 #include "gimbal/firmware/recording/frame_queue.hpp"
 #include "gimbal/hal/can_bus.hpp"
 #include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::fw {
 
@@ -22,7 +23,7 @@ class RecordingCanBus final : public hal::CanBus {
 
  private:
   hal::Status DoSend(const hal::CanFrame& frame) override;
-  std::expected<hal::CanFrame, hal::Error> DoReceive() override;
+  gimbal::Result<hal::CanFrame, hal::Error> DoReceive() override;
   hal::Status DoSetFilters(std::span<const hal::CanFilter> filters) override {
     return inner_.set_filters(filters);
   }

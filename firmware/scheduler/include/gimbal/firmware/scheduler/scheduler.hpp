@@ -26,6 +26,7 @@
 
 #include "gimbal/firmware/scheduler/timing_stats.hpp"
 #include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
 
 namespace gimbal::fw {
@@ -99,22 +100,22 @@ class Scheduler {
  public:
   /// Checks and takes the config; clears the statistics, the counters and the grid (start()
   /// again). Registered tasks stay. A refused config leaves the scheduler as it was.
-  std::expected<void, SchedulerError> configure(const SchedulerConfig& c,
-                                                std::uint64_t min_period_ns);
+  gimbal::Result<void, SchedulerError> configure(const SchedulerConfig& c,
+                                                 std::uint64_t min_period_ns);
   /// Registers a task (registration order = run order in a tick); returns its index.
-  std::expected<std::size_t, SchedulerError> add_task(Task& task, const TaskSpec& spec);
+  gimbal::Result<std::size_t, SchedulerError> add_task(Task& task, const TaskSpec& spec);
   /// Sets the grid origin (tick 0's deadline) and clears statistics, counters and the fatal
   /// flag.
   void start(std::uint64_t first_deadline_ns);
   /// Waits for the next tick's deadline, runs its due tasks, applies the overrun policy.
-  std::expected<TickOutcome, SchedulerError> run_once(hal::TickWaiter& waiter,
-                                                      hal::MonotonicClock& clock);
+  gimbal::Result<TickOutcome, SchedulerError> run_once(hal::TickWaiter& waiter,
+                                                       hal::MonotonicClock& clock);
   /// run_once() max_ticks times (kRunForever: no limit), stopping early when *stop is true
   /// (checked before each tick) or at the first error. A fatal overrun does not stop it: the
   /// tasks (health, modes) must still run to go SAFE.
-  std::expected<void, SchedulerError> run(hal::TickWaiter& waiter, hal::MonotonicClock& clock,
-                                          std::uint64_t max_ticks,
-                                          const std::atomic<bool>* stop = nullptr);
+  gimbal::Result<void, SchedulerError> run(hal::TickWaiter& waiter, hal::MonotonicClock& clock,
+                                           std::uint64_t max_ticks,
+                                           const std::atomic<bool>* stop = nullptr);
 
   [[nodiscard]] std::size_t task_count() const { return task_count_; }
   /// i < task_count(); otherwise "" / an empty TimingStats / 0.

@@ -27,6 +27,7 @@
 #include <expected>
 
 #include "gimbal/hal/clock.hpp"
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 
@@ -55,7 +56,7 @@ class RealTimeWorldWaiter final : public hal::TickWaiter {
   [[nodiscard]] bool stopped() const { return stopped_; }
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
   [[nodiscard]] std::uint64_t DoMinPeriodNs() const override { return real_.min_period_ns(); }
   [[nodiscard]] bool stop_now();
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <expected>
 
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
 
 namespace gimbal::platform::linux_os {
@@ -34,7 +35,7 @@ class LinuxTickWaiter final : public hal::TickWaiter {
   [[nodiscard]] std::uint64_t clock_resolution_ns() const { return resolution_ns_; }
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
   std::uint64_t DoMinPeriodNs() const override { return min_period_ns_; }
 
   std::uint64_t resolution_ns_ = 1;

@@ -39,7 +39,7 @@ class SysfsCounter {
 
   [[nodiscard]] hal::Status open();
   void close();
-  [[nodiscard]] std::expected<std::uint64_t, hal::Error> read_count();
+  [[nodiscard]] gimbal::Result<std::uint64_t, hal::Error> read_count();
   [[nodiscard]] std::uint64_t modulus() const { return modulus_; }
   [[nodiscard]] const std::string& message() const { return message_; }
   /// <root>/counter<device>/count<count>

@@ -58,8 +58,8 @@ class GpiodEdgeSource final : public hal::GpioEdgeSource {
   [[nodiscard]] const std::string& message() const { return message_; }
 
  private:
-  std::expected<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override;
-  std::expected<bool, hal::Error> DoReadLine(std::uint8_t line) override;
+  gimbal::Result<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override;
+  gimbal::Result<bool, hal::Error> DoReadLine(std::uint8_t line) override;
   [[nodiscard]] std::uint8_t DoLineCount() const override;
   [[nodiscard]] std::uint64_t DoOverflows() const override { return overflows_; }
 

@@ -78,7 +78,7 @@ class SocketCanBus final : public hal::CanBus {
 
  private:
   hal::Status DoSend(const hal::CanFrame& frame) override;
-  std::expected<hal::CanFrame, hal::Error> DoReceive() override;
+  gimbal::Result<hal::CanFrame, hal::Error> DoReceive() override;
   hal::Status DoSetFilters(std::span<const hal::CanFilter> filters) override;
   [[nodiscard]] hal::BusState DoState() const override;
   [[nodiscard]] hal::CanCounters DoCounters() const override;

@@ -40,7 +40,7 @@ class SysTickWaiter final : public hal::TickWaiter {
   explicit SysTickWaiter(SysTickClock& clock) : clock_(clock) {}
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
   [[nodiscard]] std::uint64_t DoMinPeriodNs() const override;
   SysTickClock& clock_;
 };

@@ -151,7 +151,7 @@ class SimCanNode final : public hal::CanBus {
  private:
   friend class SimCanWire;
   hal::Status DoSend(const hal::CanFrame& frame) override;
-  std::expected<hal::CanFrame, hal::Error> DoReceive() override;
+  gimbal::Result<hal::CanFrame, hal::Error> DoReceive() override;
   hal::Status DoSetFilters(std::span<const hal::CanFilter> filters) override;
   [[nodiscard]] hal::BusState DoState() const override;
   [[nodiscard]] hal::CanCounters DoCounters() const override;

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "gimbal/hal/gpio_edges.hpp"
+#include "gimbal/hal/result.hpp"
 
 namespace gimbal::platform::sim {
 
@@ -127,8 +128,8 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
     bool release = false;  ///< the held edge of its channel goes out just before this one
   };
 
-  std::expected<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override;
-  std::expected<bool, hal::Error> DoReadLine(std::uint8_t line) override;
+  gimbal::Result<std::size_t, hal::Error> DoReadEvents(std::span<hal::EdgeEvent> out) override;
+  gimbal::Result<bool, hal::Error> DoReadLine(std::uint8_t line) override;
   [[nodiscard]] std::uint8_t DoLineCount() const override { return config_.line_count; }
   [[nodiscard]] std::uint64_t DoOverflows() const override { return overflows_; }
 

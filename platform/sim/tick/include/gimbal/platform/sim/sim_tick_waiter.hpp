@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <expected>
 
+#include "gimbal/hal/result.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
 #include "gimbal/platform/sim/sim_clock.hpp"
 #include "gimbal/platform/sim/sim_cpu.hpp"
@@ -25,7 +26,7 @@ class SimTickWaiter final : public hal::TickWaiter {
   [[nodiscard]] std::uint64_t advances() const { return advances_; }
 
  private:
-  std::expected<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
+  gimbal::Result<std::uint64_t, hal::Error> DoWaitUntil(std::uint64_t deadline_ns) override;
   std::uint64_t DoMinPeriodNs() const override { return 1; }
 
   SimClock& clock_;
