@@ -24,7 +24,8 @@ target_link_libraries(bench_fusion PRIVATE gimbal::fw_estimation benchmark::benc
 # firmware: the tasks' execution times on the running firmware (lock-step, SimBoard)
 add_executable(bench_firmware firmware_tasks_bench.cpp)
 target_link_libraries(bench_firmware PRIVATE gimbal::lockstep gimbal::fw_app benchmark::benchmark gimbal::warnings)
-# tools/replay: gimbal-replay on a 10-minute capture (issue 5: under 5 s)
+# tools/replay: gimbal-replay on a 10-minute capture (issue 5: under 5 s), in memory and streaming
+# (a 1-hour capture file too, with GIMBAL_REPLAY_BENCH_CAPTURE)
 add_executable(bench_replay replay_bench.cpp)
 target_link_libraries(bench_replay PRIVATE gimbal::replay gimbal::lockstep gimbal::capture_recorder
   gimbal::fw_config benchmark::benchmark gimbal::warnings)

@@ -39,6 +39,9 @@
 //   of fusions: at most 12 fusions, alignments not counted). Checked only when the base
 //   replays. Found defect 4 (one CRC-valid GMB_EstTime with its step time ahead: the
 //   clock offset was the minimum over all of them, every INS frame stale).
+// - Streaming, differential: the streaming replay of the same text (scan_capture, then
+//   replay_estimator_stream: docs/tools/replay.md "Streaming") gives the in-memory replay's
+//   verdict, its message, its counts and every state, bit for bit.
 // docs/fuzzing.md: how long each find took, the minimized inputs (committed as regression
 // seeds in corpus/regression_*, which pass since the fixes). For a person: GIMBAL_FUZZ_VERBOSE=1
 // prints the outcome of both replays, GIMBAL_FUZZ_STATES=1 every state, GIMBAL_FUZZ_DUMP=<prefix>
@@ -52,6 +55,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <expected>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -304,11 +308,50 @@ bool finite_nonneg(const double (&a)[3]) {
                      [](double x) { return std::isfinite(x) && x >= 0.0; });
 }
 
+bool same_state(const rp::StateRecord& a, const rp::StateRecord& b) {
+  auto same3 = [](const double(&x)[3], const double(&y)[3]) {
+    return std::memcmp(x, y, sizeof(x)) == 0;
+  };
+  return std::memcmp(&a.t_s, &b.t_s, sizeof(double)) == 0 && a.step_time_us == b.step_time_us &&
+         std::memcmp(&a.roll_deg, &b.roll_deg, sizeof(double)) == 0 &&
+         std::memcmp(&a.pitch_deg, &b.pitch_deg, sizeof(double)) == 0 &&
+         std::memcmp(&a.yaw_deg, &b.yaw_deg, sizeof(double)) == 0 &&
+         same3(a.bias_deg_h, b.bias_deg_h) && same3(a.bias_sigma_deg_h, b.bias_sigma_deg_h) &&
+         same3(a.attitude_sigma_deg, b.attitude_sigma_deg) &&
+         std::memcmp(&a.nis, &b.nis, sizeof(double)) == 0 && a.fused == b.fused &&
+         a.gated == b.gated && a.aligned == b.aligned && a.recorded_fused == b.recorded_fused;
+}
+
+/// The streaming replay of `text` against the in-memory one's result `r`.
+void check_streaming(const std::string& text, const gimbal::fw::FirmwareConfig& config,
+                     const std::expected<rp::EstimatorReplayResult, std::string>& r) {
+  std::istringstream in1(text);
+  rp::CaptureScan scan = rp::scan_capture(in1);
+  std::istringstream in2(text);
+  std::vector<rp::StateRecord> states;
+  auto s = rp::replay_estimator_stream(
+      in2, scan, config,
+      {.state = [&](const rp::StateRecord& x) { states.push_back(x); }, .recorded = {}});
+  check(s.has_value() == r.has_value(), "the streaming replay gives the same verdict");
+  if (!r) {
+    check(s.error() == r.error(), "the streaming replay refuses with the same message");
+    return;
+  }
+  check(s->steps == r->steps && s->fused == r->fused && s->gated == r->gated &&
+            s->aligns == r->aligns && s->input.ins_rx.accepted == r->input.ins_rx.accepted &&
+            s->input.clock_outliers == r->input.clock_outliers && s->problems == r->problems,
+        "the streaming replay gives the same counts");
+  check(states.size() == r->states.size() &&
+            std::equal(states.begin(), states.end(), r->states.begin(), same_state),
+        "the streaming replay gives every state bit for bit");
+}
+
 Outcome replay(const std::string& text, const gimbal::fw::FirmwareConfig& config) {
   std::istringstream in(text);
   rp::LoadedCapture c = rp::load_capture(in);
   rp::find_clock_offset(c);
   auto r = rp::replay_estimator(c, config);
+  check_streaming(text, config, r);
   Outcome o;
   if (!r) {
     if (std::getenv("GIMBAL_FUZZ_VERBOSE") != nullptr) {

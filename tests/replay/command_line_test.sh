@@ -97,6 +97,19 @@ case $case in
       expect 2 "" motion "$tmp/$f.log" --quiet
     done
     expect 2 "no usable INS sample" estimator "$tmp/no_ins.log" --quiet
+    # The streamed outputs (docs/tools/replay.md, "Streaming"): --write-golden writes a history
+    # that --golden reads back as the same; --out holds the four files and no partial one; a
+    # capture that gives no estimate leaves no outputs, nor the folder it would have made.
+    expect 0 "" estimator "$cap" --quiet --write-golden "$tmp/written.golden.csv" --out "$tmp/o"
+    expect 0 "" estimator "$cap" --quiet --golden "$tmp/written.golden.csv"
+    for f in states.csv history.csv recorded.csv summary.json; do
+      [[ -s $tmp/o/$f && ! -e $tmp/o/$f.partial ]] || { echo "FAIL: --out: $f"; fail=1; }
+    done
+    cmp -s "$tmp/o/history.csv" "$tmp/written.golden.csv" ||
+      { echo "FAIL: history.csv is not the --write-golden history"; fail=1; }
+    expect 2 "" estimator "$tmp/empty.log" --quiet --out "$tmp/none" --write-golden "$tmp/none.csv"
+    [[ ! -e $tmp/none && ! -e $tmp/none.csv && ! -e $tmp/none.csv.partial ]] ||
+      { echo "FAIL: a replay without an estimate left outputs"; fail=1; }
     expect 2 "no GMB_TlmStatus" telemetry "$tmp/empty.log" --quiet
     expect 2 "scenario_epoch_us" retime "$tmp/no_ins.log" --out "$tmp/p.log" \
       --start-at $(($(date +%s) + 60))

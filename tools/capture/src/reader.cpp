@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <istream>
+#include <limits>
 #include <optional>
 #include <streambuf>
 #include <string>
@@ -22,19 +23,33 @@ constexpr std::size_t kMaxFields = 4;
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
-/// asc2nibble of can-utils' lib.c: 0..15, or 16 for anything else.
-unsigned nibble(char c) {
-  if (c >= '0' && c <= '9') {
-    return static_cast<unsigned>(c - '0');
+/// asc2nibble of can-utils' lib.c: 0..15, or 16 for anything else (a table: the reader reads
+/// every capture twice for a streaming replay).
+constexpr std::array<std::uint8_t, 256> kNibble = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned c = 0; c < 256; ++c) {
+    t[c] = c >= '0' && c <= '9'   ? static_cast<std::uint8_t>(c - '0')
+           : c >= 'A' && c <= 'F' ? static_cast<std::uint8_t>(c - 'A' + 10)
+           : c >= 'a' && c <= 'f' ? static_cast<std::uint8_t>(c - 'a' + 10)
+                                  : std::uint8_t{16};
   }
-  if (c >= 'A' && c <= 'F') {
-    return static_cast<unsigned>(c - 'A' + 10);
+  return t;
+}();
+
+unsigned nibble(char c) { return kNibble[static_cast<unsigned char>(c)]; }
+
+/// Per byte: kNotTextByte (not printable ASCII, tab or CR), kSpaceByte (space, tab, CR).
+constexpr std::uint8_t kNotTextByte = 1;
+constexpr std::uint8_t kSpaceByte = 2;
+constexpr std::array<std::uint8_t, 256> kByteClass = [] {
+  std::array<std::uint8_t, 256> t{};
+  for (unsigned u = 0; u < 256; ++u) {
+    const bool not_text = u != '\t' && u != '\r' && (u < 0x20U || u >= 0x7FU);
+    const bool space = u == ' ' || u == '\t' || u == '\r';
+    t[u] = static_cast<std::uint8_t>((not_text ? kNotTextByte : 0U) | (space ? kSpaceByte : 0U));
   }
-  if (c >= 'a' && c <= 'f') {
-    return static_cast<unsigned>(c - 'a' + 10);
-  }
-  return 16U;
-}
+  return t;
+}();
 
 bool parse_timestamp(std::string_view s, std::uint64_t& time_us) {
   if (s.size() < 2 || s.front() != '(' || s.back() != ')') {
@@ -191,15 +206,18 @@ LineKind parse_frame_field(std::string_view s, CaptureFrame& f) {
 
 LineKind parse_line(std::string_view text, CaptureFrame& f) {
   f = CaptureFrame{};
-  bool blank = true;
+  // Any byte not text, and whether all are spaces, in one branch-free pass.
+  std::uint8_t any = 0;
+  std::uint8_t all = kSpaceByte;
   for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u != '\t' && u != '\r' && (u < 0x20U || u >= 0x7FU)) {
-      return LineKind::kNotText;
-    }
-    blank = blank && is_space(c);
+    const std::uint8_t k = kByteClass[static_cast<unsigned char>(c)];
+    any |= k;
+    all &= k;
   }
-  if (blank) {
+  if ((any & kNotTextByte) != 0U) {
+    return LineKind::kNotText;
+  }
+  if ((all & kSpaceByte) != 0U) {
     return LineKind::kEmpty;
   }
   if (text.front() != '(') {
@@ -326,33 +344,33 @@ CaptureReader::CaptureReader(std::istream& in, ReaderOptions options) : in_(in),
 }
 
 std::optional<CaptureLine> CaptureReader::next() {
-  std::streambuf* sb = in_.rdbuf();
-  if (sb == nullptr) {
+  // istream::getline finds the newline in the stream's buffer (memchr), not a character at a
+  // time: the replay reads a capture twice (docs/tools/replay.md, "Streaming"). At most
+  // max_line_length characters are stored; a longer line sets failbit with the rest unread.
+  if (in_.rdbuf() == nullptr) {
     return std::nullopt;
   }
-  buffer_.clear();
-  bool any = false;
+  in_.clear();  // the reader owns the stream's state: only its buffer counts, as for sbumpc()
+  buffer_.resize(options_.max_line_length + 1);
+  in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  const std::streamsize got = in_.gcount();
   bool newline = false;
   bool overlong = false;
-  for (;;) {
-    const int c = sb->sbumpc();
-    if (c == std::char_traits<char>::eof()) {
-      break;
-    }
-    any = true;
-    if (c == '\n') {
-      newline = true;
-      break;
-    }
-    if (buffer_.size() < options_.max_line_length) {
-      buffer_.push_back(static_cast<char>(c));
-    } else {
-      overlong = true;  // keep reading to the newline, store nothing more
-    }
+  if (in_.eof()) {
+    in_.clear(in_.rdstate() & ~std::ios::failbit);  // a last line without its newline
+  } else if (in_.fail()) {
+    overlong = true;  // max_line_length characters stored, more follow
+    in_.clear();
+    in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');  // to its newline
+    newline = true;
+  } else {
+    newline = true;  // the newline was extracted and counted
   }
-  if (!any) {
+  if (got == 0 && !overlong) {
     return std::nullopt;
   }
+  const std::size_t stored = static_cast<std::size_t>(got) - (newline && !overlong ? 1U : 0U);
+  buffer_.resize(stored);
   CaptureLine out;
   out.line = ++line_;
   if (overlong) {

@@ -42,37 +42,73 @@ bool is_host_rx_id(std::uint32_t id) {
          (id >= can::TlmAttitude::kId && id <= can::TlmTimingMean::kId);
 }
 
-LoadedCapture load_capture(std::istream& in, const capture::ReaderOptions& options) {
-  LoadedCapture c;
-  capture::CaptureReader reader(in, options);
-  while (auto line = reader.next()) {
+CaptureStream::CaptureStream(std::istream& in, const capture::ReaderOptions& options)
+    : reader_(in, options) {}
+
+bool CaptureStream::next(LoadedCapture::Frame& out) {
+  while (auto line = reader_.next()) {
     if (line->kind == capture::LineKind::kComment) {
-      if (capture::parse_legacy_header(reader.text(), c.header.values)) {
-        c.report.metadata_source = "capture comments (legacy)";
+      if (capture::parse_legacy_header(reader_.text(), header_.values)) {
+        report_.metadata_source = "capture comments (legacy)";
       }
       continue;
     }
     if (line->kind == capture::LineKind::kDataFrame) {
       const capture::CaptureFrame& f = line->frame;
       if (f.extended || !(is_gimbal_rx_id(f.id) || is_host_rx_id(f.id))) {
-        ++c.report.unknown_ids;
+        ++report_.unknown_ids;
         continue;
       }
-      LoadedCapture::Frame out;
       out.time_us = f.time_us;
       out.line = line->line;
+      out.clock_outlier = false;
       out.id = f.id;
       out.dlc = f.dlc;
       std::copy_n(f.data.begin(), 8, out.data.begin());
-      c.frames.push_back(out);
-      ++c.report.data_frames;
-    } else if (capture::carries_frame(line->kind)) {
-      ++c.report.not_classic;
+      ++report_.data_frames;
+      return true;
+    }
+    if (capture::carries_frame(line->kind)) {
+      ++report_.not_classic;
     }
   }
-  c.report.lines = reader.stats();
+  report_.lines = reader_.stats();
+  return false;
+}
+
+LoadedCapture load_capture(std::istream& in, const capture::ReaderOptions& options) {
+  LoadedCapture c;
+  CaptureStream s(in, options);
+  LoadedCapture::Frame f;
+  while (s.next(f)) {
+    c.frames.push_back(f);
+  }
+  c.header = std::move(s.header());
+  c.report = std::move(s.report());
   return c;
 }
+
+namespace {
+
+/// The capture's metadata sidecar, when there is one: its keys replace those of legacy
+/// comment lines.
+void read_sidecar(const std::string& path, CaptureHeader& header, InputReport& report) {
+  const std::string meta_path = capture::metadata_path(path);
+  std::ifstream meta(meta_path, std::ios::binary);
+  if (!meta) {
+    return;
+  }
+  const capture::CaptureMetadata m = capture::read_metadata(meta);
+  for (const auto& [k, v] : m.values) {
+    header.values[k] = v;
+  }
+  report.metadata_source =
+      report.metadata_source == "none" ? meta_path : meta_path + " and " + report.metadata_source;
+  report.metadata_bad_lines = m.bad_lines;
+  report.metadata_first_bad_line = m.first_bad_line;
+}
+
+}  // namespace
 
 std::expected<LoadedCapture, std::string> load_capture_file(const std::string& path,
                                                             const capture::ReaderOptions& options) {
@@ -81,20 +117,36 @@ std::expected<LoadedCapture, std::string> load_capture_file(const std::string& p
     return std::unexpected("cannot read " + path);
   }
   LoadedCapture c = load_capture(in, options);
-  const std::string meta_path = capture::metadata_path(path);
-  std::ifstream meta(meta_path, std::ios::binary);
-  if (meta) {
-    const capture::CaptureMetadata m = capture::read_metadata(meta);
-    for (const auto& [k, v] : m.values) {
-      c.header.values[k] = v;
-    }
-    c.report.metadata_source = c.report.metadata_source == "none"
-                                   ? meta_path
-                                   : meta_path + " and " + c.report.metadata_source;
-    c.report.metadata_bad_lines = m.bad_lines;
-    c.report.metadata_first_bad_line = m.first_bad_line;
-  }
+  read_sidecar(path, c.header, c.report);
   return c;
+}
+
+CaptureScan scan_capture(std::istream& in, const capture::ReaderOptions& options,
+                         const ClockRules& rules) {
+  CaptureScan scan;
+  scan.options = options;
+  CaptureStream s(in, options);
+  ClockFinder clock(rules);
+  LoadedCapture::Frame f;
+  while (s.next(f)) {
+    clock.add(f, s.frames() - 1);
+  }
+  scan.header = std::move(s.header());
+  scan.report = std::move(s.report());
+  scan.clock_outlier_frames = clock.finish(scan.report);
+  return scan;
+}
+
+std::expected<CaptureScan, std::string> scan_capture_file(const std::string& path,
+                                                          const capture::ReaderOptions& options,
+                                                          const ClockRules& rules) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::unexpected("cannot read " + path);
+  }
+  CaptureScan scan = scan_capture(in, options, rules);
+  read_sidecar(path, scan.header, scan.report);
+  return scan;
 }
 
 std::string InputReport::text() const {

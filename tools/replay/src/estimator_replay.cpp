@@ -39,9 +39,11 @@ struct StepGroup {
 
 class Replayer {
  public:
-  Replayer(const fw::FirmwareConfig& config, EstimatorReplayResult& out)
+  Replayer(const fw::FirmwareConfig& config, EstimatorReplayResult& out,
+           const EstimatorSinks& sinks)
       : config_(config),
         out_(out),
+        sinks_(sinks),
         ins_rx_(config.can_rx),
         est_(std::make_unique<fw::EstimatorStep>()) {}
 
@@ -299,7 +301,10 @@ class Replayer {
     r.fused = fused;
     r.gated = gated;
     r.recorded_fused = recorded_fused;
-    out_.states.push_back(r);
+    out_.last_state = r;
+    if (sinks_.state) {
+      sinks_.state(r);
+    }
   }
 
   void recorded_bias(const can::TlmBias& m, std::uint64_t t_us) {
@@ -309,9 +314,12 @@ class Replayer {
     e.bias_deg_h[0] = m.bx_rad_s / kDegPerHour;
     e.bias_deg_h[1] = m.by_rad_s / kDegPerHour;
     e.bias_deg_h[2] = m.bz_rad_s / kDegPerHour;
-    out_.recorded.push_back(e);
-    if (!out_.states.empty() && out_.states.back().aligned) {
-      const StateRecord& s = out_.states.back();
+    ++out_.recorded_frames;
+    if (sinks_.recorded) {
+      sinks_.recorded(e);
+    }
+    if (out_.last_state && out_.last_state->aligned) {
+      const StateRecord& s = *out_.last_state;
       for (int i = 0; i < 3; ++i) {
         const double d = s.bias_deg_h[i] - e.bias_deg_h[i];
         sum_sq_[i] += d * d;
@@ -323,6 +331,7 @@ class Replayer {
 
   const fw::FirmwareConfig& config_;
   EstimatorReplayResult& out_;
+  const EstimatorSinks& sinks_;
   can::GimbalReceiver ins_rx_;
   can::HostReceiver host_rx_;
   can::InsSampleAssembler assembler_;
@@ -381,10 +390,21 @@ std::vector<std::string> problems(const EstimatorReplayResult& r) {
         "theta_m| < {:g}): refused by the estimator, which re-aligned",
         r.singular_steps, r.singular_first_line, est::kMinCosElevation));
   }
-  if (r.states.empty() || !r.states.back().aligned) {
+  if (!r.last_state || !r.last_state->aligned) {
     p.push_back("the estimator is not aligned at the end of the capture");
   }
   return p;
+}
+
+/// The verdict after the last frame: no estimate (an error), or the problems.
+std::expected<EstimatorReplayResult, std::string> conclude(
+    EstimatorReplayResult&& out, std::chrono::steady_clock::time_point wall0) {
+  if (auto bad = unusable(out); !bad.empty()) {
+    return std::unexpected(bad);
+  }
+  out.problems = problems(out);
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return std::move(out);
 }
 
 }  // namespace
@@ -397,11 +417,14 @@ std::expected<EstimatorReplayResult, std::string> replay_estimator(
   }
   EstimatorReplayResult out;
   out.input = capture.report;
-  Replayer r(config, out);
+  out.states.reserve(capture.frames.size() / 8 + 16);
+  const EstimatorSinks keep{
+      .state = [&out](const StateRecord& s) { out.states.push_back(s); },
+      .recorded = [&out](const RecordedEstimate& e) { out.recorded.push_back(e); }};
+  Replayer r(config, out, keep);
   if (auto ok = r.configure(); !ok) {
     return std::unexpected(ok.error());
   }
-  out.states.reserve(capture.frames.size() / 8 + 16);
   for (std::size_t i = 0; i < capture.frames.size(); ++i) {
     const LoadedCapture::Frame& f = capture.frames[i];
     if (f.clock_outlier) {
@@ -412,12 +435,39 @@ std::expected<EstimatorReplayResult, std::string> replay_estimator(
   r.finish();
   // The receivers' verdicts belong to the capture's report, also when the replay fails.
   capture.report = out.input;
-  if (auto bad = unusable(out); !bad.empty()) {
-    return std::unexpected(bad);
+  return conclude(std::move(out), wall0);
+}
+
+std::expected<EstimatorReplayResult, std::string> replay_estimator_stream(
+    std::istream& in, CaptureScan& scan, const fw::FirmwareConfig& config,
+    const EstimatorSinks& sinks) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  EstimatorReplayResult out;
+  out.input = scan.report;
+  Replayer r(config, out, sinks);
+  if (auto ok = r.configure(); !ok) {
+    return std::unexpected(ok.error());
   }
-  out.problems = problems(out);
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+  CaptureStream stream(in, scan.options);
+  ClockCursor clock(scan.report, scan.clock_outlier_frames);
+  LoadedCapture::Frame f;
+  while (stream.next(f)) {
+    if (const std::optional<std::int64_t> offset = clock.at(stream.frames() - 1)) {
+      r.frame(f, *offset);
+    }  // else: a clock outlier, counted in the input report
+  }
+  r.finish();
+  scan.report = out.input;
+  const InputReport& again = stream.report();
+  if (again.data_frames != scan.report.data_frames ||
+      again.lines.lines != scan.report.lines.lines ||
+      again.lines.count != scan.report.lines.count) {
+    return std::unexpected(fmt::format(
+        "the capture changed between its two readings ({} lines, {} frames the first time; {} "
+        "and {} the second): replay a copy that is not being written",
+        scan.report.lines.lines, scan.report.data_frames, again.lines.lines, again.data_frames));
+  }
+  return conclude(std::move(out), wall0);
 }
 
 }  // namespace gimbal::replay

@@ -13,13 +13,17 @@
 // only reported); 2 bad command line, config or capture (a capture that gives no estimate or
 // that the replay could not follow to its end); 3 a check failed (golden file, convergence).
 // The command line: replay_options.hpp.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -112,14 +116,72 @@ nlohmann::json input_json(const replay::InputReport& r) {
           {"clock_outliers", r.clock_outliers}};
 }
 
-std::string recorded_csv(const std::vector<replay::RecordedEstimate>& rec) {
-  std::string s = "t_s,bias_x_deg_h,bias_y_deg_h,bias_z_deg_h\n";
-  for (const replay::RecordedEstimate& e : rec) {
-    s += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f}\n", e.t_s, e.bias_deg_h[0], e.bias_deg_h[1],
-                     e.bias_deg_h[2]);
-  }
-  return s;
+constexpr std::string_view kRecordedCsvHeader = "t_s,bias_x_deg_h,bias_y_deg_h,bias_z_deg_h\n";
+
+void append_recorded_csv_row(std::string& out, const replay::RecordedEstimate& e) {
+  fmt::format_to(std::back_inserter(out), "{:.6f},{:.6f},{:.6f},{:.6f}\n", e.t_s, e.bias_deg_h[0],
+                 e.bias_deg_h[1], e.bias_deg_h[2]);
 }
+
+/// An output file written while the replay runs (streaming: the rows are not kept): into
+/// NAME.partial, renamed NAME by commit() when the replay is done, removed if it is not
+/// (a replay that fails leaves no outputs, as when they were written at the end).
+class StreamedFile {
+ public:
+  StreamedFile() = default;
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+  ~StreamedFile() { discard(); }
+
+  bool open(const fs::path& path) {
+    path_ = path;
+    partial_ = path;
+    partial_ += ".partial";
+    f_.open(partial_, std::ios::binary | std::ios::trunc);
+    buffer_.reserve(kFlushBytes + 4096);
+    return static_cast<bool>(f_);
+  }
+  [[nodiscard]] bool is_open() const { return f_.is_open(); }
+  /// Appends to the buffer; written out every kFlushBytes.
+  std::string& buffer() { return buffer_; }
+  void flush_if_full() {
+    if (buffer_.size() >= kFlushBytes) {
+      f_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+      buffer_.clear();
+    }
+  }
+  bool commit() {
+    f_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+    f_.close();
+    std::error_code ec;
+    if (!f_ || (fs::rename(partial_, path_, ec), ec)) {
+      discard();
+      return false;
+    }
+    partial_.clear();
+    return true;
+  }
+  void discard() {
+    if (f_.is_open()) {
+      f_.close();
+    }
+    if (!partial_.empty()) {
+      std::error_code ec;
+      fs::remove(partial_, ec);
+      partial_.clear();
+    }
+  }
+
+ private:
+  static constexpr std::size_t kFlushBytes = 1U << 20;
+  fs::path path_;
+  fs::path partial_;
+  std::ofstream f_;
+  std::string buffer_;
+};
+
+void outputs_written(const Common& o, const std::vector<std::string>& names);
 
 /// With --out: writes each (file name, text) into the folder, then with --plots the PNGs
 /// (tools/plot/gimbal-plot). False when a file cannot be written (the caller exits 2).
@@ -131,16 +193,24 @@ bool write_outputs(const Common& o,
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   const fs::path d(o.out_dir);
+  std::vector<std::string> names;
   for (const auto& [name, text] : files) {
     if (ec || !write_file(d / name, text)) {
       std::cerr << "gimbal-replay: cannot write into " << o.out_dir << "\n";
       return false;
     }
+    names.emplace_back(name);
   }
+  outputs_written(o, names);
+  return true;
+}
+
+/// The --out folder's files are written: says so, then with --plots the PNGs.
+void outputs_written(const Common& o, const std::vector<std::string>& names) {
   if (!o.quiet) {
     std::cout << "  written into " << o.out_dir << ":";
-    for (const auto& f : files) {
-      std::cout << " " << f.first;
+    for (const std::string& f : names) {
+      std::cout << " " << f;
     }
     std::cout << "\n";
   }
@@ -156,13 +226,118 @@ bool write_outputs(const Common& o,
                 << "; needs python3-matplotlib)\n";
     }
   }
-  return true;
 }
+
+/// The estimator replay's growing outputs, written as the replay makes them (streaming,
+/// docs/tools/replay.md "Streaming"): states.csv, history.csv and recorded.csv with --out, the
+/// history into --write-golden and against --golden; nothing of them is kept.
+class EstimatorOutputs {
+ public:
+  EstimatorOutputs(const Common& o, std::optional<std::string> golden)
+      : o_(o), sampler_(o.interval_s) {
+    if (golden) {
+      comparer_.emplace(std::move(*golden));
+    }
+  }
+  EstimatorOutputs(const EstimatorOutputs&) = delete;
+  EstimatorOutputs& operator=(const EstimatorOutputs&) = delete;
+  ~EstimatorOutputs() { discard(); }
+
+  /// Opens the files; false (said on stderr) when one cannot be.
+  bool open() {
+    if (!o_.write_golden.empty()) {
+      if (!golden_out_.open(o_.write_golden)) {
+        std::cerr << "gimbal-replay: cannot write " << o_.write_golden << "\n";
+        return false;
+      }
+      golden_out_.buffer() += replay::history_csv_header();
+    }
+    if (o_.out_dir.empty()) {
+      return true;
+    }
+    std::error_code ec;
+    created_dir_ = !fs::exists(o_.out_dir, ec);
+    fs::create_directories(o_.out_dir, ec);
+    const fs::path d(o_.out_dir);
+    if (ec || !states_.open(d / "states.csv") || !history_.open(d / "history.csv") ||
+        !recorded_.open(d / "recorded.csv")) {
+      std::cerr << "gimbal-replay: cannot write into " << o_.out_dir << "\n";
+      return false;
+    }
+    states_.buffer() += replay::states_csv_header();
+    history_.buffer() += replay::history_csv_header();
+    recorded_.buffer() += kRecordedCsvHeader;
+    return true;
+  }
+
+  replay::EstimatorSinks sinks() {
+    replay::EstimatorSinks s;
+    s.state = [this](const replay::StateRecord& r) { state(r); };
+    if (recorded_.is_open()) {
+      s.recorded = [this](const replay::RecordedEstimate& e) {
+        append_recorded_csv_row(recorded_.buffer(), e);
+        recorded_.flush_if_full();
+      };
+    }
+    return s;
+  }
+
+  [[nodiscard]] std::optional<replay::HistoryDiff> golden() const {
+    return comparer_ ? std::optional(comparer_->finish()) : std::nullopt;
+  }
+  bool commit_golden() { return golden_out_.commit(); }
+  bool commit_out() { return states_.commit() && history_.commit() && recorded_.commit(); }
+  /// The replay failed: no outputs (the --out folder too, if it made it and it is empty).
+  void discard() {
+    golden_out_.discard();
+    states_.discard();
+    history_.discard();
+    recorded_.discard();
+    if (created_dir_) {
+      std::error_code ec;
+      fs::remove(o_.out_dir, ec);  // only when empty
+      created_dir_ = false;
+    }
+  }
+  void keep_dir() { created_dir_ = false; }
+
+ private:
+  void state(const replay::StateRecord& r) {
+    if (states_.is_open()) {
+      replay::append_states_csv_row(states_.buffer(), r);
+      states_.flush_if_full();
+    }
+    if (!sampler_.take(r)) {
+      return;
+    }
+    row_.clear();
+    replay::append_history_csv_row(row_, r);
+    if (history_.is_open()) {
+      history_.buffer() += row_;
+      history_.flush_if_full();
+    }
+    if (golden_out_.is_open()) {
+      golden_out_.buffer() += row_;
+      golden_out_.flush_if_full();
+    }
+    if (comparer_) {
+      comparer_->row(std::string_view(row_).substr(0, row_.size() - 1));
+    }
+  }
+
+  const Common& o_;
+  replay::HistorySampler sampler_;
+  std::optional<replay::HistoryComparer> comparer_;
+  StreamedFile golden_out_, states_, history_, recorded_;
+  std::string row_;
+  bool created_dir_ = false;
+};
 
 int run_estimator(const Common& o) {
   const std::string& golden = o.golden;
   const std::string& write_golden = o.write_golden;
   const double interval_s = o.interval_s;
+  const auto wall0 = std::chrono::steady_clock::now();
   auto hc = load_config(o.config);
   if (!hc) {
     std::cerr << "gimbal-replay: " << hc.error() << "\n";
@@ -170,20 +345,41 @@ int run_estimator(const Common& o) {
   }
   fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(*hc);
   fw::apply_derived(fc);
-  auto cap = load(o.capture);
+  // Pass 1: the lines, the frames' count, the header and the clock segments, no frame kept.
+  auto cap = replay::scan_capture_file(o.capture);
   if (!cap) {
     std::cerr << "gimbal-replay: " << cap.error() << "\n";
     return 2;
   }
-  auto res = replay::replay_estimator(*cap, fc);
+  std::optional<std::string> golden_text;
+  if (!golden.empty()) {
+    golden_text = read_file(golden);
+    if (!golden_text) {
+      std::cerr << "gimbal-replay: cannot read the golden file " << golden << "\n";
+      return 2;
+    }
+  }
+  EstimatorOutputs outputs(o, std::move(golden_text));
+  if (!outputs.open()) {
+    return 2;
+  }
+  // Pass 2: frame by frame through the replay, each state into the outputs.
+  std::ifstream again(o.capture, std::ios::binary);
+  if (!again) {
+    std::cerr << "gimbal-replay: cannot read " << o.capture << "\n";
+    return 2;
+  }
+  auto res = replay::replay_estimator_stream(again, *cap, fc, outputs.sinks());
   if (!res) {
     // The capture cannot give an estimate: bad input (docs/tools/replay.md, "Exit status").
+    outputs.discard();
     std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
               << cap->report.text();
     return 2;
   }
-  const replay::EstimatorReplayResult& r = *res;
-  const replay::StateRecord* last = r.states.empty() ? nullptr : &r.states.back();
+  replay::EstimatorReplayResult& r = *res;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const replay::StateRecord* last = r.last_state ? &*r.last_state : nullptr;
   const double span_s = last != nullptr ? last->t_s : 0.0;
 
   nlohmann::json j;
@@ -279,10 +475,9 @@ int run_estimator(const Common& o) {
     std::cerr << "gimbal-replay: " << o.capture << ": " << p << "\n";
   }
 
-  const std::string history = replay::history_csv(r.states, interval_s);
   int rc = 0;
   if (!write_golden.empty()) {
-    if (!write_file(write_golden, history)) {
+    if (!outputs.commit_golden()) {
       std::cerr << "gimbal-replay: cannot write " << write_golden << "\n";
       return 2;
     }
@@ -290,28 +485,25 @@ int run_estimator(const Common& o) {
       std::cout << "  golden file written: " << write_golden << "\n";
     }
   }
-  if (!golden.empty()) {
-    auto g = read_file(golden);
-    if (!g) {
-      std::cerr << "gimbal-replay: cannot read the golden file " << golden << "\n";
-      return 2;
-    }
-    const replay::HistoryDiff d = replay::compare_history(*g, history);
+  if (const std::optional<replay::HistoryDiff> d = outputs.golden()) {
     j["golden"] = {
-        {"file", golden}, {"same", d.same}, {"rows", d.rows_compared}, {"message", d.message}};
-    if (d.same) {
+        {"file", golden}, {"same", d->same}, {"rows", d->rows_compared}, {"message", d->message}};
+    if (d->same) {
       std::cout << fmt::format("  golden {}: the same ({} rows, every {} s)\n", golden,
-                               d.rows_compared, interval_s);
+                               d->rows_compared, interval_s);
     } else {
-      std::cout << fmt::format("  golden {}: DIFFERENT: {}\n", golden, d.message);
+      std::cout << fmt::format("  golden {}: DIFFERENT: {}\n", golden, d->message);
       rc = 3;
     }
   }
-  if (!write_outputs(o, {{"states.csv", replay::states_csv(r.states)},
-                         {"history.csv", history},
-                         {"recorded.csv", recorded_csv(r.recorded)},
-                         {"summary.json", j.dump(2) + "\n"}})) {
-    return 2;
+  if (!o.out_dir.empty()) {
+    if (!outputs.commit_out() ||
+        !write_file(fs::path(o.out_dir) / "summary.json", j.dump(2) + "\n")) {
+      std::cerr << "gimbal-replay: cannot write into " << o.out_dir << "\n";
+      return 2;
+    }
+    outputs.keep_dir();
+    outputs_written(o, {"states.csv", "history.csv", "recorded.csv", "summary.json"});
   }
   // A capture the replay could not follow to its end is bad input, whatever the golden file.
   return r.problems.empty() ? rc : 2;
@@ -325,16 +517,23 @@ int run_motion(const Common& o) {
     std::cerr << "gimbal-replay: " << hc.error() << "\n";
     return 2;
   }
-  auto cap = load(o.capture);
+  // Streaming (docs/tools/replay.md, "Streaming"): pass 1 the clock, pass 2 the INS samples;
+  // no frame is kept, only the samples the track is made of.
+  auto cap = replay::scan_capture_file(o.capture);
   if (!cap) {
     std::cerr << "gimbal-replay: " << cap.error() << "\n";
+    return 2;
+  }
+  std::ifstream again(o.capture, std::ios::binary);
+  if (!again) {
+    std::cerr << "gimbal-replay: cannot read " << o.capture << "\n";
     return 2;
   }
   sim::TrackOptions to;
   if (window_s >= 0.0) {
     to.smoothing_window_s = window_s;
   }
-  auto res = replay::replay_motion(*cap, hc->sim, duration_s, to);
+  auto res = replay::replay_motion(replay::motion_input(again, *cap), hc->sim, duration_s, to);
   if (!res) {
     std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
               << cap->report.text();

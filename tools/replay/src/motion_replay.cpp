@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "gimbal/drivers/can/ins_sample.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
@@ -12,16 +14,23 @@ namespace gimbal::replay {
 
 namespace can = drivers::can;
 
-MotionInput motion_input(const LoadedCapture& capture) {
+namespace {
+
+/// The INS samples from `next_frame` (a LoadedCapture's frames or a CaptureStream's), placed
+/// on the capture's clock (its first segment's offset), in scenario time.
+template <class NextFrame>
+MotionInput motion_input_from(NextFrame&& next_frame, std::int64_t clock_offset_us,
+                              const CaptureHeader& header) {
   MotionInput in;
   can::GimbalReceiver rx;
   can::InsSampleAssembler assembler;
   std::vector<std::pair<std::uint64_t, can::InsSample>> samples;
-  for (const LoadedCapture::Frame& f : capture.frames) {
+  while (const LoadedCapture::Frame* fp = next_frame()) {
+    const LoadedCapture::Frame& f = *fp;
     if (!is_gimbal_rx_id(f.id)) {
       continue;
     }
-    const std::int64_t t = static_cast<std::int64_t>(f.time_us) - capture.report.clock_offset_us;
+    const std::int64_t t = static_cast<std::int64_t>(f.time_us) - clock_offset_us;
     if (t < 0) {
       continue;
     }
@@ -44,10 +53,12 @@ MotionInput motion_input(const LoadedCapture& capture) {
   if (samples.empty()) {
     return in;
   }
-  const std::optional<double> epoch_us = capture.header.number("scenario_epoch_us");
+  const std::optional<double> epoch_us = header.number("scenario_epoch_us");
   const double epoch =
       epoch_us ? *epoch_us * 1e-6 : static_cast<double>(samples.front().first) * 1e-6;
   in.epoch_s = epoch;
+  in.samples.reserve(samples.size());
+  in.rates_rad_s.reserve(samples.size());
   for (const auto& [valid_us, s] : samples) {
     sim::TrackSample t;
     t.t_s = static_cast<double>(valid_us) * 1e-6 - epoch;
@@ -61,12 +72,37 @@ MotionInput motion_input(const LoadedCapture& capture) {
   return in;
 }
 
+}  // namespace
+
+MotionInput motion_input(const LoadedCapture& capture) {
+  std::size_t i = 0;
+  return motion_input_from(
+      [&]() -> const LoadedCapture::Frame* {
+        return i < capture.frames.size() ? &capture.frames[i++] : nullptr;
+      },
+      capture.report.clock_offset_us, capture.header);
+}
+
+MotionInput motion_input(std::istream& in, const CaptureScan& scan) {
+  CaptureStream stream(in, scan.options);
+  LoadedCapture::Frame f;
+  return motion_input_from(
+      [&]() -> const LoadedCapture::Frame* { return stream.next(f) ? &f : nullptr; },
+      scan.report.clock_offset_us, scan.header);
+}
+
 std::expected<MotionReplayResult, std::string> replay_motion(const LoadedCapture& capture,
                                                              sim::SimConfig config,
                                                              double max_duration_s,
                                                              const sim::TrackOptions& options) {
+  return replay_motion(motion_input(capture), std::move(config), max_duration_s, options);
+}
+
+std::expected<MotionReplayResult, std::string> replay_motion(const MotionInput& in,
+                                                             sim::SimConfig config,
+                                                             double max_duration_s,
+                                                             const sim::TrackOptions& options) {
   MotionReplayResult r;
-  const MotionInput in = motion_input(capture);
   r.samples = in.samples.size();
   r.unusable = in.unusable;
   r.ins_rx = in.rx;

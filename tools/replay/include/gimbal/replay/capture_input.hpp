@@ -14,6 +14,12 @@
 // that agree on capture - gimbal time, and flags the frames that agree with no segment as
 // clock outliers (counted; the estimator replay skips them). A clock that steps (the capture's
 // wall clock set back or forward, an NTP step) starts a new segment: the replay follows it.
+//
+// Streaming (docs/tools/replay.md, "Streaming"): CaptureStream gives the same frames as
+// load_capture() one at a time, keeping none; ClockFinder is find_clock_offset() fed frame by
+// frame (it keeps the clock segments, their three lowest times, the outliers' indices and the
+// few GMB_EstTime frames a clock step leaves undecided, never the frames); scan_capture() is
+// both, pass 1 of a streaming replay, and ClockCursor walks its result in pass 2.
 // Host-only.
 #pragma once
 
@@ -21,7 +27,9 @@
 #include <expected>
 #include <istream>
 #include <map>
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -117,6 +125,85 @@ void find_clock_offset(LoadedCapture& c, const ClockRules& rules = {});
 
 /// The offset that applies to frame `index` (its segment's; clock_offset_us without segments).
 [[nodiscard]] std::int64_t clock_offset_at(const InputReport& report, std::size_t index);
+
+/// A capture read frame by frame (one pass, nothing kept): the frames load_capture() would
+/// hold, in order, and the same header and report (lines, data frames, unknown identifiers).
+class CaptureStream {
+ public:
+  explicit CaptureStream(std::istream& in, const capture::ReaderOptions& options = {});
+  /// The next frame (its index is frames() - 1 after the call); false at the end of the input,
+  /// when report().lines is complete.
+  [[nodiscard]] bool next(LoadedCapture::Frame& out);
+  [[nodiscard]] std::uint64_t frames() const { return report_.data_frames; }
+  [[nodiscard]] CaptureHeader& header() { return header_; }
+  [[nodiscard]] InputReport& report() { return report_; }
+
+ private:
+  capture::CaptureReader reader_;
+  CaptureHeader header_;
+  InputReport report_;
+};
+
+/// find_clock_offset() as a stream: add() every frame in order, then finish(). What it keeps
+/// does not grow with the capture: per clock segment its three lowest capture - step times,
+/// the clock outliers' indices, and the GMB_EstTime frames a possible clock step leaves
+/// undecided (at most until confirm_frames agree with the new clock or one with the old).
+/// find_clock_offset() is this over a loaded capture's frames.
+class ClockFinder {
+ public:
+  explicit ClockFinder(const ClockRules& rules = {});
+  ~ClockFinder();
+  ClockFinder(ClockFinder&&) noexcept;
+  ClockFinder& operator=(ClockFinder&&) noexcept;
+
+  void add(const LoadedCapture::Frame& f, std::size_t index);
+  /// The clock into `report` (clock_offset_us, clock_source, clock_segments, clock_outliers,
+  /// clock_outlier_first_line); the outliers' frame indices, in order.
+  [[nodiscard]] std::vector<std::size_t> finish(InputReport& report);
+  /// GMB_EstTime frames held undecided now (a clock step being confirmed).
+  [[nodiscard]] std::size_t undecided() const;
+  /// Everything kept, in bytes (undecided frames, segments, outliers): for the tests.
+  [[nodiscard]] std::size_t retained_bytes() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+/// Pass 2 of a streaming replay: each frame's clock, from pass 1's segments and outliers.
+class ClockCursor {
+ public:
+  ClockCursor(const InputReport& report, std::span<const std::size_t> outliers)
+      : report_(report), outliers_(outliers) {}
+  /// Frame `index` (not less than the previous call's): its segment's offset, or nullopt
+  /// for a clock outlier. The same as clock_offset_at() and Frame::clock_outlier.
+  [[nodiscard]] std::optional<std::int64_t> at(std::size_t index);
+
+ private:
+  const InputReport& report_;
+  std::span<const std::size_t> outliers_;
+  std::size_t segment_ = 0;
+  std::size_t outlier_ = 0;
+};
+
+/// Pass 1 of a streaming replay (scan_capture): what the whole capture says, without its
+/// frames.
+struct CaptureScan {
+  CaptureHeader header;
+  InputReport report;                             ///< lines, frames and the clock
+  std::vector<std::size_t> clock_outlier_frames;  ///< indices, in order
+  capture::ReaderOptions options;                 ///< pass 2 reads with the same
+};
+
+/// Reads the capture once (CaptureStream into a ClockFinder).
+[[nodiscard]] CaptureScan scan_capture(std::istream& in, const capture::ReaderOptions& options = {},
+                                       const ClockRules& rules = {});
+
+/// scan_capture() of the file at `path`, with its metadata sidecar as load_capture_file()
+/// reads it. An error message when the capture cannot be opened.
+[[nodiscard]] std::expected<CaptureScan, std::string> scan_capture_file(
+    const std::string& path, const capture::ReaderOptions& options = {},
+    const ClockRules& rules = {});
 
 /// Routes a frame to the receiver that knows its identifier; false for an unknown identifier.
 [[nodiscard]] bool is_gimbal_rx_id(std::uint32_t id);

@@ -16,11 +16,20 @@
 //     at its validity time.
 // Each step's state is a StateRecord; the gimbal's own estimates in the capture (GMB_TlmBias,
 // GMB_TlmAttitude) are compared with the replay's at their times.
+//
+// Streaming (docs/tools/replay.md, "Streaming"): replay_estimator_stream() is pass 2 over a
+// capture that scan_capture() read once (pass 1): each frame is read, placed on its clock
+// segment and replayed, each state and recorded estimate handed to the caller's sinks as it is
+// produced; what the replay keeps does not grow with the capture. The in-memory
+// replay_estimator() is the same replay over a LoadedCapture, keeping every state.
 // Host-only.
 #pragma once
 
 #include <cstdint>
 #include <expected>
+#include <functional>
+#include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,8 +62,12 @@ struct RecordedEstimate {
 };
 
 struct EstimatorReplayResult {
+  /// Every state and GMB_TlmBias frame: filled by replay_estimator() (in memory); empty from
+  /// replay_estimator_stream(), which hands them to its sinks.
   std::vector<StateRecord> states;
   std::vector<RecordedEstimate> recorded;  ///< GMB_TlmBias frames, if any
+  std::optional<StateRecord> last_state;   ///< the final state (none without a step)
+  std::uint64_t recorded_frames = 0;       ///< GMB_TlmBias frames
   InputReport input;
   std::uint64_t steps = 0;
   std::uint64_t incomplete_steps = 0;  ///< a step whose four frames did not all arrive
@@ -99,5 +112,21 @@ struct EstimatorReplayResult {
 /// usable INS sample, never aligns, or fuses no INS attitude after the alignment.
 [[nodiscard]] std::expected<EstimatorReplayResult, std::string> replay_estimator(
     LoadedCapture& capture, const fw::FirmwareConfig& config);
+
+/// Where a streaming replay's outputs go, as they are produced (an empty one: dropped).
+struct EstimatorSinks {
+  std::function<void(const StateRecord&)> state;          ///< after each step
+  std::function<void(const RecordedEstimate&)> recorded;  ///< at each GMB_TlmBias frame
+};
+
+/// Pass 2 of the streaming replay: reads `in` (the capture `scan` was made of, from its start)
+/// frame by frame and replays it as replay_estimator() does, with the same arithmetic, states
+/// and counts; the states and recorded estimates go to `sinks` (result.states and
+/// result.recorded stay empty). The receivers' counters go into scan.report, also when the
+/// replay fails; it also fails when the input is not the capture pass 1 read (its frames or
+/// lines differ: a file changed in between).
+[[nodiscard]] std::expected<EstimatorReplayResult, std::string> replay_estimator_stream(
+    std::istream& in, CaptureScan& scan, const fw::FirmwareConfig& config,
+    const EstimatorSinks& sinks = {});
 
 }  // namespace gimbal::replay

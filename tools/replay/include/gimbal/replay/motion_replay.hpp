@@ -13,6 +13,7 @@
 #pragma once
 
 #include <expected>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,10 @@ struct MotionInput {
 /// The INS samples of a capture, in scenario time.
 [[nodiscard]] MotionInput motion_input(const LoadedCapture& capture);
 
+/// The same, streaming (docs/tools/replay.md, "Streaming"): pass 2 over the capture `scan` was
+/// made of, frame by frame; only the INS samples are kept (the track needs them all).
+[[nodiscard]] MotionInput motion_input(std::istream& in, const CaptureScan& scan);
+
 struct MotionReplayResult {
   std::shared_ptr<const sim::MotionTrack> track;
   loop::RunOutput filter_on;
@@ -51,6 +56,11 @@ struct MotionReplayResult {
 
 [[nodiscard]] std::expected<MotionReplayResult, std::string> replay_motion(
     const LoadedCapture& capture, sim::SimConfig config, double max_duration_s,
+    const sim::TrackOptions& track_options = {});
+
+/// The replay of a capture's samples (motion_input()).
+[[nodiscard]] std::expected<MotionReplayResult, std::string> replay_motion(
+    const MotionInput& input, sim::SimConfig config, double max_duration_s,
     const sim::TrackOptions& track_options = {});
 
 }  // namespace gimbal::replay
