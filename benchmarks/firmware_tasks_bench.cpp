@@ -1,6 +1,6 @@
 // Execution time of the firmware's tasks on the running firmware: the
 // paper scenario through fw::Firmware on the simulated board (lockstep::SimBoard), in lock-step
-// through platform::sim::SimTickWaiter, in STABILIZE, as tests/firmware/app/firmware_fixture.hpp
+// through sim::SimTickWaiter, in STABILIZE, as tests/firmware/app/firmware_fixture.hpp
 // runs it.
 //
 // In lock-step the simulated clock does not move while a task runs, so the scheduler's own
@@ -82,7 +82,7 @@ namespace can = gimbal::drivers::can;
 namespace fw = gimbal::fw;
 namespace hal = gimbal::hal;
 namespace lockstep = gimbal::lockstep;
-namespace psim = gimbal::platform::sim;
+namespace psim = gimbal::sim;
 
 constexpr std::uint64_t kTicks = 240'000;  // 120 s at 2 kHz
 constexpr std::uint64_t kMaxWarmupTicks = 20'000;

@@ -4,5 +4,5 @@ add_library(gimbal_fw_health
 )
 add_library(gimbal::fw_health ALIAS gimbal_fw_health)
 target_include_directories(gimbal_fw_health PUBLIC include)
-target_link_libraries(gimbal_fw_health PUBLIC gimbal::estimator gimbal::hal
+target_link_libraries(gimbal_fw_health PUBLIC gimbal::estimator gimbal::hal gimbal::driver_can
   PRIVATE gimbal::core_flags gimbal::warnings)

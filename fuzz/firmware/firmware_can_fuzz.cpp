@@ -70,7 +70,7 @@
 
 namespace can = gimbal::drivers::can;
 namespace fw = gimbal::fw;
-namespace psim = gimbal::platform::sim;
+namespace psim = gimbal::sim;
 using gimbal::fuzz::check;
 using gimbal::fuzz::FuzzInput;
 

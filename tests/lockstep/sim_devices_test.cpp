@@ -17,7 +17,7 @@ namespace gimbal::lockstep {
 namespace {
 
 TEST(SimClock, MovesOnlyForwardAndOnlyWhenTold) {
-  platform::sim::SimClock clock(100);
+  sim::SimClock clock(100);
   hal::MonotonicClock& c = clock;
   EXPECT_EQ(c.now_ns(), 100U);
   clock.advance_ns(50);
@@ -28,7 +28,7 @@ TEST(SimClock, MovesOnlyForwardAndOnlyWhenTold) {
 }
 
 TEST(SimTorqueOutput, AppliesTheLastCommandOnlyWhileEnabled) {
-  platform::sim::SimTorqueOutput out;
+  sim::SimTorqueOutput out;
   EXPECT_FALSE(out.command({1.0, 2.0}).has_value());  // not enabled yet
   EXPECT_EQ(out.applied().tau_a_N_m, 0.0);
   ASSERT_TRUE(out.set_limits(5.0, 4.0).has_value());
@@ -54,11 +54,11 @@ TEST(SimTorqueOutput, AppliesTheLastCommandOnlyWhileEnabled) {
 }
 
 TEST(SimInsNode, SamplesReachTheAssemblerThroughTheBusWithTheirValidityTime) {
-  platform::sim::SimClock clock(0);
+  sim::SimClock clock(0);
   sim::can::SimCanWire wire(clock);
   sim::can::SimCanNode ins_port(wire, 16);
   sim::can::SimCanNode gimbal_port(wire, 16);
-  platform::sim::SimInsNode node(ins_port, {.scenario_epoch_ns = 2'000'000'000});
+  sim::SimInsNode node(ins_port, {.scenario_epoch_ns = 2'000'000'000});
   drivers::can::GimbalReceiver rx;
   drivers::can::InsSampleAssembler assembler;
   for (int i = 0; i < 300; ++i) {  // 1.5 s: the 20-bit tag wraps once

@@ -306,7 +306,7 @@ void Observer::observe_telemetry(double t_s, lockstep::SimBoard& b, const fw::Fi
   v.status = fresh(st, status_updates_);
   v.mode = st.value.mode;
   v.aligned = st.value.aligned;
-  v.encoder_fault = st.value.encoder_fault;
+  v.encoder_fault = st.value.health.encoder_fault;
   v.uptime_s = st.value.uptime_s;
   const auto& jt = host_rx_.latest<can::TlmJoints>();
   v.joints = fresh(jt, joints_updates_);

@@ -63,7 +63,7 @@ int run_can_companion(const sim::SimConfig& config, const CompanionOptions& o) {
   recording.comment(
       fmt::format("gimbal: source=gimbal-sim-can seed={} clock=monotonic_us scenario_epoch_us={}",
                   config.scenario.seed, epoch_ns / est::units::kNsPerUs));
-  platform::sim::SimInsNode node(io, {.scenario_epoch_ns = epoch_ns});
+  sim::SimInsNode node(io, {.scenario_epoch_ns = epoch_ns});
   can::HostReceiver rx(can::RxConfig{});
   if (!o.quiet) {
     std::printf(

@@ -71,21 +71,9 @@ void TelemetryPublisher::publish(hal::CanBus& bus, const TelemetrySnapshot& s) {
                                .psi_m_rate_rad_s = s.joint_rates.psi_m_rad_s,
                                .theta_m_rate_rad_s = s.joint_rates.theta_m_rad_s});
 
-  const HealthFlags& f = s.flags;
   can::TlmStatus st;
   st.mode = s.mode;
-  st.ins_silent = f.ins_silent;
-  st.ins_invalid = f.ins_invalid;
-  st.dtg_fault = f.dtg_fault;
-  st.encoder_fault = f.encoder_fault;
-  st.encoder_unreferenced = f.encoder_unreferenced;
-  st.overrun = f.overrun;
-  st.can_bus_off = f.can_bus_off;
-  st.torque_sat_az = f.torque_sat_az;
-  st.torque_sat_el = f.torque_sat_el;
-  st.est_divergence = f.est_divergence;
-  st.can_rx_errors = f.can_rx_errors;
-  st.cmd_rejected = f.cmd_rejected;
+  st.health = s.flags;  // HealthFlags is can::StatusFlags
   st.aligned = s.aligned;
   st.hold_active = s.hold_active;
   st.earth_fixed = s.earth_fixed;

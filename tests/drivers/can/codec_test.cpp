@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -185,6 +188,109 @@ TEST(Codec, TransmitterCountersRunZeroToFourteenPerMessage) {
     EXPECT_EQ(e2e_p11_counter(tx.encode_next(r).data), i % 15);
   }
   EXPECT_EQ(e2e_p11_counter(tx.encode_next(c).data), 0);  // independent counter
+}
+
+// ---- GMB_TlmStatus: the health flags (StatusFlags, one struct) keep the DBC's wire format ----
+
+struct StatusFlagCase {
+  const char* signal;
+  std::uint8_t bit;  ///< DBC start bit
+  bool StatusFlags::*flag;
+  Payload frame;  ///< counter 0, mode 0, only this flag set: the bytes before StatusFlags
+};
+
+// Recorded from the encoder when the flags were separate TlmStatus fields; bytes 1..7 are
+// also the hand-computed bit (data[bit / 8] = 1 << bit % 8), byte 0 the E2E CRC.
+const StatusFlagCase kStatusFlagCases[] = {
+    {"FlagInsSilent", 16, &StatusFlags::ins_silent, {0x4B, 0x00, 0x01, 0, 0, 0, 0, 0}},
+    {"FlagInsInvalid", 17, &StatusFlags::ins_invalid, {0x81, 0x00, 0x02, 0, 0, 0, 0, 0}},
+    {"FlagDtgFault", 18, &StatusFlags::dtg_fault, {0x08, 0x00, 0x04, 0, 0, 0, 0, 0}},
+    {"FlagEncoderFault", 19, &StatusFlags::encoder_fault, {0x07, 0x00, 0x08, 0, 0, 0, 0, 0}},
+    {"FlagOverrun", 20, &StatusFlags::overrun, {0x19, 0x00, 0x10, 0, 0, 0, 0, 0}},
+    {"FlagCanBusOff", 21, &StatusFlags::can_bus_off, {0x25, 0x00, 0x20, 0, 0, 0, 0, 0}},
+    {"FlagTorqueSatAz", 22, &StatusFlags::torque_sat_az, {0x5D, 0x00, 0x40, 0, 0, 0, 0, 0}},
+    {"FlagTorqueSatEl", 23, &StatusFlags::torque_sat_el, {0xAD, 0x00, 0x80, 0, 0, 0, 0, 0}},
+    {"FlagEstDivergence", 24, &StatusFlags::est_divergence, {0x67, 0x00, 0x00, 0x01, 0, 0, 0, 0}},
+    {"FlagCanRxErrors", 25, &StatusFlags::can_rx_errors, {0xD9, 0x00, 0x00, 0x02, 0, 0, 0, 0}},
+    {"FlagCmdRejected", 26, &StatusFlags::cmd_rejected, {0xB8, 0x00, 0x00, 0x04, 0, 0, 0, 0}},
+    {"FlagEncoderUnreferenced",
+     30,
+     &StatusFlags::encoder_unreferenced,
+     {0x92, 0x00, 0x00, 0x40, 0, 0, 0, 0}},
+};
+
+static_assert(std::size(kStatusFlagCases) * sizeof(bool) == sizeof(StatusFlags),
+              "a flag was added to StatusFlags: add its signal, fields() entry and case here");
+
+const SignalSpec* find_signal(const char* name) {
+  for (const SignalSpec& s : TlmStatus::kSignals) {
+    if (std::string_view(s.name) == name) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+TEST(CodecTlmStatus, NoFlagSetEncodesToTheSameFrameAsBefore) {
+  const RawFrame f = encode(TlmStatus{}, 0);
+  EXPECT_EQ(f.data, (Payload{0x0D, 0, 0, 0, 0, 0, 0, 0}));
+  TlmStatus out;
+  out.health.dtg_fault = true;
+  ASSERT_EQ(unpack(f.data, out), DecodeStatus::kOk);
+  EXPECT_EQ(out.health, StatusFlags{});
+}
+
+TEST(CodecTlmStatus, EachFlagAloneEncodesToTheSameFrameAsBeforeAndRoundTrips) {
+  for (const StatusFlagCase& c : kStatusFlagCases) {
+    SCOPED_TRACE(c.signal);
+    const SignalSpec* s = find_signal(c.signal);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->start_bit, c.bit);
+    EXPECT_EQ(s->length, 1);
+
+    TlmStatus m{};
+    m.health.*c.flag = true;
+    const RawFrame f = encode(m, 0);
+    EXPECT_EQ(f.id, TlmStatus::kId);
+    EXPECT_EQ(f.data, c.frame);
+    Payload bits{};  // hand-computed from the start bit, the CRC byte aside
+    bits[c.bit / 8] = static_cast<std::uint8_t>(1U << (c.bit % 8));
+    EXPECT_TRUE(std::equal(bits.begin() + 1, bits.end(), f.data.begin() + 1));
+    EXPECT_TRUE(check_e2e_crc(TlmStatus::kId, f.data));
+
+    TlmStatus out{};
+    ASSERT_EQ(unpack(f.data, out), DecodeStatus::kOk);
+    StatusFlags expected{};
+    expected.*c.flag = true;
+    EXPECT_EQ(out.health, expected);
+    EXPECT_EQ(out.mode, 0U);
+    EXPECT_FALSE(out.aligned || out.hold_active || out.earth_fixed);
+  }
+}
+
+TEST(CodecTlmStatus, EveryFieldSetEncodesToTheSameFrameAsBefore) {
+  TlmStatus m{};
+  for (const StatusFlagCase& c : kStatusFlagCases) {
+    m.health.*c.flag = true;
+  }
+  EXPECT_EQ(encode(m, 0).data, (Payload{0x90, 0x00, 0xFF, 0x47, 0, 0, 0, 0}));
+  m.mode = 3;
+  m.aligned = true;
+  m.hold_active = true;
+  m.earth_fixed = true;
+  m.last_cmd_result = 2;
+  m.cmd_reject_count = 0xA5;
+  m.uptime_s = 0x12345;
+  const RawFrame f = encode(m, 7);
+  EXPECT_EQ(f.data, (Payload{0x6A, 0x37, 0xFF, 0x7F, 0x52, 0x5A, 0x34, 0x12}));
+  TlmStatus out{};
+  ASSERT_EQ(unpack(f.data, out), DecodeStatus::kOk);
+  EXPECT_EQ(out.health, m.health);
+  EXPECT_EQ(out.mode, 3U);
+  EXPECT_TRUE(out.aligned && out.hold_active && out.earth_fixed);
+  EXPECT_EQ(out.last_cmd_result, 2U);
+  EXPECT_EQ(out.cmd_reject_count, 0xA5U);
+  EXPECT_EQ(out.uptime_s, 0x12345U);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace gimbal::drivers::encoder::testing {
 namespace {
 
-using platform::sim::SimLine;
+using sim::SimLine;
 
 constexpr std::uint64_t kMs = 1'000'000;
 
@@ -167,7 +167,7 @@ TEST(EncoderDriverBacklog, AReadingBehindItsQueueIsNotValidUntilDrainedThenOnThe
 }
 
 TEST(EncoderDriverOverflow, LostEventsMarkEveryEncoderUntilItsIndex) {
-  platform::sim::SimEncoderConfig sim = sim_config();
+  sim::SimEncoderConfig sim = sim_config();
   sim.queue_capacity = 512;
   Harness h(max_speed_trajectory, sim);
   h.run_until(h.t_ns() + 1000 * kMs);
@@ -204,7 +204,7 @@ class FlakySource final : public hal::GpioEdgeSource {
 };
 
 TEST(EncoderDriverReadErrors, AreCountedAndTheDriverReinitializesItself) {
-  platform::sim::SimEncoderSource sim(sim_config());
+  sim::SimEncoderSource sim(sim_config());
   sim.reset(0, std::array<double, 3>{0.0, 0.0, 0.0});
   FlakySource flaky(sim);
   EncoderDriver d(flaky, driver_config());

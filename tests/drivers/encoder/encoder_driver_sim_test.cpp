@@ -73,7 +73,7 @@ TEST(EncoderDriverSim, ReportsZeroRateAtStandstillAndWrapsTheBaseAngle) {
 }
 
 TEST(EncoderDriverSim, InitRejectsABadConfigAndPollNeedsInit) {
-  platform::sim::SimEncoderSource sim(sim_config());
+  sim::SimEncoderSource sim(sim_config());
   EncoderDriverConfig bad = driver_config();
   bad.encoders[1].line_a = bad.encoders[0].line_b;  // one line used twice
   EncoderDriver d1(sim, bad);

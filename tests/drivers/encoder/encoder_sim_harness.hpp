@@ -34,8 +34,8 @@ inline std::array<double, 3> max_speed_rates(double t_s) {
           0.5 * 2.0 * kPi * 2.0 * std::cos(2.0 * kPi * 2.0 * t_s)};
 }
 
-inline platform::sim::SimEncoderConfig sim_config() {
-  platform::sim::SimEncoderConfig c;
+inline sim::SimEncoderConfig sim_config() {
+  sim::SimEncoderConfig c;
   for (std::size_t i = 0; i < 3; ++i) {
     c.channels[i].lines_per_rev = kLines;
     c.channels[i].direction = kDirection[i];
@@ -61,7 +61,7 @@ class Harness {
   static constexpr int kStepsPerPoll = 5;
 
   explicit Harness(Trajectory trajectory = max_speed_trajectory,
-                   platform::sim::SimEncoderConfig sim = sim_config(),
+                   sim::SimEncoderConfig sim = sim_config(),
                    EncoderDriverConfig driver = driver_config())
       : trajectory_(std::move(trajectory)), sim_(std::move(sim)), driver_(sim_, driver) {
     const auto a0 = trajectory_(t_s());
@@ -93,13 +93,13 @@ class Harness {
 
   [[nodiscard]] double t_s() const { return static_cast<double>(t_ns_) * 1e-9; }
   [[nodiscard]] std::uint64_t t_ns() const { return t_ns_; }
-  platform::sim::SimEncoderSource& sim() { return sim_; }
+  sim::SimEncoderSource& sim() { return sim_; }
   EncoderDriver& driver() { return driver_; }
   [[nodiscard]] const hal::Status& last_poll() const { return last_poll_; }
 
  private:
   Trajectory trajectory_;
-  platform::sim::SimEncoderSource sim_;
+  sim::SimEncoderSource sim_;
   EncoderDriver driver_;
   std::uint64_t t_ns_ = 1'000'000'000;
   std::uint64_t steps_ = 0;

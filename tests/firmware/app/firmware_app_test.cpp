@@ -99,7 +99,7 @@ TEST(FirmwareModes, BootsAlignsAndStabilizesWithinTensOfMilliseconds) {
   ASSERT_TRUE(st.valid);
   EXPECT_EQ(st.value.mode, static_cast<std::uint32_t>(Mode::kStabilize));
   EXPECT_TRUE(st.value.aligned);
-  EXPECT_FALSE(st.value.ins_silent);
+  EXPECT_FALSE(st.value.health.ins_silent);
 }
 
 TEST(FirmwareModes, SlewCommandIsFollowedAndStillStabilized) {
@@ -212,7 +212,7 @@ TEST(FirmwareHealth, InsSilenceCoastsWithBiasesFrozenAndResumesWithoutAJump) {
   EXPECT_EQ(f.firmware->estimator().counters().fused, fused_before);
   EXPECT_EQ(f.firmware->estimator().ekf().bias_rad_s(), b_before);  // frozen
   const auto& st = f.host_rx.latest<can::TlmStatus>();
-  EXPECT_TRUE(st.value.ins_silent);
+  EXPECT_TRUE(st.value.health.ins_silent);
 
   f.board->set_ins_silent(false);
   // The first fusion after the gap re-anchors the attitude only: the bias does not move.

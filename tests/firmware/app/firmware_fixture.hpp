@@ -18,7 +18,7 @@ namespace gimbal::fw::testing {
 
 struct FirmwareOnBoard {
   std::unique_ptr<lockstep::SimBoard> board;
-  std::unique_ptr<platform::sim::SimTickWaiter> waiter;
+  std::unique_ptr<sim::SimTickWaiter> waiter;
   std::unique_ptr<Firmware> firmware;
   drivers::can::HostTransmitter host_tx;
   drivers::can::HostReceiver host_rx;
@@ -28,7 +28,7 @@ struct FirmwareOnBoard {
     auto made = lockstep::SimBoard::create(config);
     EXPECT_TRUE(made.has_value());
     board = std::move(*made);
-    waiter = std::make_unique<platform::sim::SimTickWaiter>(board->clock(), board.get());
+    waiter = std::make_unique<sim::SimTickWaiter>(board->clock(), board.get());
     firmware = std::make_unique<Firmware>(FirmwareDevices{.dtg_spi = board->dtg_spi(),
                                                           .encoder_edges = board->encoder_edges(),
                                                           .can = board->gimbal_can(),

@@ -105,7 +105,7 @@ TEST(FirmwareSafety, AnEncoderCountThatMayBeOffIsNeverAlignedOn) {
   EXPECT_EQ(f.firmware->mode(), Mode::kAlign);
   EXPECT_TRUE(f.board->torque().enabled());
   EXPECT_TRUE(f.firmware->health().flags().encoder_unreferenced);
-  EXPECT_TRUE(f.host_rx.latest<can::TlmStatus>().value.encoder_unreferenced);
+  EXPECT_TRUE(f.host_rx.latest<can::TlmStatus>().value.health.encoder_unreferenced);
   EXPECT_FALSE(f.host_rx.latest<can::TlmStatus>().value.aligned);
   f.run_ticks(2 * kInnerTicksPerS);
   EXPECT_FALSE(f.firmware->aligned());  // and it stays so: no reference comes
@@ -118,7 +118,7 @@ TEST(FirmwareSafety, AStormOnAnEncoderIsSafeAndStaysSoWithoutAReference) {
   run_to(f, 2.0);
   // 400 spurious pulses within one tick on the azimuth encoder's A line: far more edges than
   // its maximum speed allows, so its count is unknown.
-  f.board->encoder_edges().inject_storm(1, platform::sim::SimLine::kA, 400, 1000);
+  f.board->encoder_edges().inject_storm(1, sim::SimLine::kA, 400, 1000);
   f.run_ticks(2);
   EXPECT_EQ(f.firmware->mode(), Mode::kSafe);
   EXPECT_STREQ(f.firmware->health().reactions().fatal_reason, fw::kFatalEncoderReference);
@@ -207,7 +207,7 @@ TEST_P(FirmwareDtgThreshold, BadFramesBelowTheThresholdRecoverAtItGoSafe) {
   const std::uint32_t threshold = f.firmware->config().health.dtg_fatal_consecutive;
   ASSERT_EQ(threshold, 10U);  // the documented 10 frames = 5 ms at 2 kHz
   const int n = GetParam().bad_frames;
-  f.board->dtg_spi().inject(platform::sim::SimDtgInjection::kCorruptCrc, n);
+  f.board->dtg_spi().inject(sim::SimDtgInjection::kCorruptCrc, n);
   f.run_ticks(static_cast<std::uint64_t>(n) + 40U);
   if (GetParam().safe) {
     EXPECT_EQ(f.firmware->mode(), Mode::kSafe);

@@ -66,7 +66,7 @@ TEST(FrameQueue, OneProducerOneConsumerThreadsLoseNothingWhenTheConsumerKeepsUp)
 }
 
 struct Bench {
-  platform::sim::SimClock clock{1'000'000};
+  sim::SimClock clock{1'000'000};
   sim::can::SimCanWire wire{clock};
   sim::can::SimCanNode a{wire, 16};
   sim::can::SimCanNode b{wire, 16};

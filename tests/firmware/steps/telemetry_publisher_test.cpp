@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <numbers>
+#include <type_traits>
 
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/messages.hpp"
@@ -21,6 +22,10 @@ namespace {
 
 namespace can = drivers::can;
 using est::units::kDegPerHour;
+
+// One flag type from the health monitor to the wire: the publisher assigns it whole.
+static_assert(std::is_same_v<HealthFlags, can::StatusFlags>,
+              "HealthFlags must be the GMB_TlmStatus flag type, not a copy of it");
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kTlmAngleLsb = 2.0 * kPi / 65536.0;
@@ -151,18 +156,19 @@ TEST_F(TelemetryPublisherTest, PublishSendsNineFramesThatDecodeToTheSnapshot) {
   const auto& st = host_rx.latest<can::TlmStatus>();
   ASSERT_TRUE(st.valid);
   EXPECT_EQ(st.value.mode, 3U);
-  EXPECT_TRUE(st.value.ins_silent);
-  EXPECT_FALSE(st.value.ins_invalid);
-  EXPECT_TRUE(st.value.dtg_fault);
-  EXPECT_FALSE(st.value.encoder_fault);
-  EXPECT_TRUE(st.value.encoder_unreferenced);
-  EXPECT_TRUE(st.value.overrun);
-  EXPECT_FALSE(st.value.can_bus_off);
-  EXPECT_FALSE(st.value.torque_sat_az);
-  EXPECT_TRUE(st.value.torque_sat_el);
-  EXPECT_TRUE(st.value.est_divergence);
-  EXPECT_FALSE(st.value.can_rx_errors);
-  EXPECT_TRUE(st.value.cmd_rejected);
+  EXPECT_TRUE(st.value.health.ins_silent);
+  EXPECT_FALSE(st.value.health.ins_invalid);
+  EXPECT_TRUE(st.value.health.dtg_fault);
+  EXPECT_FALSE(st.value.health.encoder_fault);
+  EXPECT_TRUE(st.value.health.encoder_unreferenced);
+  EXPECT_TRUE(st.value.health.overrun);
+  EXPECT_FALSE(st.value.health.can_bus_off);
+  EXPECT_FALSE(st.value.health.torque_sat_az);
+  EXPECT_TRUE(st.value.health.torque_sat_el);
+  EXPECT_TRUE(st.value.health.est_divergence);
+  EXPECT_FALSE(st.value.health.can_rx_errors);
+  EXPECT_TRUE(st.value.health.cmd_rejected);
+  EXPECT_EQ(st.value.health, s.flags);  // every flag, the set ones and the clear ones
   EXPECT_TRUE(st.value.aligned);
   EXPECT_FALSE(st.value.hold_active);
   EXPECT_TRUE(st.value.earth_fixed);
@@ -206,14 +212,15 @@ TEST_F(TelemetryPublisherTest, StatusFlagsAndUptimeWrap) {
   const auto& st = host_rx.latest<can::TlmStatus>();
   ASSERT_TRUE(st.valid);
   EXPECT_EQ(st.value.mode, 5U);
-  EXPECT_FALSE(st.value.ins_silent);
-  EXPECT_TRUE(st.value.ins_invalid);
-  EXPECT_FALSE(st.value.dtg_fault);
-  EXPECT_TRUE(st.value.encoder_fault);
-  EXPECT_TRUE(st.value.can_bus_off);
-  EXPECT_TRUE(st.value.torque_sat_az);
-  EXPECT_FALSE(st.value.torque_sat_el);
-  EXPECT_TRUE(st.value.can_rx_errors);
+  EXPECT_FALSE(st.value.health.ins_silent);
+  EXPECT_TRUE(st.value.health.ins_invalid);
+  EXPECT_FALSE(st.value.health.dtg_fault);
+  EXPECT_TRUE(st.value.health.encoder_fault);
+  EXPECT_TRUE(st.value.health.can_bus_off);
+  EXPECT_TRUE(st.value.health.torque_sat_az);
+  EXPECT_FALSE(st.value.health.torque_sat_el);
+  EXPECT_TRUE(st.value.health.can_rx_errors);
+  EXPECT_EQ(st.value.health, s.flags);
   EXPECT_FALSE(st.value.aligned);
   EXPECT_TRUE(st.value.hold_active);
   EXPECT_FALSE(st.value.earth_fixed);

@@ -53,10 +53,11 @@ TelemetryResult decode_telemetry(const LoadedCapture& capture) {
     const can::TlmStatus& st = rx.latest<can::TlmStatus>().value;
     r.mode = st.mode;
     r.aligned = st.aligned;
-    const bool flags[] = {st.ins_silent,    st.ins_invalid,   st.dtg_fault,
-                          st.encoder_fault, st.overrun,       st.can_bus_off,
-                          st.torque_sat_az, st.torque_sat_el, st.est_divergence,
-                          st.can_rx_errors, st.cmd_rejected,  st.encoder_unreferenced};
+    const can::StatusFlags& h = st.health;
+    const bool flags[] = {h.ins_silent,    h.ins_invalid,   h.dtg_fault,
+                          h.encoder_fault, h.overrun,       h.can_bus_off,
+                          h.torque_sat_az, h.torque_sat_el, h.est_divergence,
+                          h.can_rx_errors, h.cmd_rejected,  h.encoder_unreferenced};
     for (std::size_t i = 0; i < std::size(flags); ++i) {
       r.status_flags |= flags[i] ? (1U << i) : 0U;
     }

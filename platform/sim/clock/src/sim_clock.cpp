@@ -1,6 +1,6 @@
 #include "gimbal/platform/sim/sim_clock.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 bool SimClock::set_ns(std::uint64_t t_ns) {
   if (t_ns < now_ns_) {
@@ -12,4 +12,4 @@ bool SimClock::set_ns(std::uint64_t t_ns) {
 
 void SimClock::advance_ns(std::uint64_t dt_ns) { now_ns_ += dt_ns; }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

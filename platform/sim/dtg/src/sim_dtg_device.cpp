@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 namespace dtg = drivers::dtg;
 
@@ -331,4 +331,4 @@ void SimDtgDevice::execute(std::span<const std::uint8_t, dtg::kFrameBytes> tx) {
   reply_.reply_value = value;
 }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -8,7 +8,7 @@
 
 #include "gimbal/estimator/units.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -272,4 +272,4 @@ gimbal::Result<bool, hal::Error> SimEncoderSource::DoReadLine(std::uint8_t line)
   return static_cast<bool>(level_[line]);
 }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

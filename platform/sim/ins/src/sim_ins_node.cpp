@@ -6,7 +6,7 @@
 
 #include "gimbal/drivers/can/can_port.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 namespace can = drivers::can;
 
@@ -105,4 +105,4 @@ hal::Status SimInsNode::send(const gimbal::sim::InsSample& sample) {
   return first;
 }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -12,7 +12,7 @@ namespace {
 
 using sim::FaultEvent;
 using sim::FaultKind;
-namespace psim = platform::sim;
+namespace psim = sim;
 
 std::uint64_t ns_of(double s) {
   return s <= 0.0 ? 0 : static_cast<std::uint64_t>(std::llround(s * 1e9));

@@ -72,7 +72,7 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   if (!injector) {
     return std::unexpected(injector.error());
   }
-  platform::sim::SimTickWaiter waiter(board.clock(), &board, &board.cpu());
+  sim::SimTickWaiter waiter(board.clock(), &board, &board.cpu());
   std::optional<fw::RecordingCanBus> tap;
   if (recording.queue != nullptr) {
     tap.emplace(board.gimbal_can(), board.clock(), *recording.queue);

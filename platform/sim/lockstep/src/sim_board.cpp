@@ -15,7 +15,7 @@ namespace {
 
 namespace dtg = drivers::dtg;
 namespace enc = drivers::encoder;
-namespace psim = platform::sim;
+namespace psim = sim;
 
 constexpr std::size_t kCanRxQueue = 256;
 

@@ -1,6 +1,6 @@
 #include "gimbal/platform/sim/sim_tick_waiter.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 gimbal::Result<std::uint64_t, hal::Error> SimTickWaiter::DoWaitUntil(std::uint64_t deadline_ns) {
   const std::uint64_t now_ns = clock_.time_ns();
@@ -17,4 +17,4 @@ gimbal::Result<std::uint64_t, hal::Error> SimTickWaiter::DoWaitUntil(std::uint64
   return clock_.time_ns();
 }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

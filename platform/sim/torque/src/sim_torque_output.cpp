@@ -1,6 +1,6 @@
 #include "gimbal/platform/sim/sim_torque_output.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 hal::Status SimTorqueOutput::DoEnable(bool on) {
   if (!on) {
@@ -21,4 +21,4 @@ hal::Status SimTorqueOutput::DoCommand(const hal::TorqueCommand& c) {
   return {};
 }
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

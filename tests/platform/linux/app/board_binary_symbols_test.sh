@@ -8,7 +8,7 @@ set -euo pipefail
 nm=$1
 board=$2
 sim=$3
-simulator='gimbal::(plant|lockstep|loop|platform::sim|sim::can)::|gimbal::sim::(VehicleMotion|MotionTrack|DtgModel|InsModel|EncoderModel|GaussMarkov|Rng|Xoshiro256StarStar)\b'
+simulator='gimbal::(plant|lockstep|loop|sim::can)::|gimbal::sim::(VehicleMotion|MotionTrack|DtgModel|InsModel|EncoderModel|GaussMarkov|Rng|Xoshiro256StarStar|SimDtgDevice|SimEncoderSource|SimInsNode|SimTorqueOutput|SimClock|SimTickWaiter|SimCpu)\b'
 firmware='gimbal::fw::Firmware::inner_task'
 
 board_syms=$("$nm" -C "$board")

@@ -11,7 +11,7 @@
 #include "gimbal/platform/sim/sim_dtg_device.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 namespace dtg = drivers::dtg;
@@ -241,4 +241,4 @@ TEST(DtgEndToEnd, SelfTestFailureKeepsTheDriverOutOfRunUntilItPasses) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -10,7 +10,7 @@
 #include "gimbal/drivers/dtg/dtg_frame.hpp"
 #include "sim_dtg_test_support.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 namespace dtg = drivers::dtg;
@@ -112,4 +112,4 @@ TEST(SimDtgDevice, RefusesADoubleQuantizingModelConfig) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -9,7 +9,7 @@
 #include "gimbal/platform/sim/sim_dtg_device.hpp"
 #include "sim_dtg_test_support.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 namespace dtg = drivers::dtg;
@@ -143,4 +143,4 @@ TEST(SimDtgStats, GlitchesAreFaultedAndADroppedSampleIsNot) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -9,7 +9,7 @@
 #include "gimbal/drivers/dtg/dtg_frame.hpp"
 #include "gimbal/platform/sim/sim_dtg_device.hpp"
 
-namespace gimbal::platform::sim::test {
+namespace gimbal::sim::test {
 
 using Bytes = std::array<std::uint8_t, drivers::dtg::kFrameBytes>;
 
@@ -28,4 +28,4 @@ inline Bytes transfer(SimDtgDevice& dev, const Bytes& tx) {
   return rx;
 }
 
-}  // namespace gimbal::platform::sim::test
+}  // namespace gimbal::sim::test

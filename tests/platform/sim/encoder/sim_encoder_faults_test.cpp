@@ -9,7 +9,7 @@
 #include "gimbal/platform/sim/sim_encoder_source.hpp"
 #include "sim_encoder_test_support.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 using test::counts_to_rad;
@@ -143,4 +143,4 @@ TEST(SimEncoderFaults, StormStepsAreCountedInARowAndAGlitchIsNoStorm) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -11,7 +11,7 @@
 
 #include "sim_encoder_test_support.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -154,4 +154,4 @@ TEST(SimEncoderSource, StormAndQueueOverflow) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -12,7 +12,7 @@
 
 #include "gimbal/platform/sim/sim_encoder_source.hpp"
 
-namespace gimbal::platform::sim::test {
+namespace gimbal::sim::test {
 
 inline SimEncoderConfig one_channel(std::uint32_t lines, std::int8_t direction = 1,
                                     bool has_index = true) {
@@ -39,4 +39,4 @@ inline double counts_to_rad(double counts, std::uint32_t lines) {
   return counts * 2.0 * std::numbers::pi / (4.0 * lines);
 }
 
-}  // namespace gimbal::platform::sim::test
+}  // namespace gimbal::sim::test

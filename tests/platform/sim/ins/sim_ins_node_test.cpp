@@ -11,7 +11,7 @@
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/sim/can/sim_can_bus.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 namespace {
 
 namespace dc = drivers::can;
@@ -86,4 +86,4 @@ TEST_F(SimInsNodeTest, AFrozenCounterIsARepeatUntilItMovesAgain) {
 }
 
 }  // namespace
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -13,10 +13,10 @@
 
 namespace {
 
-using gimbal::platform::sim::SimClock;
-using gimbal::platform::sim::SimCpu;
-using gimbal::platform::sim::SimTickWaiter;
-using gimbal::platform::sim::SimWorld;
+using gimbal::sim::SimClock;
+using gimbal::sim::SimCpu;
+using gimbal::sim::SimTickWaiter;
+using gimbal::sim::SimWorld;
 
 class TargetWorld final : public SimWorld {
  public:

@@ -11,9 +11,9 @@
 
 namespace {
 
-using gimbal::platform::sim::SimClock;
-using gimbal::platform::sim::SimTickWaiter;
-using gimbal::platform::sim::SimWorld;
+using gimbal::sim::SimClock;
+using gimbal::sim::SimTickWaiter;
+using gimbal::sim::SimWorld;
 
 /// Records each advance and the clock it saw at that moment.
 class RecordingWorld final : public SimWorld {

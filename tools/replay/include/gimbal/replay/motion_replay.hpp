@@ -1,6 +1,6 @@
 // Base-motion replay (gimbal-replay motion): the INS frames of a capture (a drive recorded on
 // the vehicle) become the simulated vehicle's motion in the closed-loop simulation, with the
-// simulated DTG, encoders, INS and loop (tools/closed_loop): a recorded drive over rough
+// simulated DTG, encoders, INS and loop (platform/sim/closed_loop): a recorded drive over rough
 // terrain tried against the stabilization and the filter (docs/tools/replay.md).
 //
 // The INS samples (through the firmware's decoders and checks) give the Euler angles at their

@@ -78,6 +78,26 @@ struct TlmJointRates {
   auto fields() { return std::tie(psi_t_rate_rad_s, psi_m_rate_rad_s, theta_m_rate_rad_s); }
 };
 
+/// The GMB_TlmStatus fault flags, one per Flag* signal: the health monitor's output
+/// (fw::HealthFlags is this type; docs/firmware/health.md has each flag's fault) and what
+/// GMB_TlmStatus carries, so the publisher assigns it whole. Declaration order is not the
+/// wire order: TlmStatus::fields() ties each flag to its signal.
+struct StatusFlags {
+  bool ins_silent = false;
+  bool ins_invalid = false;
+  bool dtg_fault = false;
+  bool encoder_fault = false;
+  bool encoder_unreferenced = false;  ///< a joint count may be off: not aligned on, see health
+  bool overrun = false;
+  bool can_bus_off = false;
+  bool torque_sat_az = false;
+  bool torque_sat_el = false;
+  bool est_divergence = false;
+  bool can_rx_errors = false;
+  bool cmd_rejected = false;
+  bool operator==(const StatusFlags&) const = default;
+};
+
 struct TlmStatus {
   static constexpr std::uint16_t kId = 0x305;
   static constexpr const char* kName = "GMB_TlmStatus";
@@ -103,29 +123,21 @@ struct TlmStatus {
                                        spec::integer("CmdRejectCount", 36, 8, 255.0),
                                        spec::integer("Uptime", 44, 20, 1048575.0)};
   std::uint32_t mode = 0;  ///< Mode value
-  bool ins_silent = false;
-  bool ins_invalid = false;
-  bool dtg_fault = false;
-  bool encoder_fault = false;
-  bool overrun = false;
-  bool can_bus_off = false;
-  bool torque_sat_az = false;
-  bool torque_sat_el = false;
-  bool est_divergence = false;
-  bool can_rx_errors = false;
-  bool cmd_rejected = false;
+  StatusFlags health;      ///< the Flag* fault signals (fw::HealthFlags is this type)
   bool aligned = false;
   bool hold_active = false;
   bool earth_fixed = false;
-  bool encoder_unreferenced = false;   ///< a joint count may be off: not aligned on, see health
   std::uint32_t last_cmd_result = 0;   ///< CmdResult value
   std::uint32_t cmd_reject_count = 0;  ///< modulo 256
   std::uint32_t uptime_s = 0;
+  // In kSignals order (the wire format): the health flags are not contiguous on the wire
+  // (FlagEncoderUnreferenced follows FlagEarthFixed).
   auto fields() {
-    return std::tie(mode, ins_silent, ins_invalid, dtg_fault, encoder_fault, overrun, can_bus_off,
-                    torque_sat_az, torque_sat_el, est_divergence, can_rx_errors, cmd_rejected,
-                    aligned, hold_active, earth_fixed, encoder_unreferenced, last_cmd_result,
-                    cmd_reject_count, uptime_s);
+    return std::tie(mode, health.ins_silent, health.ins_invalid, health.dtg_fault,
+                    health.encoder_fault, health.overrun, health.can_bus_off, health.torque_sat_az,
+                    health.torque_sat_el, health.est_divergence, health.can_rx_errors,
+                    health.cmd_rejected, aligned, hold_active, earth_fixed,
+                    health.encoder_unreferenced, last_cmd_result, cmd_reject_count, uptime_s);
   }
 };
 

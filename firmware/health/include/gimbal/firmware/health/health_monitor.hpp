@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "gimbal/drivers/can/telemetry_messages.hpp"
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/hal/can_bus.hpp"
@@ -96,21 +97,9 @@ struct SlowHealthSample {
   std::uint64_t commands_rejected_total = 0;
 };
 
-/// GMB_TlmStatus flags.
-struct HealthFlags {
-  bool ins_silent = false;
-  bool ins_invalid = false;
-  bool dtg_fault = false;
-  bool encoder_fault = false;
-  bool encoder_unreferenced = false;
-  bool overrun = false;
-  bool can_bus_off = false;
-  bool torque_sat_az = false;
-  bool torque_sat_el = false;
-  bool est_divergence = false;
-  bool can_rx_errors = false;
-  bool cmd_rejected = false;
-};
+/// The GMB_TlmStatus flags: one type with the message's (TlmStatus::health), so telemetry
+/// carries them without a field-by-field copy.
+using HealthFlags = drivers::can::StatusFlags;
 
 struct HealthReactions {
   bool fatal = false;                  ///< latched -> SAFE (ModeConditions::fatal_fault)

@@ -11,7 +11,7 @@
 //                    Can::kExternal (the firmware then talks to a real bus, e.g. vcan0, and the
 //                    INS comes from elsewhere)
 //
-// Time: advance_to(t) (platform::sim::SimWorld, called by the tick waiter before each tick)
+// Time: advance_to(t) (sim::SimWorld, called by the tick waiter before each tick)
 // moves the world to clock time t. Scenario time is clock time minus the scenario epoch:
 // - lock-step: the world is held at the scenario's initial state (the gimbal unpowered, the
 //   INS silent) until start_scenario(epoch) is called, which the runner does at the tick
@@ -55,7 +55,7 @@ namespace gimbal::lockstep {
 
 inline constexpr std::uint32_t kEncoderLines = 10000;  ///< per simulated encoder disk
 
-class SimBoard final : public platform::sim::SimWorld {
+class SimBoard final : public sim::SimWorld {
  public:
   enum class Can : std::uint8_t { kSimulated, kExternal };
 
@@ -78,19 +78,19 @@ class SimBoard final : public platform::sim::SimWorld {
   [[nodiscard]] std::uint64_t epoch_ns() const { return epoch_ns_; }
 
   // The devices, for the firmware.
-  [[nodiscard]] platform::sim::SimClock& clock() { return clock_; }
-  [[nodiscard]] platform::sim::SimDtgDevice& dtg_spi() { return dtg_; }
-  [[nodiscard]] platform::sim::SimEncoderSource& encoder_edges() { return encoders_; }
-  [[nodiscard]] platform::sim::SimTorqueOutput& torque() { return torque_; }
+  [[nodiscard]] sim::SimClock& clock() { return clock_; }
+  [[nodiscard]] sim::SimDtgDevice& dtg_spi() { return dtg_; }
+  [[nodiscard]] sim::SimEncoderSource& encoder_edges() { return encoders_; }
+  [[nodiscard]] sim::SimTorqueOutput& torque() { return torque_; }
   [[nodiscard]] sim::can::SimCanNode& gimbal_can() { return *gimbal_port_; }
   [[nodiscard]] sim::can::SimCanNode& host_can() { return *host_port_; }
   [[nodiscard]] sim::can::SimCanWire& wire() { return *wire_; }
   [[nodiscard]] bool has_can() const { return wire_ != nullptr; }
   /// The INS node (null before start_scenario() and with Can::kExternal), for its faults.
-  [[nodiscard]] platform::sim::SimInsNode* ins_node() { return ins_node_ ? &*ins_node_ : nullptr; }
+  [[nodiscard]] sim::SimInsNode* ins_node() { return ins_node_ ? &*ins_node_ : nullptr; }
   /// The processor's stalls (lock-step: the runner's SimTickWaiter consults it).
-  [[nodiscard]] platform::sim::SimCpu& cpu() { return cpu_; }
-  [[nodiscard]] const platform::sim::SimCpu& cpu() const { return cpu_; }
+  [[nodiscard]] sim::SimCpu& cpu() { return cpu_; }
+  [[nodiscard]] const sim::SimCpu& cpu() const { return cpu_; }
 
   /// Driver settings that match these devices (ODR, filter; encoder lines and offsets).
   [[nodiscard]] const drivers::dtg::DtgDriverConfig& dtg_driver_config() const { return dtg_cfg_; }
@@ -117,7 +117,7 @@ class SimBoard final : public platform::sim::SimWorld {
 
  private:
   struct EncoderSetup {
-    platform::sim::SimEncoderConfig source;
+    sim::SimEncoderConfig source;
     drivers::encoder::EncoderDriverConfig driver;
   };
   [[nodiscard]] static EncoderSetup encoder_setup(const std::array<double, 3>& angles0_rad);
@@ -137,16 +137,16 @@ class SimBoard final : public platform::sim::SimWorld {
   std::array<double, 3> angles0_{};
   EncoderSetup enc_setup_;
 
-  platform::sim::SimClock clock_{0};
-  platform::sim::SimCpu cpu_;
-  platform::sim::SimDtgDevice dtg_;
-  platform::sim::SimEncoderSource encoders_;
-  platform::sim::SimTorqueOutput torque_;
+  sim::SimClock clock_{0};
+  sim::SimCpu cpu_;
+  sim::SimDtgDevice dtg_;
+  sim::SimEncoderSource encoders_;
+  sim::SimTorqueOutput torque_;
   std::unique_ptr<sim::can::SimCanWire> wire_;
   std::unique_ptr<sim::can::SimCanNode> ins_port_;
   std::unique_ptr<sim::can::SimCanNode> gimbal_port_;
   std::unique_ptr<sim::can::SimCanNode> host_port_;
-  std::optional<platform::sim::SimInsNode> ins_node_;
+  std::optional<sim::SimInsNode> ins_node_;
   sim::InsModel ins_;
   drivers::dtg::DtgDriverConfig dtg_cfg_{};
 

@@ -7,7 +7,7 @@
 
 #include "gimbal/hal/clock.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 class SimClock final : public hal::MonotonicClock {
  public:
@@ -25,4 +25,4 @@ class SimClock final : public hal::MonotonicClock {
   std::uint64_t now_ns_;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -28,7 +28,7 @@
 #include "gimbal/scenario/random.hpp"
 #include "gimbal/scenario/sensors/dtg_model.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 struct SimDtgConfig {
   drivers::dtg::Odr odr = drivers::dtg::Odr::k2000Hz;  ///< the rate this simulation samples at
@@ -161,4 +161,4 @@ class SimDtgDevice final : public hal::SpiDevice {
   std::vector<SimDtgError> errors_;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -43,7 +43,7 @@
 #include "gimbal/hal/gpio_edges.hpp"
 #include "gimbal/hal/result.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 struct SimEncoderChannel {
   std::uint8_t line_a = 0;
@@ -157,4 +157,4 @@ class SimEncoderSource final : public hal::GpioEdgeSource {
   SimEncoderStats stats_{};
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

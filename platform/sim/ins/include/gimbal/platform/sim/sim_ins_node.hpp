@@ -25,7 +25,7 @@
 #include "gimbal/hal/status.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 struct SimInsNodeConfig {
   std::uint64_t scenario_epoch_ns = 0;  ///< clock time of scenario t = 0
@@ -83,4 +83,4 @@ class SimInsNode {
   SimInsNodeCounters counters_{};
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 class SimCpu {
  public:
@@ -43,4 +43,4 @@ class SimCpu {
   std::uint64_t stalled_ns_ = 0;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

@@ -14,7 +14,7 @@
 #include "gimbal/platform/sim/sim_cpu.hpp"
 #include "gimbal/platform/sim/sim_world.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 class SimTickWaiter final : public hal::TickWaiter {
  public:
@@ -35,4 +35,4 @@ class SimTickWaiter final : public hal::TickWaiter {
   std::uint64_t advances_ = 0;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

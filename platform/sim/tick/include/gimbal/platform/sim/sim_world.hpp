@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 class SimWorld {
  public:
@@ -13,4 +13,4 @@ class SimWorld {
   virtual void advance_to(std::uint64_t t_ns) = 0;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim

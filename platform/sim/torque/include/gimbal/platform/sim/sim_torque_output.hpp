@@ -14,7 +14,7 @@
 
 #include "gimbal/hal/torque_output.hpp"
 
-namespace gimbal::platform::sim {
+namespace gimbal::sim {
 
 class SimTorqueOutput final : public hal::TorqueOutput {
  public:
@@ -37,4 +37,4 @@ class SimTorqueOutput final : public hal::TorqueOutput {
   std::uint64_t failed_writes_ = 0;
 };
 
-}  // namespace gimbal::platform::sim
+}  // namespace gimbal::sim
