@@ -5,4 +5,4 @@ set(src ${PROJECT_SOURCE_DIR}/drivers/can/src)
 gimbal_add_fuzzer(can_codec_fuzz CORE_FLAGS
   SOURCES can_codec_fuzz.cpp ${src}/crc8.cpp ${src}/signal.cpp ${src}/receiver.cpp
           ${src}/ins_sample.cpp
-  INCLUDES ${PROJECT_SOURCE_DIR}/drivers/can/include)
+  INCLUDES ${PROJECT_SOURCE_DIR}/drivers/can/include ${PROJECT_SOURCE_DIR}/estimator/include)
