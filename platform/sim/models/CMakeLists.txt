@@ -19,6 +19,12 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   # the image never calls. Only for this file; every other warning stays an error.
   set_source_files_properties(src/motion_track.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 endif()
-# One object per source (see platform/sim/scenario): what the config's validation uses (the
-# motion presets, a recorded track) does not bring the sensor models into gimbal-fw.
-set_target_properties(gimbal_sim_models PROPERTIES UNITY_BUILD OFF)
+# Two unity units, not one: the world's hot path (motion, the recorded track, the sensor models)
+# is one, so that the compiler still inlines across it (with one object per source the world
+# ran about half as fast under qemu-aarch64, and gimbal_fw_run_end's stop latency went over
+# its 100 ms); the motion presets' tables are the other, the only object the config's
+# validation needs, so that gimbal-fw (the board) takes no sensor model (see
+# platform/sim/scenario).
+set_target_properties(gimbal_sim_models PROPERTIES UNITY_BUILD_MODE GROUP)
+set_source_files_properties(src/motion.cpp src/motion_track.cpp src/sensors/dtg_model.cpp
+  src/sensors/encoder_model.cpp src/sensors/ins_model.cpp PROPERTIES UNITY_GROUP world)
