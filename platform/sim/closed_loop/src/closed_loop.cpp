@@ -9,7 +9,6 @@
 
 #include "gimbal/closed_loop/loop_steps.hpp"
 #include "gimbal/closed_loop/truth_figures.hpp"
-#include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/estimator/ekf.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
