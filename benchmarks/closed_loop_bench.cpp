@@ -10,7 +10,7 @@ void BM_PaperScenario120s(benchmark::State& state) {
   gimbal::sim::SimConfig c = gimbal::sim::default_config();
   c.scenario.bias_estimation = state.range(0) != 0;
   for (auto _ : state) {
-    auto r = gimbal::loop::run_closed_loop(c);
+    auto r = gimbal::sim::closed_loop::run_closed_loop(c);
     if (!r) {
       state.SkipWithError(r.error().c_str());
       return;

@@ -81,7 +81,7 @@ namespace {
 namespace can = gimbal::drivers::can;
 namespace fw = gimbal::fw;
 namespace hal = gimbal::hal;
-namespace lockstep = gimbal::lockstep;
+namespace lockstep = gimbal::sim::lockstep;
 namespace psim = gimbal::sim;
 
 constexpr std::uint64_t kTicks = 240'000;  // 120 s at 2 kHz

@@ -7,10 +7,10 @@
 
 namespace {
 
-using gimbal::plant::BaseMotion;
-using gimbal::plant::GimbalDynamics;
-using gimbal::plant::GimbalState;
-using gimbal::plant::JointTorques;
+using gimbal::sim::plant::BaseMotion;
+using gimbal::sim::plant::GimbalDynamics;
+using gimbal::sim::plant::GimbalState;
+using gimbal::sim::plant::JointTorques;
 
 BaseMotion moving_base() {
   BaseMotion b;
@@ -43,7 +43,7 @@ void BM_Rk4Step(benchmark::State& state) {
   double t_s = 0.0;
   constexpr double h_s = 1.0 / 2000.0;
   for (auto _ : state) {
-    s = gimbal::plant::rk4_step(dyn, s, t_s, h_s, u, base_at);
+    s = gimbal::sim::plant::rk4_step(dyn, s, t_s, h_s, u, base_at);
     t_s += h_s;
     benchmark::DoNotOptimize(s);
   }

@@ -60,10 +60,10 @@ const std::string& ten_minute_capture() {
     std::ostringstream out;
     capture::CaptureRecorder recorder(out, "can0", *queue);
     recorder.comment("gimbal: source=bench_replay scenario_epoch_us=0");
-    lockstep::CanRecording rec;
+    sim::lockstep::CanRecording rec;
     rec.queue = queue.get();
-    rec.after_tick = [&](const lockstep::SimBoard&) { (void)recorder.drain(); };
-    if (!lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec)) {
+    rec.after_tick = [&](const sim::lockstep::SimBoard&) { (void)recorder.drain(); };
+    if (!sim::lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec)) {
       std::abort();
     }
     recorder.stop();

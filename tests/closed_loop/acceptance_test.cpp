@@ -13,7 +13,7 @@
 
 #include "gimbal/closed_loop/monte_carlo.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
@@ -129,4 +129,4 @@ TEST_F(PaperScenario, JitterIsReportedAndTheLoopIsolatesTheBaseTones) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -14,7 +14,7 @@
 
 #include "gimbal/closed_loop/monte_carlo.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
@@ -114,4 +114,4 @@ TEST(FusionConfig, RefusesAHistoryOutOfRangeOrShorterThanTheLatency) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

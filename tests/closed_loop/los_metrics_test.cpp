@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 TEST(LosMetrics, DriftOfARotatedDirectionIsTheRotation) {
@@ -78,4 +78,4 @@ TEST(LosMetrics, PercentileInterpolates) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -11,7 +11,7 @@
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/scenario/motion_track.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 constexpr double kLsb = 0.0054931640625 * est::units::kDeg;  // INS angle quantum
@@ -89,4 +89,4 @@ TEST(MotionTrackClosedLoop, RecordedPaperMotionGivesTheAnalyticFigures) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

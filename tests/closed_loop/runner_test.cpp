@@ -5,7 +5,7 @@
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/closed_loop/report.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 sim::SimConfig short_config(double duration_s = 3.0) {
@@ -78,4 +78,4 @@ TEST(ClosedLoopRunner, BandwidthOfTheDesignIsTheMinus3dBPoint) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -15,7 +15,7 @@
 #include "gimbal/estimator/ekf.hpp"
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 constexpr double kDeg = est::units::kDeg;
@@ -82,4 +82,4 @@ TEST(TruthFigures, AnOscillationAbove5HzIsTheJitterWhateverTheAzimuth) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 namespace {
 
 RunSummary healthy() {
@@ -92,4 +92,4 @@ TEST(Verdict, TheModeCountsItsRuns) {
 }
 
 }  // namespace
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

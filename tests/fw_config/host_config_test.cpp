@@ -1,9 +1,13 @@
-// The gimbal-fw config file: the scenario sections plus [firmware], [realtime], [board].
+// The gimbal-fw config file: the gimbal's sections plus [firmware], [realtime], [board], and
+// the world's sections, which it leaves to gimbal-sim's reader.
 #include "gimbal/fw_config/host_config.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
+
+#include "gimbal/estimator/units.hpp"
+#include "gimbal/scenario/config.hpp"
 
 namespace gimbal::hostcfg {
 namespace {
@@ -41,7 +45,7 @@ pwm_el_channel = 3
 )",
                                    "test.toml");
   ASSERT_TRUE(c.has_value()) << c.error();
-  EXPECT_EQ(c->sim.scenario.inner_rate_hz, 1000.0);
+  EXPECT_EQ(c->gimbal.inner_rate_hz, 1000.0);
   EXPECT_EQ(c->firmware.telemetry_hz, 25U);
   EXPECT_EQ(c->firmware.overrun_policy, fw::OverrunPolicy::kCatchUp);
   EXPECT_EQ(c->firmware.fatal_consecutive_overruns, 0U);
@@ -72,15 +76,19 @@ struct Bad {
 
 TEST(HostConfig, RefusesBadKeysNamingTheKeyAndTheLine) {
   const Bad cases[] = {
-      {"[firmware]\ntelemetry_hz = 50\nfoo = 1\n", "test.toml:3: firmware.foo: unknown key"},
+      {"[firmware]\ntelemetry_hz = 50\nfoo = 1\n", "firmware.foo (line 3): unknown key"},
       {"[firmware]\noverrun_policy = \"maybe\"\n", "firmware.overrun_policy"},
       {"[firmware.health]\nins_timeout_ms = -5\n", "firmware.health.ins_timeout_ms"},
       {"[realtime]\npriority = 120\n", "realtime.priority"},
       {"[board]\nencoder_offsets = [1, 2]\n", "board.encoder_offsets"},
-      {"[board]\nspi_clock_hz = \"fast\"\n", "board.spi_clock_hz: must be an integer"},
+      {"[board]\nspi_clock_hz = \"fast\"\n", "board.spi_clock_hz (line 2): expected an integer"},
       {"[board]\ncan_interface = \"\"\n", "board.can_interface"},
-      {"[scenario]\nbogus = 1\n", "scenario.bogus"},
-      {"firmware = 3\n", "firmware must be a table"},
+      {"[scenario]\nbogus = 1\n", "scenario.bogus (line 2): unknown key"},
+      {"[plant]\nm_a_kg = true\n", "plant.m_a_kg (line 2): expected a number"},
+      {"[plant]\nm_a_kg = -1.0\n", "plant.m_a_kg: must be > 0 (got -1.0)"},
+      {"[scenario]\nestimator_rate_hz = 300\n", "scenario.estimator_rate_hz"},
+      {"[fusion]\nhistory_steps = 65\n", "fusion.history_steps (line 2): must be in [1, 64]"},
+      {"firmware = 3\n", "firmware (line 1): expected a table, got an integer"},
   };
   for (const Bad& b : cases) {
     auto c = load_host_config_string(b.toml, "test.toml");
@@ -105,6 +113,54 @@ TEST(HostConfig, PrintedSectionsLoadBackTheSame) {
 TEST(HostConfig, GimbalSimReadsTheSameFile) {
   auto s = sim::load_config_string("[firmware]\ntelemetry_hz = 25\n[realtime]\npriority = 1\n");
   EXPECT_TRUE(s.has_value()) << s.error();
+}
+
+// The board reads the gimbal's keys, and leaves the world's to gimbal-sim: every key that
+// gimbal-sim writes is one of the two, so the board accepts gimbal-sim's whole file.
+TEST(HostConfig, TheBoardAcceptsEveryKeyGimbalSimWrites) {
+  sim::SimConfig world = sim::default_config();
+  world.scenario.duration_s = 7.0;
+  world.faults.events.push_back(
+      sim::FaultEvent{.time_s = 1.0, .kind = sim::FaultKind::kDtgCrc, .count = 2});
+  const std::string text = sim::to_toml(world);
+  ASSERT_NE(text.find("[scenario.motion.structural]"), std::string::npos) << text;
+  ASSERT_NE(text.find("[[faults.event]]"), std::string::npos) << text;
+  auto c = load_host_config_string(text, "sim.toml");
+  EXPECT_TRUE(c.has_value()) << c.error();
+}
+
+// One file, two readers: the gimbal's keys come out the same from both, defaults included.
+TEST(HostConfig, BothReadersGiveTheSameGimbal) {
+  EXPECT_EQ(config::gimbal_to_toml(sim::gimbal_part(sim::default_config())),
+            config::gimbal_to_toml(default_host_config().gimbal));
+  const char* doc =
+      "[scenario]\ninner_rate_hz = 1000\nestimator_rate_hz = 100\nlatitude_deg = -33.5\n"
+      "duration_s = 5\n[plant]\nm_m_kg = 15.5\n[estimator]\nencoder_sigma_deg = [0.1, 0.1, "
+      "0.1]\n[fusion]\nhistory_steps = 8\n[controller]\nwn_hz = 40\n[firmware]\nhealth_hz = 5\n";
+  auto board = load_host_config_string(doc, "f.toml");
+  auto world = sim::load_config_string(doc, "f.toml");
+  ASSERT_TRUE(board.has_value()) << board.error();
+  ASSERT_TRUE(world.has_value()) << world.error();
+  EXPECT_EQ(config::gimbal_to_toml(board->gimbal),
+            config::gimbal_to_toml(sim::gimbal_part(*world)));
+  EXPECT_EQ(board->gimbal.latitude_rad, -33.5 * est::units::kDeg);
+  EXPECT_EQ(board->gimbal.estimator.latitude_rad, board->gimbal.latitude_rad);  // derived
+  EXPECT_EQ(board->gimbal.controller.rate_hz, 1000.0);
+}
+
+// The board does not check the world's sections: gimbal-sim and gimbal-fw-sim do.
+TEST(HostConfig, TheWorldsSectionsAreGimbalSimsToCheck) {
+  const Bad cases[] = {
+      {"[sensors.dtg]\nbogus = 1\n", "sensors.dtg.bogus (line 2): unknown key"},
+      {"[scenario]\nduration_s = -1\n", "scenario.duration_s: must be > 0"},
+      {"[verdict]\nfail_on_gimbal_lock = 3\n", "verdict.fail_on_gimbal_lock (line 2)"},
+  };
+  for (const Bad& b : cases) {
+    EXPECT_TRUE(load_host_config_string(b.toml, "f.toml").has_value()) << b.toml;
+    auto world = sim::load_config_string(b.toml, "f.toml");
+    ASSERT_FALSE(world.has_value()) << b.toml;
+    EXPECT_NE(world.error().find(b.says), std::string::npos) << world.error();
+  }
 }
 
 }  // namespace

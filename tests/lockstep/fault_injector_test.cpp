@@ -11,7 +11,7 @@
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 using sim::FaultEvent;
@@ -181,4 +181,4 @@ TEST(FaultInjector, BeforeNextTickWaitsForTheScenario) {
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -11,7 +11,7 @@
 #include "gimbal/drivers/can/messages.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 using sim::FaultEvent;
@@ -190,4 +190,4 @@ TEST(FaultScheduleRun, AHundredInsDropsRunWhereTheyStoppedTheRunBefore) {
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

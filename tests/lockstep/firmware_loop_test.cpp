@@ -21,7 +21,7 @@
 #include "gimbal/estimator/ekf_config.hpp"
 #include "lockstep_test_support.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 using test::median;
@@ -66,7 +66,7 @@ const Runs& runs() {
 }
 
 std::vector<double> figure(const std::vector<FirmwareRunOutput>& runs,
-                           double loop::RunSummary::*member) {
+                           double sim::closed_loop::RunSummary::*member) {
   std::vector<double> v;
   for (const FirmwareRunOutput& r : runs) {
     v.push_back(std::abs(r.run.summary.*member));
@@ -81,17 +81,17 @@ TEST(FirmwareLoop, PaperScenarioReachesTheClosedLoopFigures) {
   const std::vector<FirmwareRunOutput>& on = runs().on;
   ASSERT_EQ(on.size(), seeds().size());
   for (const FirmwareRunOutput& r : on) {
-    const loop::RunSummary& s = r.run.summary;
+    const sim::closed_loop::RunSummary& s = r.run.summary;
     EXPECT_EQ(r.final_mode, fw::Mode::kStabilize) << "seed " << s.seed;
     EXPECT_LT(s.los_drift_total_deg, 0.25) << "seed " << s.seed;
     EXPECT_EQ(r.fusion.gated, 0U) << "seed " << s.seed;
     EXPECT_EQ(r.scheduler.overruns, 0U) << "seed " << s.seed;
   }
-  const double drift = median(figure(on, &loop::RunSummary::los_drift_total_deg));
-  const double bias_y = median(figure(on, &loop::RunSummary::bias_error_rms_y_deg_h));
-  const double bias_z = median(figure(on, &loop::RunSummary::bias_error_rms_z_deg_h));
-  const double conv_y = median(figure(on, &loop::RunSummary::bias_convergence_y_s));
-  const double conv_z = median(figure(on, &loop::RunSummary::bias_convergence_z_s));
+  const double drift = median(figure(on, &sim::closed_loop::RunSummary::los_drift_total_deg));
+  const double bias_y = median(figure(on, &sim::closed_loop::RunSummary::bias_error_rms_y_deg_h));
+  const double bias_z = median(figure(on, &sim::closed_loop::RunSummary::bias_error_rms_z_deg_h));
+  const double conv_y = median(figure(on, &sim::closed_loop::RunSummary::bias_convergence_y_s));
+  const double conv_z = median(figure(on, &sim::closed_loop::RunSummary::bias_convergence_z_s));
   // The closed-loop issue's figures (docs/results.md): median drift <= 0.1 deg, bias error
   // RMS over the last 60 s <= 10 (y) and 12 (z) deg/h, convergence to 10 deg/h < 10 s.
   std::printf(
@@ -113,8 +113,8 @@ TEST(FirmwareLoop, WithoutBiasCorrectionTheSightDrifts2p5To4p5DegIn120s) {
   ASSERT_EQ(off.size(), seeds().size());
   // 100 deg/h of DTG bias for 120 s: the closed-loop issue's 2.5-4.5 deg per axis, for the
   // median over the seeds and for seed 1 (Fig. 4's run).
-  const double az = median(figure(off, &loop::RunSummary::los_drift_az_deg));
-  const double el = median(figure(off, &loop::RunSummary::los_drift_el_deg));
+  const double az = median(figure(off, &sim::closed_loop::RunSummary::los_drift_az_deg));
+  const double el = median(figure(off, &sim::closed_loop::RunSummary::los_drift_el_deg));
   std::printf(
       "through the firmware without bias correction, 8 seeds, 120 s: median drift az "
       "%.2f el %.2f deg\n",
@@ -123,7 +123,7 @@ TEST(FirmwareLoop, WithoutBiasCorrectionTheSightDrifts2p5To4p5DegIn120s) {
   EXPECT_LE(az, 4.5);
   EXPECT_GE(el, 2.5);
   EXPECT_LE(el, 4.5);
-  const loop::RunSummary& s = off.front().run.summary;
+  const sim::closed_loop::RunSummary& s = off.front().run.summary;
   ASSERT_EQ(s.seed, 1U);
   EXPECT_GT(std::abs(s.los_drift_az_deg), 2.5);
   EXPECT_GT(std::abs(s.los_drift_el_deg), 2.5);
@@ -190,4 +190,4 @@ TEST(FirmwareLoop, DtgFramesWithBadCrcAndLostInsFramesAreAbsorbed) {
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

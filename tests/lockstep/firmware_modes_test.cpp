@@ -41,7 +41,7 @@
 #include "gimbal/lockstep/sim_board.hpp"
 #include "lockstep_test_support.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 namespace can = drivers::can;
@@ -668,8 +668,8 @@ TEST(FirmwareInner8kHz, PaperScenarioReachesStabilizeWithTheFiguresOf2kHz) {
         at_inner_rate(2000.0, seed, d), {}, {},
         [&](double t, const fw::Firmware& f, SimBoard& b) { tail2.observe(t, f, b); });
     ASSERT_TRUE(r2.has_value()) << r2.error();
-    const loop::RunSummary& s8 = r8->run.summary;
-    const loop::RunSummary& s2 = r2->run.summary;
+    const sim::closed_loop::RunSummary& s8 = r8->run.summary;
+    const sim::closed_loop::RunSummary& s2 = r2->run.summary;
     drift8.push_back(s8.los_drift_total_deg);
     drift2.push_back(s2.los_drift_total_deg);
     y8.push_back(tail8.rms_y());
@@ -748,4 +748,4 @@ TEST(FirmwareLatency, UncompensatedPitchBiasErrorRisesAndCompensatedComesBackWit
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -9,7 +9,7 @@
 
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::lockstep::test {
+namespace gimbal::sim::lockstep::test {
 
 /// GIMBAL_TEST_REDUCED is set (the sanitizer and board presets): long runs skip or shorten.
 inline bool reduced() { return std::getenv("GIMBAL_TEST_REDUCED") != nullptr; }
@@ -28,4 +28,4 @@ inline double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-}  // namespace gimbal::lockstep::test
+}  // namespace gimbal::sim::lockstep::test

@@ -9,7 +9,7 @@
 #include "gimbal/firmware/modes/mode_machine.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -37,4 +37,4 @@ TEST(SimBoardStops, AJointSwingingOutRestsOnItsStop) {
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

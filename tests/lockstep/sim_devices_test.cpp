@@ -13,7 +13,7 @@
 #include "gimbal/platform/sim/sim_torque_output.hpp"
 #include "gimbal/sim/can/sim_can_bus.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 namespace {
 
 TEST(SimClock, MovesOnlyForwardAndOnlyWhenTold) {
@@ -90,4 +90,4 @@ TEST(SimInsNode, SamplesReachTheAssemblerThroughTheBusWithTheirValidityTime) {
 }
 
 }  // namespace
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -7,7 +7,7 @@
 #include "gimbal/plant/integrator.hpp"
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 using test::Vec3;
@@ -99,4 +99,4 @@ TEST(GimbalBaseReaction, AzimuthFrictionDragsTheGimbalAlongWithTimeConstantJOver
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

@@ -7,7 +7,7 @@
 #include "gimbal/plant/integrator.hpp"
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 constexpr double kStep_s = 1.0 / 2000.0;
@@ -106,4 +106,4 @@ TEST(GimbalEnergy, EnergyLostEqualsFrictionWork) {
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

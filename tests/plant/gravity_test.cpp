@@ -5,7 +5,7 @@
 
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 using test::Vec3;
@@ -137,4 +137,4 @@ TEST(GimbalGravity, BaseLinearAccelerationActsAsTiltedGravity) {
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

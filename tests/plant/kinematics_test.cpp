@@ -5,7 +5,7 @@
 #include "gimbal/estimator/frames.hpp"
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 using test::Vec3;
@@ -79,4 +79,4 @@ TEST(GimbalKinematics, TorqueOverloadUsesTheForwardDynamics) {
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

@@ -7,7 +7,7 @@
 
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 using test::Mat3;
@@ -171,4 +171,4 @@ TEST(GimbalInverseDynamics, MassMatrixIsTheAccelerationPartOfTheInverseDynamics)
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

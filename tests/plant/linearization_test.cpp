@@ -9,7 +9,7 @@
 #include "gimbal/control/linear_model.hpp"
 #include "plant_test_support.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace {
 
 using Vec4 = Eigen::Vector4d;
@@ -103,4 +103,4 @@ TEST(PlantLinearization, TrimTorqueHoldsTheGimbalAtThePaperPoint) {
 }
 
 }  // namespace
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

@@ -6,7 +6,7 @@
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/plant/gimbal_dynamics.hpp"
 
-namespace gimbal::plant::test {
+namespace gimbal::sim::plant::test {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -77,4 +77,4 @@ class RandomPlantInputs {
   std::mt19937_64 rng_;
 };
 
-}  // namespace gimbal::plant::test
+}  // namespace gimbal::sim::plant::test

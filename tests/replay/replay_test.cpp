@@ -262,10 +262,10 @@ TEST(Recording, ALockStepRecordingReplaysStepForStep) {
   auto queue = std::make_unique<fw::RecordQueue>();
   std::ostringstream text;
   capture::CaptureRecorder recorder(text, "can0", *queue);
-  lockstep::CanRecording rec;
+  sim::lockstep::CanRecording rec;
   rec.queue = queue.get();
-  rec.after_tick = [&](const lockstep::SimBoard&) { (void)recorder.drain(); };
-  auto run = lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec);
+  rec.after_tick = [&](const sim::lockstep::SimBoard&) { (void)recorder.drain(); };
+  auto run = sim::lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec);
   ASSERT_TRUE(run) << run.error();
   recorder.stop();
   EXPECT_EQ(recorder.stats().overflows, 0U);
@@ -300,15 +300,15 @@ TEST(MotionReplay, ARecordedRoughDriveDisturbsTheLoopAsTheAnalyticMotionDoes) {
   }
   EXPECT_EQ(r->unusable, 0U);
   EXPECT_NEAR(r->duration_s, 20.0, 0.01);
-  auto analytic_on = loop::run_closed_loop(*loaded);
+  auto analytic_on = sim::closed_loop::run_closed_loop(*loaded);
   sim::SimConfig off = *loaded;
   off.scenario.bias_estimation = false;
-  auto analytic_off = loop::run_closed_loop(off);
+  auto analytic_off = sim::closed_loop::run_closed_loop(off);
   ASSERT_TRUE(analytic_on && analytic_off);
-  const loop::RunSummary& a_on = analytic_on->summary;
-  const loop::RunSummary& a_off = analytic_off->summary;
-  const loop::RunSummary& r_on = r->filter_on.summary;
-  const loop::RunSummary& r_off = r->filter_off.summary;
+  const sim::closed_loop::RunSummary& a_on = analytic_on->summary;
+  const sim::closed_loop::RunSummary& a_off = analytic_off->summary;
+  const sim::closed_loop::RunSummary& r_on = r->filter_on.summary;
+  const sim::closed_loop::RunSummary& r_off = r->filter_off.summary;
   // Filter off, the drift is the gyro bias through the motion: measured 0.945 against 0.929 deg
   // analytic (1.8 %); the limit 5 %.
   EXPECT_NEAR(r_off.los_drift_total_deg, a_off.los_drift_total_deg,

@@ -439,10 +439,10 @@ std::string lockstep_capture(double duration_s) {
   auto queue = std::make_unique<fw::RecordQueue>();
   std::ostringstream text;
   capture::CaptureRecorder recorder(text, "can0", *queue);
-  lockstep::CanRecording rec;
+  sim::lockstep::CanRecording rec;
   rec.queue = queue.get();
-  rec.after_tick = [&](const lockstep::SimBoard&) { (void)recorder.drain(); };
-  auto run = lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec);
+  rec.after_tick = [&](const sim::lockstep::SimBoard&) { (void)recorder.drain(); };
+  auto run = sim::lockstep::run_closed_loop_through_firmware(config, {}, {}, {}, rec);
   EXPECT_TRUE(run) << run.error();
   recorder.stop();
   return text.str();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config_expect.hpp"
+#include "gimbal/config/toml_reader.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim {
@@ -110,14 +111,14 @@ TEST(ConfigLimits, ThousandsOfBadKeysGiveABoundedReport) {
     doc += "bad_key_" + std::to_string(i) + " = 1\n";
   }
   const std::string e = error_of(doc);
-  EXPECT_LE(line_count(e), kMaxReportedConfigProblems + 1) << e.substr(0, 2000);
+  EXPECT_LE(line_count(e), config::kMaxReportedConfigProblems + 1) << e.substr(0, 2000);
   EXPECT_TRUE(reports(e, "bad_key_0", "unknown key")) << e.substr(0, 2000);
   EXPECT_CONTAINS(
-      e, "... and " + std::to_string(kBad - kMaxReportedConfigProblems) + " more problems");
+      e, "... and " + std::to_string(kBad - config::kMaxReportedConfigProblems) + " more problems");
 }
 
 TEST(ConfigLimits, ADocumentLargerThanAnyConfigIsRefusedUnread) {
-  const std::string big(kMaxConfigBytes + 1, '\n');
+  const std::string big(config::kMaxConfigBytes + 1, '\n');
   EXPECT_CONTAINS(error_of(big), "larger than");
   expect_accepted(std::string(1000, '\n'));
 }

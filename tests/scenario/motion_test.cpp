@@ -216,7 +216,7 @@ TEST(Motion, LinearAccelerationOfTheVehicleReachesPointTInFrameT) {
 
 TEST(Motion, BaseMotionCarriesTheRevolvingBaseKinematics) {
   const MotionSample s = VehicleMotion(rough(), true, kLat).sample(2.5);
-  const plant::BaseMotion b = base_motion(s);
+  const sim::plant::BaseMotion b = base_motion(s);
   EXPECT_EQ(b.C_n_t, s.C_n_t);
   EXPECT_EQ(b.w_t_0_t_rad_s, s.w_t_0_t_rad_s);
   EXPECT_EQ(b.alpha_t_0_t_rad_s2, s.alpha_t_0_t_rad_s2);

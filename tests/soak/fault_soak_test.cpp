@@ -92,7 +92,7 @@ struct Totals {
   std::uint64_t seeds = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;
-  lockstep::FaultCounts applied{};
+  sim::lockstep::FaultCounts applied{};
   CheckStats checks{};
   std::uint64_t align_commands = 0;
   std::uint64_t failed = 0;

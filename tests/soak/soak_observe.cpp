@@ -15,7 +15,7 @@ namespace {
 
 namespace can = drivers::can;
 
-constexpr double kCountRad = 2.0 * std::numbers::pi / (4.0 * lockstep::kEncoderLines);
+constexpr double kCountRad = 2.0 * std::numbers::pi / (4.0 * sim::lockstep::kEncoderLines);
 /// After frames the gimbal could not send, how long a repeated telemetry counter is excused.
 constexpr double kUnsentExcuseS = 1.0;
 
@@ -104,7 +104,7 @@ FatalLimits fatal_limits(const fw::FirmwareConfig& c) {
   return l;
 }
 
-Observer::Observer(lockstep::SimBoard& board, double recovery_s, double settle_s)
+Observer::Observer(sim::lockstep::SimBoard& board, double recovery_s, double settle_s)
     : recovery_s_(recovery_s), settle_s_(settle_s) {
   // The host listens to the gimbal only: estimator inputs 0x180-0x183, telemetry 0x300-0x30F.
   const std::array<hal::CanFilter, 2> filters = {hal::CanFilter{0x180, 0x7FC, false},
@@ -112,8 +112,8 @@ Observer::Observer(lockstep::SimBoard& board, double recovery_s, double settle_s
   (void)board.host_can().set_filters(filters);
 }
 
-void Observer::observe(double t_s, const fw::Firmware& f, lockstep::SimBoard& b,
-                       const lockstep::FaultInjector& faults, TickObservation& o) {
+void Observer::observe(double t_s, const fw::Firmware& f, sim::lockstep::SimBoard& b,
+                       const sim::lockstep::FaultInjector& faults, TickObservation& o) {
   o.t_s = t_s;
   o.mode = f.mode();
   o.aligned = f.aligned();
@@ -174,7 +174,8 @@ double Observer::judged_error(const est::JointAngles& a, const est::JointAngles&
   return m;
 }
 
-void Observer::observe_joints(const fw::Firmware& f, lockstep::SimBoard& b, TickObservation& o) {
+void Observer::observe_joints(const fw::Firmware& f, sim::lockstep::SimBoard& b,
+                              TickObservation& o) {
   const std::array<double, 3> e = joint_errors(f.inner().encoders, b.joints_true());
   o.joint_error_counts = 0.0;
   o.undetected_joint_error_counts = 0.0;
@@ -263,7 +264,7 @@ void Observer::observe_counters(const fw::Firmware& f, TickObservation& o) const
   add_rx(o, n, kRx, f.receiver().counters());
 }
 
-void Observer::observe_telemetry(double t_s, lockstep::SimBoard& b, const fw::Firmware& f,
+void Observer::observe_telemetry(double t_s, sim::lockstep::SimBoard& b, const fw::Firmware& f,
                                  TelemetryView& v) {
   (void)can::drain(b.host_can(), host_rx_, 4096);
   const can::RxCounters& rx = host_rx_.counters();
@@ -318,8 +319,8 @@ void Observer::observe_telemetry(double t_s, lockstep::SimBoard& b, const fw::Fi
                     fl.value.can_rx_rejects, fl.value.overruns,       fl.value.bus_off_events};
 }
 
-bool Observer::quiet(double t_s, lockstep::SimBoard& b,
-                     const lockstep::FaultInjector& faults) const {
+bool Observer::quiet(double t_s, sim::lockstep::SimBoard& b,
+                     const sim::lockstep::FaultInjector& faults) const {
   sim::can::SimCanWire& wire = b.wire();
   return !faults.active() && faults.next_event_s() > t_s + recovery_s_ + settle_s_ &&
          t_s - faults.last_activity_s() >= settle_s_ && b.dtg_spi().pending_injections() == 0 &&

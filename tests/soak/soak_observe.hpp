@@ -21,21 +21,21 @@ namespace gimbal::soak {
 class Observer {
  public:
   /// settle_s: a fault's last action at least this long ago before a tick is quiet.
-  Observer(lockstep::SimBoard& board, double recovery_s, double settle_s = 0.05);
+  Observer(sim::lockstep::SimBoard& board, double recovery_s, double settle_s = 0.05);
 
   /// Fills o (reusing its storage) for the tick that just ran at scenario time t_s.
-  void observe(double t_s, const fw::Firmware& f, lockstep::SimBoard& b,
-               const lockstep::FaultInjector& faults, TickObservation& o);
+  void observe(double t_s, const fw::Firmware& f, sim::lockstep::SimBoard& b,
+               const sim::lockstep::FaultInjector& faults, TickObservation& o);
 
  private:
   void observe_counters(const fw::Firmware& f, TickObservation& o) const;
-  void observe_joints(const fw::Firmware& f, lockstep::SimBoard& b, TickObservation& o);
+  void observe_joints(const fw::Firmware& f, sim::lockstep::SimBoard& b, TickObservation& o);
   /// Largest error of the joints not excused (Taint) between a joint triple and the truth.
   [[nodiscard]] double judged_error(const est::JointAngles& a, const est::JointAngles& truth) const;
-  void observe_telemetry(double t_s, lockstep::SimBoard& b, const fw::Firmware& f,
+  void observe_telemetry(double t_s, sim::lockstep::SimBoard& b, const fw::Firmware& f,
                          TelemetryView& v);
-  [[nodiscard]] bool quiet(double t_s, lockstep::SimBoard& b,
-                           const lockstep::FaultInjector& faults) const;
+  [[nodiscard]] bool quiet(double t_s, sim::lockstep::SimBoard& b,
+                           const sim::lockstep::FaultInjector& faults) const;
 
   double recovery_s_;
   double settle_s_;

@@ -36,7 +36,7 @@ SoakRunResult run_soak(const SoakRunConfig& config) {
   double last_align_s = -1e300;
   std::size_t traced_events = 0;
   fw::Mode traced_mode = fw::Mode::kBoot;
-  auto trace = [&](double t, const fw::Firmware& f, const lockstep::FaultInjector& faults,
+  auto trace = [&](double t, const fw::Firmware& f, const sim::lockstep::FaultInjector& faults,
                    const TickObservation& o, const std::vector<Violation>& v, std::uint64_t before,
                    std::uint64_t after) {
     for (; traced_events < faults.schedule().events.size() &&
@@ -59,8 +59,8 @@ SoakRunResult run_soak(const SoakRunConfig& config) {
       std::printf("%10.4f  FAIL   %s\n", v[i].t_s, v[i].what.c_str());
     }
   };
-  auto hook = [&](double t, const fw::Firmware& f, lockstep::SimBoard& b,
-                  const lockstep::FaultInjector& faults) {
+  auto hook = [&](double t, const fw::Firmware& f, sim::lockstep::SimBoard& b,
+                  const sim::lockstep::FaultInjector& faults) {
     if (!checker) {
       checker.emplace(fatal_limits(f.config()), config.limits);
       observer.emplace(b, config.limits.recovery_s);
@@ -80,7 +80,7 @@ SoakRunResult run_soak(const SoakRunConfig& config) {
       trace(t, f, faults, obs, checker->violations(), before, checker->violation_count());
     }
   };
-  auto out = lockstep::run_closed_loop_through_firmware(c, {}, {}, {}, {}, hook);
+  auto out = sim::lockstep::run_closed_loop_through_firmware(c, {}, {}, {}, {}, hook);
   if (!out) {
     result.run_error = out.error();
   } else {

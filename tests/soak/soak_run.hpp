@@ -28,7 +28,7 @@ struct SoakRunResult {
   double simulated_s = 0.0;
   double wall_s = 0.0;
   sim::FaultSchedule schedule;
-  lockstep::FaultCounts applied{};
+  sim::lockstep::FaultCounts applied{};
   std::vector<Violation> violations;
   std::uint64_t violation_count = 0;
   CheckStats stats{};

@@ -245,13 +245,18 @@ int start_firmware(fw::Firmware& f, const fw::FirmwareConfig& c, std::uint64_t m
   return 0;
 }
 
+std::string Platform::config_toml(const hostcfg::HostConfig& hc) const {
+  return "# gimbal-fw configuration: every key, as the run uses it (docs/config.md).\n" +
+         config::gimbal_to_toml(hc.gimbal);
+}
+
 int run_program(int argc, char** argv, Platform& p) {
   Options o;
   o.platform = p.name();
   CLI::App app{fmt::format("{}: the gimbal stabilization firmware as a Linux process ({} platform)",
                            p.program(), p.name())};
   app.add_option("--config", o.config_path,
-                 "TOML config (scenario, [firmware], [realtime], [board])")
+                 "TOML config (the gimbal's sections, [firmware], [realtime], [board])")
       ->check(CLI::ExistingFile);
   app.add_option("--platform", o.platform, "sim: simulated devices and plant; linux: the board")
       ->check(CLI::IsMember({"sim", "linux"}));
@@ -319,9 +324,12 @@ int run_program(int argc, char** argv, Platform& p) {
     std::fprintf(stderr, "gimbal-fw: %s\n", hc.error().c_str());
     return 2;
   }
+  if (auto loaded = p.load(o); !loaded) {
+    std::fprintf(stderr, "gimbal-fw: %s\n", loaded.error().c_str());
+    return 2;
+  }
   if (o.print_config) {
-    std::printf("%s\n%s", sim::to_toml(hc->sim).c_str(),
-                hostcfg::host_sections_to_toml(*hc).c_str());
+    std::printf("%s\n%s", p.config_toml(*hc).c_str(), hostcfg::host_sections_to_toml(*hc).c_str());
     return 0;
   }
   std::signal(SIGINT, on_signal);

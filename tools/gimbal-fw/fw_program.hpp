@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <expected>
 #include <optional>
 #include <string>
 
@@ -49,6 +50,11 @@ class Platform {
   /// The program's name and the other platform's, for the message that points to it.
   [[nodiscard]] virtual const char* program() const = 0;
   [[nodiscard]] virtual const char* other_program() const = 0;
+  /// Reads what the platform needs from the config file beyond the host config (the
+  /// simulated world's sections); the reason when the file is refused.
+  [[nodiscard]] virtual std::expected<void, std::string> load(const Options& /*o*/) { return {}; }
+  /// The effective config as TOML (--print-config): every key this program reads.
+  [[nodiscard]] virtual std::string config_toml(const hostcfg::HostConfig& hc) const;
   [[nodiscard]] virtual int run(const Options& o, const hostcfg::HostConfig& hc) = 0;
 };
 

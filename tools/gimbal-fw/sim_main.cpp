@@ -22,6 +22,7 @@
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
+#include "gimbal/scenario/config.hpp"
 #include "service.hpp"
 
 namespace gimbal::app {
@@ -29,15 +30,16 @@ namespace {
 
 namespace lx = platform::linux_os;
 
-int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
+int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfig& world) {
   const bool external = !o.can.empty();
-  auto made = lockstep::SimBoard::create(
-      hc.sim, external ? lockstep::SimBoard::Can::kExternal : lockstep::SimBoard::Can::kSimulated);
+  auto made =
+      sim::lockstep::SimBoard::create(world, external ? sim::lockstep::SimBoard::Can::kExternal
+                                                      : sim::lockstep::SimBoard::Can::kSimulated);
   if (!made) {
     std::fprintf(stderr, "gimbal-fw: %s\n", made.error().c_str());
     return lx::kExitBadCommandLine;  // the scenario's config cannot make a board
   }
-  lockstep::SimBoard& board = **made;
+  sim::lockstep::SimBoard& board = **made;
   lx::LinuxMonotonicClock clock;
   lx::LinuxTickWaiter linux_waiter;
   std::optional<lx::SocketCanBus> bus;
@@ -55,7 +57,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
         o.start_at_unix_s > 0.0 ? lx::monotonic_ns_of_unix_s(o.start_at_unix_s) : clock.now_ns();
     board.start_scenario(epoch);
   }
-  lockstep::RealTimeWorldWaiter waiter(linux_waiter, clock, board, {.stop = stop_flag()});
+  sim::lockstep::RealTimeWorldWaiter waiter(linux_waiter, clock, board, {.stop = stop_flag()});
   capture::FileRecording rec;
   auto can = rec.open(o.record, external ? o.can : "sim0",
                       external ? static_cast<hal::CanBus&>(*bus) : board.gimbal_can(), clock);
@@ -64,7 +66,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
     return 1;
   }
   rec.comment(fmt::format("gimbal: source=gimbal-fw platform=sim seed={} clock=monotonic_us",
-                          hc.sim.scenario.seed));
+                          world.scenario.seed));
   if (external) {
     rec.comment(
         fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
@@ -74,7 +76,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
                   .can = **can,
                   .torque = board.torque(),
                   .clock = clock});
-  fw::FirmwareConfig fc = lockstep::firmware_config_for(hc.sim, board);
+  fw::FirmwareConfig fc = sim::lockstep::firmware_config_for(world, board);
   hostcfg::apply_firmware_settings(hc.firmware, fc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
     return rc;
@@ -82,7 +84,8 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc) {
   // A world too slow to reach a deadline wakes the firmware at its stall limit, as a board's
   // timer would, and the scheduler judges the stall (0: the limit is off, and so is this).
   waiter.set_wake_late_ns(fc.fatal_tick_lateness_ns);
-  auto faults = lockstep::FaultInjector::create(board, hc.sim.faults, lockstep::busy_stall(clock));
+  auto faults =
+      sim::lockstep::FaultInjector::create(board, world.faults, sim::lockstep::busy_stall(clock));
   if (!faults) {  // [faults] (docs/config.md): applied once per tick, from scenario t = 0
     std::fprintf(stderr, "gimbal-fw: %s\n", faults.error().c_str());
     return lx::kExitBadCommandLine;
@@ -175,9 +178,27 @@ class SimPlatform final : public Platform {
   [[nodiscard]] const char* name() const override { return "sim"; }
   [[nodiscard]] const char* program() const override { return "gimbal-fw-sim"; }
   [[nodiscard]] const char* other_program() const override { return "gimbal-fw"; }
-  [[nodiscard]] int run(const Options& o, const hostcfg::HostConfig& hc) override {
-    return run_sim(o, hc);
+  /// The simulated world's sections of the same file (gimbal-sim's reader; it leaves the host
+  /// sections to the host config's, as that one leaves these).
+  [[nodiscard]] std::expected<void, std::string> load(const Options& o) override {
+    auto world = o.config_path.empty()
+                     ? std::expected<sim::SimConfig, std::string>(sim::default_config())
+                     : sim::load_config_file(o.config_path);
+    if (!world) {
+      return std::unexpected(world.error());
+    }
+    world_ = std::move(*world);
+    return {};
   }
+  [[nodiscard]] std::string config_toml(const hostcfg::HostConfig& /*hc*/) const override {
+    return sim::to_toml(world_);
+  }
+  [[nodiscard]] int run(const Options& o, const hostcfg::HostConfig& hc) override {
+    return run_sim(o, hc, world_);
+  }
+
+ private:
+  sim::SimConfig world_;
 };
 
 }  // namespace

@@ -23,7 +23,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using gimbal::loop::RunSummary;
+using gimbal::sim::closed_loop::RunSummary;
 
 bool write_file(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
@@ -33,8 +33,8 @@ bool write_file(const fs::path& p, const std::string& text) {
 
 void print_figures(const char* mode, const std::vector<RunSummary>& runs) {
   const bool many = runs.size() > 1;
-  const RunSummary s = many ? gimbal::loop::summarize(runs).median : runs.front();
-  const RunSummary p = many ? gimbal::loop::summarize(runs).p95 : runs.front();
+  const RunSummary s = many ? gimbal::sim::closed_loop::summarize(runs).median : runs.front();
+  const RunSummary p = many ? gimbal::sim::closed_loop::summarize(runs).p95 : runs.front();
   std::cout << fmt::format("\n{} ({} run{}{}):\n", mode, runs.size(), many ? "s" : "",
                            many ? ", median [95th percentile]" : "");
   auto line = [&](const char* name, double a, double b, const char* unit) {
@@ -61,7 +61,7 @@ void print_figures(const char* mode, const std::vector<RunSummary>& runs) {
 
 /// The verdict lines of one mode; returns how many of its runs failed.
 std::size_t print_verdicts(const std::vector<RunSummary>& runs,
-                           const std::vector<gimbal::loop::RunVerdict>& verdicts) {
+                           const std::vector<gimbal::sim::closed_loop::RunVerdict>& verdicts) {
   constexpr std::size_t kMaxLines = 10;
   std::size_t failed = 0;
   std::size_t flagged = 0;
@@ -159,8 +159,8 @@ int run(int argc, char** argv) {
   summary["duration_s"] = config.scenario.duration_s;
   summary["runs"] = runs;
   summary["first_seed"] = config.scenario.seed;
-  summary["closed_loop_bandwidth_hz"] =
-      gimbal::loop::closed_loop_bandwidth_hz(config.controller.wn_hz, config.controller.xi);
+  summary["closed_loop_bandwidth_hz"] = gimbal::sim::closed_loop::closed_loop_bandwidth_hz(
+      config.controller.wn_hz, config.controller.xi);
   summary["design"] = {{"wn_hz", config.controller.wn_hz}, {"xi", config.controller.xi}};
 
   std::size_t failed_runs = 0;
@@ -176,7 +176,7 @@ int run(int argc, char** argv) {
     c.scenario.bias_estimation = on;
     const std::string label = on ? "bias estimation on" : "bias estimation off";
     // The first seed's run records the series for the CSV and the plots.
-    gimbal::loop::RunOptions opt;
+    gimbal::sim::closed_loop::RunOptions opt;
     opt.record_series = true;
     if (tty) {
       opt.progress = [&](double f) {
@@ -185,7 +185,7 @@ int run(int argc, char** argv) {
                   << std::flush;
       };
     }
-    auto first = gimbal::loop::run_closed_loop(c, opt);
+    auto first = gimbal::sim::closed_loop::run_closed_loop(c, opt);
     if (tty) {
       std::cerr << "\r" << std::string(60, ' ') << "\r";
     }
@@ -195,7 +195,7 @@ int run(int argc, char** argv) {
     }
     std::vector<RunSummary> all{first->summary};
     if (runs > 1) {
-      gimbal::loop::MonteCarloOptions mc;
+      gimbal::sim::closed_loop::MonteCarloOptions mc;
       mc.threads = o.threads;
       if (tty) {
         mc.progress = [&](std::size_t done, std::size_t total) {
@@ -204,7 +204,7 @@ int run(int argc, char** argv) {
         };
       }
       const std::vector<std::uint64_t> rest(seeds.begin() + 1, seeds.end());
-      auto more = gimbal::loop::run_monte_carlo(c, rest, mc);
+      auto more = gimbal::sim::closed_loop::run_monte_carlo(c, rest, mc);
       if (tty) {
         std::cerr << "\r" << std::string(60, ' ') << "\r";
       }
@@ -214,21 +214,22 @@ int run(int argc, char** argv) {
       }
       all.insert(all.end(), more->begin(), more->end());
     }
-    summary[name] = gimbal::loop::mode_json(all);
-    std::vector<gimbal::loop::RunVerdict> verdicts;
+    summary[name] = gimbal::sim::closed_loop::mode_json(all);
+    std::vector<gimbal::sim::closed_loop::RunVerdict> verdicts;
     for (const RunSummary& r : all) {
-      verdicts.push_back(gimbal::loop::judge(r, config.verdict));
+      verdicts.push_back(gimbal::sim::closed_loop::judge(r, config.verdict));
     }
-    summary[name]["verdict"] = gimbal::loop::verdicts_json(verdicts, config.verdict);
+    summary[name]["verdict"] = gimbal::sim::closed_loop::verdicts_json(verdicts, config.verdict);
     if (summary[name].contains("per_run")) {
       for (std::size_t i = 0; i < all.size(); ++i) {
-        summary[name]["per_run"][i]["verdict"] = gimbal::loop::verdict_json(verdicts[i]);
+        summary[name]["per_run"][i]["verdict"] =
+            gimbal::sim::closed_loop::verdict_json(verdicts[i]);
       }
     } else {
       summary[name]["verdict"]["reasons"] = verdicts.front().reasons;
     }
     const fs::path csv = fs::path(out_dir) / ("series_" + name + ".csv");
-    if (!write_file(csv, gimbal::loop::series_csv(first->series))) {
+    if (!write_file(csv, gimbal::sim::closed_loop::series_csv(first->series))) {
       std::cerr << "gimbal-sim: cannot write " << csv << "\n";
       return 2;
     }

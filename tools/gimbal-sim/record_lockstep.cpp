@@ -38,9 +38,9 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
       config.scenario.estimator_rate_hz, config.scenario.bias_estimation ? 1 : 0,
       config.scenario.motion_preset));
   bool epoch_written = false;
-  lockstep::CanRecording rec;
+  sim::lockstep::CanRecording rec;
   rec.queue = queue.get();
-  rec.after_tick = [&](const lockstep::SimBoard& board) {
+  rec.after_tick = [&](const sim::lockstep::SimBoard& board) {
     if (!epoch_written && board.started()) {
       recorder.comment(
           fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
@@ -50,9 +50,9 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     }
     (void)recorder.drain();
   };
-  loop::RunOptions run_options;
+  sim::closed_loop::RunOptions run_options;
   run_options.record_series = !options.out_dir.empty();
-  auto run = lockstep::run_closed_loop_through_firmware(config, run_options, {}, {}, rec);
+  auto run = sim::lockstep::run_closed_loop_through_firmware(config, run_options, {}, {}, rec);
   recorder.stop();
   if (!run) {
     std::cerr << "gimbal-sim: through the firmware: " << run.error() << "\n";
@@ -63,8 +63,8 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     std::cerr << "gimbal-sim: " << recorder.summary() << "\n";
     return 2;
   }
-  const loop::RunSummary& s = run->run.summary;
-  const loop::RunVerdict verdict = loop::judge(s, config.verdict);
+  const sim::closed_loop::RunSummary& s = run->run.summary;
+  const sim::closed_loop::RunVerdict verdict = sim::closed_loop::judge(s, config.verdict);
   for (const std::string& r : verdict.reasons) {
     std::cerr << "gimbal-sim: through the firmware: " << r << "\n";
   }
@@ -81,11 +81,11 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
     fs::create_directories(options.out_dir, ec);
     std::ofstream sj(fs::path(options.out_dir) / "summary.json");
     std::ofstream csv(fs::path(options.out_dir) / "series_filter_on.csv");
-    nlohmann::json j = loop::mode_json({s});
-    j["verdict"] = loop::verdicts_json({verdict}, config.verdict);
+    nlohmann::json j = sim::closed_loop::mode_json({s});
+    j["verdict"] = sim::closed_loop::verdicts_json({verdict}, config.verdict);
     j["verdict"]["reasons"] = verdict.reasons;
     sj << j.dump(2) << "\n";
-    csv << loop::series_csv(run->run.series);
+    csv << sim::closed_loop::series_csv(run->run.series);
     if (!sj || !csv) {
       std::cerr << "gimbal-sim: cannot write into " << options.out_dir << "\n";
       return 2;

@@ -1,10 +1,10 @@
 # The scenario's TOML config (host only): SimConfig, its reader, validation and writer, the
-# fault schedule, and the set-up of the models from a config. The models are sim_models.
+# fault schedule, and the set-up of the models from a config. The models are sim_models; the
+# TOML reader and the gimbal's own sections are platform/config's.
 include(${PROJECT_SOURCE_DIR}/cmake/tomlplusplus.cmake)
 
 add_library(gimbal_scenario
   src/config.cpp
-  src/config_format.cpp
   src/config_load.cpp
   src/config_validate.cpp
   src/config_write.cpp
@@ -14,9 +14,5 @@ add_library(gimbal_scenario
 )
 add_library(gimbal::scenario ALIAS gimbal_scenario)
 target_include_directories(gimbal_scenario PUBLIC include)
-target_link_libraries(gimbal_scenario PUBLIC gimbal::sim_models gimbal::plant gimbal::control
+target_link_libraries(gimbal_scenario PUBLIC gimbal::config gimbal::sim_models gimbal::plant gimbal::control
   gimbal::estimator Eigen3::Eigen PRIVATE gimbal::warnings PkgConfig::TOMLPLUSPLUS)
-# One object per source, not a unity batch: gimbal-fw (the board) reads its config through
-# this library, and the linker then takes only the config's objects, not the models that
-# setup.cpp builds.
-set_target_properties(gimbal_scenario PROPERTIES UNITY_BUILD OFF)

@@ -17,7 +17,7 @@
 namespace gimbal::fw::testing {
 
 struct FirmwareOnBoard {
-  std::unique_ptr<lockstep::SimBoard> board;
+  std::unique_ptr<sim::lockstep::SimBoard> board;
   std::unique_ptr<sim::SimTickWaiter> waiter;
   std::unique_ptr<Firmware> firmware;
   drivers::can::HostTransmitter host_tx;
@@ -25,7 +25,7 @@ struct FirmwareOnBoard {
 
   explicit FirmwareOnBoard(sim::SimConfig config = sim::default_config(),
                            void (*edit)(FirmwareConfig&) = nullptr) {
-    auto made = lockstep::SimBoard::create(config);
+    auto made = sim::lockstep::SimBoard::create(config);
     EXPECT_TRUE(made.has_value());
     board = std::move(*made);
     waiter = std::make_unique<sim::SimTickWaiter>(board->clock(), board.get());
@@ -34,7 +34,7 @@ struct FirmwareOnBoard {
                                                           .can = board->gimbal_can(),
                                                           .torque = board->torque(),
                                                           .clock = board->clock()});
-    FirmwareConfig fc = lockstep::firmware_config_for(config, *board);
+    FirmwareConfig fc = sim::lockstep::firmware_config_for(config, *board);
     if (edit != nullptr) {
       edit(fc);
     }

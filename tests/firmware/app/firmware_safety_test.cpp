@@ -24,7 +24,7 @@ using testing::FirmwareOnBoard;
 constexpr std::uint64_t kInnerTicksPerS = 2000;
 constexpr std::uint64_t kMsNs = 1'000'000;
 /// One count of the simulated encoders (4 x 10000 lines per revolution).
-constexpr double kCountRad = 2.0 * std::numbers::pi / (4.0 * lockstep::kEncoderLines);
+constexpr double kCountRad = 2.0 * std::numbers::pi / (4.0 * sim::lockstep::kEncoderLines);
 
 /// Ticks until the board's scenario time reaches t_s.
 void run_to(FirmwareOnBoard& f, double t_s) {

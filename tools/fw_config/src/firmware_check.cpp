@@ -74,7 +74,7 @@ const char* toml_key_of_firmware_field(std::string_view field) {
 }
 
 std::expected<void, std::string> check_firmware(const HostConfig& c, std::string_view source) {
-  const sim::ScenarioConfig& s = c.sim.scenario;
+  const config::GimbalConfig& s = c.gimbal;
   for (const auto& [hz, key] : {std::pair{s.inner_rate_hz, "scenario.inner_rate_hz"},
                                 std::pair{s.estimator_rate_hz, "scenario.estimator_rate_hz"}}) {
     if (!whole_hz(hz)) {

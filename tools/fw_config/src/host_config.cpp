@@ -6,10 +6,10 @@
 #include <fstream>
 #include <numbers>
 #include <optional>
-#include <sstream>
+#include <span>
+#include <type_traits>
 
-#include <toml++/toml.h>
-
+#include "gimbal/config/toml_reader.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/fw_config/firmware_check.hpp"
 
@@ -19,240 +19,69 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-/// Reads the keys of one table, remembering which were used, so that the rest is refused.
-class Section {
- public:
-  Section(const toml::table* t, std::string path, std::string source, std::string& error)
-      : t_(t), path_(std::move(path)), source_(std::move(source)), error_(error) {}
+using config::closed;
+using config::TomlReader;
 
-  [[nodiscard]] bool present() const { return t_ != nullptr; }
+constexpr std::array<config::Choice<fw::OverrunPolicy>, 2> kOverrunPolicies = {
+    config::Choice<fw::OverrunPolicy>{"skip", fw::OverrunPolicy::kSkip},
+    config::Choice<fw::OverrunPolicy>{"catch_up", fw::OverrunPolicy::kCatchUp}};
 
-  template <class Int>
-  void integer(std::string_view key, Int& out, std::int64_t lo, std::int64_t hi) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto* i = n->as_integer();
-    if (i == nullptr) {
-      fail(*n, key, "must be an integer");
-    } else if (i->get() < lo || i->get() > hi) {
-      fail(*n, key, fmt::format("must be in [{}, {}]", lo, hi));
-    } else {
-      out = static_cast<Int>(i->get());
-    }
+/// A value in a unit of its own on top of the field's (ms for ns, deg for rad): read into x in
+/// the key's unit, then stored back.
+template <class Field, class Read>
+void in_key_unit(Field& field, double key_unit, Read&& read) {
+  double x = static_cast<double>(field) / key_unit;
+  read(x);
+  if constexpr (std::is_integral_v<Field>) {
+    field = static_cast<Field>(std::llround(x * key_unit));
+  } else {
+    field = x * key_unit;
   }
-  void number(std::string_view key, double& out, double unit, double lo, double hi) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    std::optional<double> v;
-    if (const auto* f = n->as_floating_point()) {
-      v = f->get();
-    } else if (const auto* i = n->as_integer()) {
-      v = static_cast<double>(i->get());
-    }
-    if (!v || !std::isfinite(*v)) {
-      fail(*n, key, "must be a finite number");
-    } else if (*v < lo || *v > hi) {
-      fail(*n, key, fmt::format("must be in [{}, {}]", lo, hi));
-    } else {
-      out = *v * unit;
-    }
-  }
-  void boolean(std::string_view key, bool& out) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    if (const auto* b = n->as_boolean()) {
-      out = b->get();
-    } else {
-      fail(*n, key, "must be true or false");
-    }
-  }
-  void string(std::string_view key, std::string& out) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    if (const auto* s = n->as_string(); s != nullptr && !s->get().empty()) {
-      out = s->get();
-    } else {
-      fail(*n, key, "must be a non-empty string");
-    }
-  }
-  template <class Int>
-  void int_array(std::string_view key, std::vector<Int>& out, std::size_t min_n, std::size_t max_n,
-                 std::int64_t lo, std::int64_t hi) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto* a = n->as_array();
-    if (a == nullptr || a->size() < min_n || a->size() > max_n) {
-      fail(*n, key, fmt::format("must be an array of {} to {} integers", min_n, max_n));
-      return;
-    }
-    std::vector<Int> v;
-    for (const toml::node& e : *a) {
-      const auto* i = e.as_integer();
-      if (i == nullptr || i->get() < lo || i->get() > hi) {
-        fail(e, key, fmt::format("elements must be integers in [{}, {}]", lo, hi));
-        return;
-      }
-      v.push_back(static_cast<Int>(i->get()));
-    }
-    out = std::move(v);
-  }
-  void numbers3(std::string_view key, std::array<double, 3>& out, double unit, double lo,
-                double hi) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto* a = n->as_array();
-    if (a == nullptr || a->size() != 3) {
-      fail(*n, key, "must be an array of 3 numbers");
-      return;
-    }
-    std::array<double, 3> v{};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const toml::node* np = a->get(i);
-      if (np == nullptr) {
-        return;
-      }
-      const toml::node& e = *np;
-      std::optional<double> x;
-      if (const auto* f = e.as_floating_point()) {
-        x = f->get();
-      } else if (const auto* k = e.as_integer()) {
-        x = static_cast<double>(k->get());
-      }
-      if (!x || !std::isfinite(*x) || *x < lo || *x > hi) {
-        fail(e, key, fmt::format("elements must be numbers in [{}, {}]", lo, hi));
-        return;
-      }
-      v[i] = *x * unit;
-    }
-    out = v;
-  }
-  /// A sub-table (nullptr when absent; an error when not a table).
-  const toml::table* table(std::string_view key) {
-    const toml::node* n = take(key);
-    if (n == nullptr) {
-      return nullptr;
-    }
-    if (const auto* t = n->as_table()) {
-      return t;
-    }
-    fail(*n, key, "must be a table");
-    return nullptr;
-  }
-  [[nodiscard]] std::string child(std::string_view key) const {
-    return path_ + "." + std::string(key);
-  }
-  void finish() {
-    if (t_ == nullptr) {
-      return;
-    }
-    for (auto&& [k, v] : *t_) {
-      bool known = false;
-      for (const std::string& u : used_) {
-        known = known || u == k.str();
-      }
-      if (!known) {
-        fail(v, k.str(), "unknown key");
-      }
-    }
-  }
-
- private:
-  const toml::node* take(std::string_view key) {
-    if (t_ == nullptr) {
-      return nullptr;
-    }
-    used_.emplace_back(key);
-    return t_->get(key);
-  }
-  void fail(const toml::node& n, std::string_view key, const std::string& why) {
-    if (error_.empty()) {
-      error_ = fmt::format("{}:{}: {}.{}: {}", source_, n.source().begin.line, path_, key, why);
-    }
-  }
-
-  const toml::table* t_;
-  std::string path_;
-  std::string source_;
-  std::string& error_;
-  std::vector<std::string> used_;
-};
-
-void read_firmware(Section& s, FirmwareSettings& f, const std::string& source, std::string& err) {
-  s.integer("telemetry_hz", f.telemetry_hz, 1, 10000);
-  s.integer("health_hz", f.health_hz, 1, 10000);
-  std::string policy;
-  s.string("overrun_policy", policy);
-  if (!policy.empty()) {
-    if (policy == "skip") {
-      f.overrun_policy = fw::OverrunPolicy::kSkip;
-    } else if (policy == "catch_up") {
-      f.overrun_policy = fw::OverrunPolicy::kCatchUp;
-    } else if (err.empty()) {
-      err = fmt::format("{}: firmware.overrun_policy: must be \"skip\" or \"catch_up\"", source);
-    }
-  }
-  s.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
-  s.number("fatal_tick_lateness_ms", f.fatal_tick_lateness_ms, 1.0, 0.0, 10'000.0);
-  s.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
-  s.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
-  s.number("ins_max_age_ms", f.ins_max_age_ms, 1.0, 1.0, 1000.0);
-
-  Section h(s.table("health"), s.child("health"), source, err);
-  double ins_timeout_ms = static_cast<double>(f.health.ins_timeout_ns) * 1e-6;
-  h.number("ins_timeout_ms", ins_timeout_ms, 1.0, 1.0, 10'000.0);
-  f.health.ins_timeout_ns = static_cast<std::uint64_t>(std::llround(ins_timeout_ms * 1e6));
-  h.integer("dtg_fatal_consecutive", f.health.dtg_fatal_consecutive, 1, 100'000);
-  h.integer("encoder_fatal_consecutive", f.health.encoder_fatal_consecutive, 1, 100'000);
-  double uncertainty_deg = f.health.encoder_fatal_uncertainty_rad / kDeg;
-  h.number("encoder_fatal_uncertainty_deg", uncertainty_deg, 1.0, 1e-6, 180.0);
-  f.health.encoder_fatal_uncertainty_rad = uncertainty_deg * kDeg;
-  h.number("divergence_nis", f.health.divergence_nis, 1.0, 1.0, 1e6);
-  h.integer("divergence_consecutive", f.health.divergence_consecutive, 1, 100'000);
-  double sigma_deg = f.health.max_attitude_sigma_rad / kDeg;
-  h.number("max_attitude_sigma_deg", sigma_deg, 1.0, 1e-6, 180.0);
-  f.health.max_attitude_sigma_rad = sigma_deg * kDeg;
-  h.finish();
-
-  Section g(s.table("guidance"), s.child("guidance"), source, err);
-  double v = f.guidance.slew_max_rate_rad_s / kDeg;
-  g.number("slew_max_rate_deg_s", v, 1.0, 1e-3, 360.0);
-  f.guidance.slew_max_rate_rad_s = v * kDeg;
-  v = f.guidance.slew_max_accel_rad_s2 / kDeg;
-  g.number("slew_max_accel_deg_s2", v, 1.0, 1e-3, 36000.0);
-  f.guidance.slew_max_accel_rad_s2 = v * kDeg;
-  g.number("cage_gain_1_s", f.guidance.cage_gain_1_s, 1.0, 1e-3, 100.0);
-  v = f.guidance.cage_max_rate_rad_s / kDeg;
-  g.number("cage_max_rate_deg_s", v, 1.0, 1e-3, 360.0);
-  f.guidance.cage_max_rate_rad_s = v * kDeg;
-  g.number("hold_gain_1_s", f.guidance.hold_gain_1_s, 1.0, 1e-4, 10.0);
-  v = f.guidance.hold_max_rate_rad_s / kDeg;
-  g.number("hold_max_rate_deg_s", v, 1.0, 1e-4, 10.0);
-  f.guidance.hold_max_rate_rad_s = v * kDeg;
-  g.finish();
 }
 
-void read_realtime(Section& s, platform::linux_os::RealtimeConfig& r) {
+void read_firmware(TomlReader& r, FirmwareSettings& f) {
+  r.integer("telemetry_hz", f.telemetry_hz, 1, 10000);
+  r.integer("health_hz", f.health_hz, 1, 10000);
+  r.choice("overrun_policy", f.overrun_policy,
+           std::span<const config::Choice<fw::OverrunPolicy>>(kOverrunPolicies));
+  r.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
+  r.number_in("fatal_tick_lateness_ms", f.fatal_tick_lateness_ms, 1.0, closed(0.0, 10'000.0));
+  r.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
+  r.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
+  r.number_in("ins_max_age_ms", f.ins_max_age_ms, 1.0, closed(1.0, 1000.0));
+  r.section("health", [&] {
+    fw::HealthConfig& h = f.health;
+    in_key_unit(h.ins_timeout_ns, 1e6,
+                [&](double& ms) { r.number_in("ins_timeout_ms", ms, 1.0, closed(1.0, 10'000.0)); });
+    r.integer("dtg_fatal_consecutive", h.dtg_fatal_consecutive, 1, 100'000);
+    r.integer("encoder_fatal_consecutive", h.encoder_fatal_consecutive, 1, 100'000);
+    r.number_in("encoder_fatal_uncertainty_deg", h.encoder_fatal_uncertainty_rad, kDeg,
+                closed(1e-6, 180.0));
+    r.number_in("divergence_nis", h.divergence_nis, 1.0, closed(1.0, 1e6));
+    r.integer("divergence_consecutive", h.divergence_consecutive, 1, 100'000);
+    r.number_in("max_attitude_sigma_deg", h.max_attitude_sigma_rad, kDeg, closed(1e-6, 180.0));
+  });
+  r.section("guidance", [&] {
+    fw::GuidanceConfig& g = f.guidance;
+    r.number_in("slew_max_rate_deg_s", g.slew_max_rate_rad_s, kDeg, closed(1e-3, 360.0));
+    r.number_in("slew_max_accel_deg_s2", g.slew_max_accel_rad_s2, kDeg, closed(1e-3, 36000.0));
+    r.number_in("cage_gain_1_s", g.cage_gain_1_s, 1.0, closed(1e-3, 100.0));
+    r.number_in("cage_max_rate_deg_s", g.cage_max_rate_rad_s, kDeg, closed(1e-3, 360.0));
+    r.number_in("hold_gain_1_s", g.hold_gain_1_s, 1.0, closed(1e-4, 10.0));
+    r.number_in("hold_max_rate_deg_s", g.hold_max_rate_rad_s, kDeg, closed(1e-4, 10.0));
+  });
+}
+
+void read_realtime(TomlReader& s, platform::linux_os::RealtimeConfig& r) {
   s.integer("priority", r.fifo_priority, 0, 99);
   s.boolean("lock_memory", r.lock_memory);
   std::size_t kib = r.prefault_stack_bytes / 1024;
   s.integer("prefault_stack_kib", kib, 0, 65536);
   r.prefault_stack_bytes = kib * 1024;
-  s.int_array("cpus", r.cpus, 0, 1024, 0, 4095);
+  s.integer_list("cpus", r.cpus, 0, 1024, 0, 4095);
 }
 
-void read_board(Section& s, BoardConfig& b) {
+void read_board(TomlReader& s, BoardConfig& b) {
   s.string("can_interface", b.can_interface);
   s.string("spi_device", b.spi_device);
   s.integer("spi_clock_hz", b.spi_clock_hz, 1'000'000, 8'000'000);
@@ -262,19 +91,15 @@ void read_board(Section& s, BoardConfig& b) {
   for (const auto& l : b.encoder_lines) {
     offsets.push_back(l.offset);
   }
-  s.int_array("encoder_offsets", offsets, 9, 9, 0, 1023);
+  s.integer_list("encoder_offsets", offsets, 9, 9, 0, 1023);
   b.encoder_lines.clear();
   for (unsigned o : offsets) {
     b.encoder_lines.push_back({chip, o});
   }
   s.integer("encoder_lines_per_rev", b.encoder_lines_per_rev, 1, 1 << 29);
   s.boolean("encoder_has_index", b.encoder_has_index);
-  std::vector<int> dir(b.encoder_direction.begin(), b.encoder_direction.end());
-  s.int_array("encoder_direction", dir, 3, 3, -1, 1);
-  for (std::size_t i = 0; i < 3; ++i) {
-    b.encoder_direction[i] = dir[i];
-  }
-  s.numbers3("encoder_offset_deg", b.encoder_offset_rad, kDeg, -360.0, 360.0);
+  s.integer_array("encoder_direction", b.encoder_direction, -1, 1);
+  s.numbers_in("encoder_offset_deg", b.encoder_offset_rad, kDeg, closed(-360.0, 360.0));
   s.string("pwm_sysfs_root", b.pwm.sysfs_root);
   s.integer("pwm_az_chip", b.pwm.azimuth.chip, 0, 1023);
   s.integer("pwm_az_channel", b.pwm.azimuth.channel, 0, 1023);
@@ -283,8 +108,8 @@ void read_board(Section& s, BoardConfig& b) {
   std::uint64_t period = b.pwm.azimuth.period_ns;
   s.integer("pwm_period_ns", period, 1000, 100'000'000);
   b.pwm.azimuth.period_ns = b.pwm.elevation.period_ns = period;
-  s.number("pwm_az_full_scale_N_m", b.pwm.azimuth.full_scale_N_m, 1.0, 1e-3, 1e3);
-  s.number("pwm_el_full_scale_N_m", b.pwm.elevation.full_scale_N_m, 1.0, 1e-3, 1e3);
+  s.number_in("pwm_az_full_scale_N_m", b.pwm.azimuth.full_scale_N_m, 1.0, closed(1e-3, 1e3));
+  s.number_in("pwm_el_full_scale_N_m", b.pwm.elevation.full_scale_N_m, 1.0, closed(1e-3, 1e3));
   s.boolean("pwm_az_inverted", b.pwm.azimuth.inverted);
   s.boolean("pwm_el_inverted", b.pwm.elevation.inverted);
 }
@@ -293,63 +118,44 @@ void read_board(Section& s, BoardConfig& b) {
 
 HostConfig default_host_config() {
   HostConfig c;
-  c.sim = sim::default_config();
+  c.gimbal = config::default_gimbal_config();
   for (unsigned o = 0; o < 9; ++o) {
     c.board.encoder_lines.push_back({"gpiochip0", o});
   }
   c.board.pwm.azimuth = {.chip = 0,
                          .channel = 0,
                          .period_ns = 50'000,
-                         .full_scale_N_m = c.sim.controller.tau_max_a_N_m,
+                         .full_scale_N_m = c.gimbal.controller.tau_max_a_N_m,
                          .inverted = false};
   c.board.pwm.elevation = {.chip = 0,
                            .channel = 1,
                            .period_ns = 50'000,
-                           .full_scale_N_m = c.sim.controller.tau_max_e_N_m,
+                           .full_scale_N_m = c.gimbal.controller.tau_max_e_N_m,
                            .inverted = false};
   return c;
 }
 
 std::expected<HostConfig, std::string> load_host_config_string(std::string_view toml_text,
                                                                std::string_view source_name) {
-  auto sim_cfg = sim::load_config_string(toml_text, source_name);
-  if (!sim_cfg) {
-    return std::unexpected(sim_cfg.error());
+  auto root = config::parse_document(toml_text, source_name);
+  if (!root) {
+    return std::unexpected(root.error());
   }
   HostConfig c = default_host_config();
-  c.sim = *sim_cfg;
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    return std::unexpected(fmt::format("{}: TOML syntax error at line {}: {}", source_name,
-                                       e.source().begin.line, e.description()));
+  TomlReader r(*root);
+  config::read_gimbal(r, c.gimbal);
+  r.section("firmware", [&] { read_firmware(r, c.firmware); });
+  r.section("realtime", [&] { read_realtime(r, c.realtime); });
+  r.section("board", [&] { read_board(r, c.board); });
+  r.finish();
+  if (!r.ok()) {
+    return std::unexpected(r.report());
   }
-  std::string err;
+  config::apply_derived(c.gimbal);
+  if (auto ok = config::validate_gimbal_config(c.gimbal); !ok) {
+    return std::unexpected(ok.error());
+  }
   const std::string src(source_name);
-  auto sub = [&](std::string_view key) -> const toml::table* {
-    const toml::node* n = root.get(key);
-    if (n == nullptr) {
-      return nullptr;
-    }
-    if (const auto* t = n->as_table()) {
-      return t;
-    }
-    err = fmt::format("{}:{}: {} must be a table", src, n->source().begin.line, key);
-    return nullptr;
-  };
-  Section fw_s(sub("firmware"), "firmware", src, err);
-  read_firmware(fw_s, c.firmware, src, err);
-  fw_s.finish();
-  Section rt_s(sub("realtime"), "realtime", src, err);
-  read_realtime(rt_s, c.realtime);
-  rt_s.finish();
-  Section b_s(sub("board"), "board", src, err);
-  read_board(b_s, c.board);
-  b_s.finish();
-  if (!err.empty()) {
-    return std::unexpected(err);
-  }
   if (auto ok = platform::linux_os::check_realtime_config(c.realtime); !ok) {
     return std::unexpected(fmt::format("{}: realtime: {}", src, ok.error().message));
   }
@@ -360,7 +166,7 @@ std::expected<HostConfig, std::string> load_host_config_string(std::string_view 
 }
 
 std::expected<HostConfig, std::string> load_host_config_file(const std::filesystem::path& path) {
-  auto text = sim::read_config_text(path);
+  auto text = config::read_config_text(path);
   if (!text) {
     return std::unexpected(text.error());
   }
@@ -386,9 +192,9 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
 
 fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
   fw::FirmwareConfig f;
-  const sim::SimConfig& sc = c.sim;
-  f.rates.inner_hz = static_cast<std::uint32_t>(std::llround(sc.scenario.inner_rate_hz));
-  f.rates.estimator_hz = static_cast<std::uint32_t>(std::llround(sc.scenario.estimator_rate_hz));
+  const config::GimbalConfig& sc = c.gimbal;
+  f.rates.inner_hz = static_cast<std::uint32_t>(std::llround(sc.inner_rate_hz));
+  f.rates.estimator_hz = static_cast<std::uint32_t>(std::llround(sc.estimator_rate_hz));
   f.model = sc.plant;
   f.controller = sc.controller;
   f.estimator = sc.estimator;

@@ -43,6 +43,7 @@
 #include "gimbal/replay/retime.hpp"
 #include "gimbal/replay/state_history.hpp"
 #include "gimbal/replay/telemetry.hpp"
+#include "gimbal/scenario/config.hpp"
 #include "replay_options.hpp"
 
 namespace {
@@ -517,6 +518,13 @@ int run_motion(const Common& o) {
     std::cerr << "gimbal-replay: " << hc.error() << "\n";
     return 2;
   }
+  // The world's sections too: the motion replay runs the simulated gimbal on the track.
+  auto world = o.config.empty() ? std::expected<sim::SimConfig, std::string>(sim::default_config())
+                                : sim::load_config_file(o.config);
+  if (!world) {
+    std::cerr << "gimbal-replay: " << world.error() << "\n";
+    return 2;
+  }
   // Streaming (docs/tools/replay.md, "Streaming"): pass 1 the clock, pass 2 the INS samples;
   // no frame is kept, only the samples the track is made of.
   auto cap = replay::scan_capture_file(o.capture);
@@ -533,7 +541,7 @@ int run_motion(const Common& o) {
   if (window_s >= 0.0) {
     to.smoothing_window_s = window_s;
   }
-  auto res = replay::replay_motion(replay::motion_input(again, *cap), hc->sim, duration_s, to);
+  auto res = replay::replay_motion(replay::motion_input(again, *cap), *world, duration_s, to);
   if (!res) {
     std::cerr << "gimbal-replay: " << o.capture << ": " << res.error() << "\n"
               << cap->report.text();
@@ -559,10 +567,10 @@ int run_motion(const Common& o) {
       {"ins_rate_consistency_rms_deg_s",
        {r.rate_consistency_rms_deg_s[0], r.rate_consistency_rms_deg_s[1],
         r.rate_consistency_rms_deg_s[2]}}};
-  j["filter_on"] = loop::mode_json({r.filter_on.summary});
-  j["filter_off"] = loop::mode_json({r.filter_off.summary});
-  const loop::RunSummary& on = r.filter_on.summary;
-  const loop::RunSummary& off = r.filter_off.summary;
+  j["filter_on"] = sim::closed_loop::mode_json({r.filter_on.summary});
+  j["filter_off"] = sim::closed_loop::mode_json({r.filter_off.summary});
+  const sim::closed_loop::RunSummary& on = r.filter_on.summary;
+  const sim::closed_loop::RunSummary& off = r.filter_off.summary;
   if (!o.quiet) {
     std::cout << fmt::format("gimbal-replay motion: {}\n", o.capture) << cap->report.text();
     std::cout << fmt::format(
@@ -583,9 +591,10 @@ int run_motion(const Common& o) {
     line("sight-line jitter RMS (> 5 Hz)", on.los_jitter_rms_urad, off.los_jitter_rms_urad, "urad");
     line("wall time", on.wall_s, off.wall_s, "s");
   }
-  if (!write_outputs(o, {{"summary.json", j.dump(2) + "\n"},
-                         {"series_filter_on.csv", loop::series_csv(r.filter_on.series)},
-                         {"series_filter_off.csv", loop::series_csv(r.filter_off.series)}})) {
+  if (!write_outputs(
+          o, {{"summary.json", j.dump(2) + "\n"},
+              {"series_filter_on.csv", sim::closed_loop::series_csv(r.filter_on.series)},
+              {"series_filter_off.csv", sim::closed_loop::series_csv(r.filter_off.series)}})) {
     return 2;
   }
   return 0;

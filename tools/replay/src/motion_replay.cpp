@@ -162,12 +162,12 @@ std::expected<MotionReplayResult, std::string> replay_motion(const MotionInput& 
 
   config.scenario.motion_track = r.track;
   config.scenario.duration_s = duration;
-  loop::RunOptions opt;
+  sim::closed_loop::RunOptions opt;
   opt.record_series = true;
   for (const bool on : {true, false}) {
     sim::SimConfig c = config;
     c.scenario.bias_estimation = on;
-    auto run = loop::run_closed_loop(c, opt);
+    auto run = sim::closed_loop::run_closed_loop(c, opt);
     if (!run) {
       return std::unexpected(fmt::format("bias estimation {}: {}", on ? "on" : "off", run.error()));
     }

@@ -94,7 +94,7 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
   const std::uint64_t T_ns = sim::to_ns(T);
   auto base_at = [this](double t_s) { return sim::base_motion(motion_.sample(t_s)); };
 
-  plant::GimbalState state{};
+  sim::plant::GimbalState state{};
   std::optional<sim::InsSample> latest_ins;
   std::array<fw::InsFix, kMaxPendingIns> pending{};
   std::size_t n_pending = 0;
@@ -117,8 +117,8 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
   for (std::uint64_t k = 0; k <= total_steps; ++k) {
     const double t = static_cast<double>(k) * T;
     const sim::MotionSample ms = motion_.sample(t);
-    const plant::BaseMotion base = sim::base_motion(ms);
-    const plant::GimbalKinematics kin = dyn_.kinematics(state, base);
+    const sim::plant::BaseMotion base = sim::base_motion(ms);
+    const sim::plant::GimbalKinematics kin = dyn_.kinematics(state, base);
     const est::JointAngles joints_true{ms.psi_t.angle_rad, state.psi_m_rad, state.theta_m_rad};
     const est::JointAngles enc = encoders_.measure(joints_true);
 
@@ -209,8 +209,8 @@ SelftestSummary ClosedLoopSelftest::run(SectionProbe* probe) {
     }
 
     // 5. Plant from t_k to t_k+1 with the torque held (one RK4 step, as the paper scenario).
-    state =
-        plant::rk4_step(dyn_, state, t, T, plant::JointTorques{u.tau_a_N_m, u.tau_e_N_m}, base_at);
+    state = sim::plant::rk4_step(dyn_, state, t, T,
+                                 sim::plant::JointTorques{u.tau_a_N_m, u.tau_e_N_m}, base_at);
     if (!std::isfinite(state.psi_m_rad) || !std::isfinite(state.theta_m_rad) ||
         !std::isfinite(state.psi_m_rate_rad_s) || !std::isfinite(state.theta_m_rate_rad_s)) {
       return fail("the plant state is not finite");

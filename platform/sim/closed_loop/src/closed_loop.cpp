@@ -19,9 +19,9 @@
 #include "gimbal/scenario/sensors/encoder_model.hpp"
 #include "gimbal/scenario/sensors/ins_model.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
-static_assert(sim::kMaxFusionHistorySteps == fw::kMaxHistorySteps,
+static_assert(config::kMaxFusionHistorySteps == fw::kMaxHistorySteps,
               "the config's fusion.history_steps range must be the firmware's");
 
 namespace {}  // namespace
@@ -41,7 +41,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   // World, plant and sensors.
   const sim::VehicleMotion motion(sc.motion, sc.motion_track, sc.earth_rate_enabled,
                                   sc.latitude_rad);
-  const plant::GimbalDynamics dyn(config.plant);
+  const sim::plant::GimbalDynamics dyn(config.plant);
   sim::DtgModel dtg(config.sensors.dtg, T, sc.seed);
   sim::InsModel ins(config.sensors.ins, sc.seed);
   sim::EncoderModel encoders(config.sensors.encoders, sc.seed);
@@ -66,8 +66,8 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   }
   const est::AttitudeBiasEkf& ekf = estimator->ekf();
 
-  plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
-                           sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};
+  sim::plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
+                                sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};
   auto base_at = [&motion](double t_s) { return sim::base_motion(motion.sample(t_s)); };
 
   // Figures.
@@ -91,8 +91,8 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   for (std::uint64_t k = 0; k <= total_steps; ++k) {
     const double t = static_cast<double>(k) * T;
     const sim::MotionSample ms = motion.sample(t);
-    const plant::BaseMotion base = sim::base_motion(ms);
-    const plant::GimbalKinematics kin = dyn.kinematics(state, base);
+    const sim::plant::BaseMotion base = sim::base_motion(ms);
+    const sim::plant::GimbalKinematics kin = dyn.kinematics(state, base);
     const est::JointAngles joints_true{ms.psi_t.angle_rad, state.psi_m_rad, state.theta_m_rad};
     const est::JointAngles enc = encoders.measure(joints_true);
 
@@ -158,7 +158,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     }
 
     // 5. Plant from t_k to t_k+1 with the torque held.
-    const plant::JointTorques torque{u.tau_a_N_m, u.tau_e_N_m};
+    const sim::plant::JointTorques torque{u.tau_a_N_m, u.tau_e_N_m};
     if (!advance_plant(dyn, state, t, h, sc.plant_substeps, torque, base_at)) {
       return std::unexpected(diverged(t + T, "the plant state"));
     }
@@ -172,4 +172,4 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   return out;
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -7,7 +7,7 @@
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/estimator/units.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 AzEl az_el_of(const Eigen::Vector3d& d) {
   return {std::atan2(d.y(), d.x()), std::atan2(-d.z(), std::hypot(d.x(), d.y()))};
@@ -92,4 +92,4 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] * (1.0 - f) + v[hi] * f;
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

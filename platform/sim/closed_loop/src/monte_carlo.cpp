@@ -8,7 +8,7 @@
 
 #include "gimbal/closed_loop/los_metrics.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 std::expected<std::vector<RunSummary>, std::string> run_monte_carlo(
     const sim::SimConfig& config, const std::vector<std::uint64_t>& seeds,
@@ -104,4 +104,4 @@ SummaryStats summarize(const std::vector<RunSummary>& runs) {
   return st;
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

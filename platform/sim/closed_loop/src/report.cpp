@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 namespace {
 
@@ -95,4 +95,4 @@ double closed_loop_bandwidth_hz(double wn_hz, double xi) {
   return wn_hz * std::sqrt(a + std::sqrt(a * a + 1.0));
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

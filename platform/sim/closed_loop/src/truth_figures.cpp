@@ -6,7 +6,7 @@
 
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
@@ -100,7 +100,7 @@ void TruthFigures::add_torque(double tau_a_N_m, double tau_e_N_m, bool saturated
 }
 
 SeriesRecord TruthFigures::record(const TruthAt& truth, const est::AttitudeBiasEkf& ekf,
-                                  const plant::GimbalState& state, double tau_a_N_m,
+                                  const sim::plant::GimbalState& state, double tau_a_N_m,
                                   double tau_e_N_m, double last_nis) const {
   SeriesRecord r;
   r.t_s = truth.t_s;
@@ -157,4 +157,4 @@ void TruthFigures::finish(RunSummary& s, std::uint64_t total_steps, double inner
   s.sim_s = static_cast<double>(total_steps) * inner_period_s;
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 RunVerdict judge(const RunSummary& s, const sim::VerdictLimits& limits) {
   RunVerdict v;
@@ -66,4 +66,4 @@ nlohmann::json verdicts_json(const std::vector<RunVerdict>& runs,
             {"fail_on_gimbal_lock", limits.fail_on_gimbal_lock}}}};
 }
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

@@ -6,7 +6,7 @@
 #include <numeric>
 #include <utility>
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 namespace {
 
@@ -292,4 +292,4 @@ void FaultInjector::apply_windows(double t_s) {
   }
 }
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

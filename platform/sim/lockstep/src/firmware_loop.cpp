@@ -12,7 +12,7 @@
 #include "gimbal/firmware/recording/recording_can_bus.hpp"
 #include "gimbal/platform/sim/sim_tick_waiter.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 sim::FaultSchedule to_schedule(const FirmwareFaultPlan& plan) {
   sim::FaultSchedule s;
@@ -53,8 +53,9 @@ fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBo
 }
 
 std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
-    const sim::SimConfig& config, const loop::RunOptions& options, const FirmwareFaultPlan& faults,
-    const TickHook& hook, const CanRecording& recording, const FaultHook& fault_hook) {
+    const sim::SimConfig& config, const sim::closed_loop::RunOptions& options,
+    const FirmwareFaultPlan& faults, const TickHook& hook, const CanRecording& recording,
+    const FaultHook& fault_hook) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto made = SimBoard::create(config);
   if (!made) {
@@ -90,14 +91,14 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   }
 
   FirmwareRunOutput result;
-  loop::RunOutput& out = result.run;
-  loop::RunSummary& s = out.summary;
+  sim::closed_loop::RunOutput& out = result.run;
+  sim::closed_loop::RunSummary& s = out.summary;
   s.seed = sc.seed;
   s.bias_estimation = sc.bias_estimation;
   if (options.record_series) {
-    out.series.reserve(loop::series_capacity(total_steps, sc.output_decimation));
+    out.series.reserve(sim::closed_loop::series_capacity(total_steps, sc.output_decimation));
   }
-  loop::TruthFigures figures(sc);
+  sim::closed_loop::TruthFigures figures(sc);
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
   // Scenario time of a clock time: k T on the grid (as the loop has always counted), the exact
   // time off it (a tick woken late by a CPU stall).
@@ -135,11 +136,11 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const double t = scenario_s(now_ns);
     const std::uint64_t grid_k = (now_ns - board.epoch_ns()) / T_ns;
     if (!board.plant_finite()) {
-      return std::unexpected(loop::diverged(t, "the plant state"));
+      return std::unexpected(sim::closed_loop::diverged(t, "the plant state"));
     }
     const est::AttitudeBiasEkf& ekf = firmware.estimator().ekf();
     if (!ekf.C_n_m().allFinite() || !ekf.covariance().allFinite()) {
-      return std::unexpected(loop::diverged(t, "the estimator state"));
+      return std::unexpected(sim::closed_loop::diverged(t, "the estimator state"));
     }
     if (result.aligned_at_s < 0.0 && firmware.mode() == fw::Mode::kStabilize) {
       result.aligned_at_s = t;
@@ -148,7 +149,8 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     // Truth figures at t_k.
     const Eigen::Matrix3d c_0_n = board.C_0_n();
     const Eigen::Vector2d b_true = board.dtg_bias_rad_s();
-    const loop::TruthAt truth{t, c_0_n, board.motion_sample(), board.joints_true(), b_true};
+    const sim::closed_loop::TruthAt truth{t, c_0_n, board.motion_sample(), board.joints_true(),
+                                          b_true};
     figures.observe(truth, ekf);
     const hal::TorqueCommand applied = board.torque().applied();
     const fw::InnerState& in = firmware.inner();
@@ -195,4 +197,4 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   return result;
 }
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

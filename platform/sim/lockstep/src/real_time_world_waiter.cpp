@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 bool RealTimeWorldWaiter::stop_now() {
   const bool asked = limits_.stop != nullptr && limits_.stop->load(std::memory_order_relaxed);
@@ -32,4 +32,4 @@ gimbal::Result<std::uint64_t, hal::Error> RealTimeWorldWaiter::DoWaitUntil(
   return clock_.now_ns();
 }
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -9,7 +9,7 @@
 #include "gimbal/drivers/can/messages.hpp"
 #include "gimbal/firmware/modes/mode_machine.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 namespace {
 
@@ -22,7 +22,7 @@ constexpr std::size_t kCanRxQueue = 256;
 /// The gimbal's mechanical stops (the ones fw::ModeConfig's cage limits name): a joint that
 /// reaches one stays on it, its rate into the stop gone (an inelastic stop). Only a gimbal with
 /// its torques off for long (SAFE on a moving vehicle) gets there.
-void rest_on_stops(plant::GimbalState& s) {
+void rest_on_stops(sim::plant::GimbalState& s) {
   const fw::ModeConfig stops{};
   auto stop = [](double& angle, double& rate, double lo, double hi) {
     if (angle < lo) {
@@ -180,12 +180,12 @@ void SimBoard::advance_to(std::uint64_t t_ns) {
     const double t1 = t0 + dt;
     // Plant over [t0, t1] with the applied torque held.
     const hal::TorqueCommand applied = torque_.applied();
-    const plant::JointTorques torque{applied.tau_a_N_m, applied.tau_e_N_m};
+    const sim::plant::JointTorques torque{applied.tau_a_N_m, applied.tau_e_N_m};
     auto base_at = [this](double t_s) { return sim::base_motion(motion_.sample(t_s)); };
     const int substeps = config_.scenario.plant_substeps;
-    plant_finite_ =
-        loop::advance_plant(dyn_, state_, t0, dt / substeps, substeps, torque, base_at) &&
-        plant_finite_;
+    plant_finite_ = sim::closed_loop::advance_plant(dyn_, state_, t0, dt / substeps, substeps,
+                                                    torque, base_at) &&
+                    plant_finite_;
     rest_on_stops(state_);
     clock_.set_ns(to_ns);
     ms_ = motion_.sample(t1);
@@ -207,4 +207,4 @@ void SimBoard::advance_to(std::uint64_t t_ns) {
   }
 }
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -149,8 +149,8 @@ MotionSample VehicleMotion::sample(double t_s) const {
   return s;
 }
 
-plant::BaseMotion base_motion(const MotionSample& s) {
-  plant::BaseMotion b;
+sim::plant::BaseMotion base_motion(const MotionSample& s) {
+  sim::plant::BaseMotion b;
   b.C_n_t = s.C_n_t;
   b.w_t_0_t_rad_s = s.w_t_0_t_rad_s;
   b.alpha_t_0_t_rad_s2 = s.alpha_t_0_t_rad_s2;

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -192,4 +192,4 @@ double GimbalDynamics::mechanical_energy_fixed_base_J(const GimbalState& s,
   return kinetic + potential;
 }
 
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

@@ -16,6 +16,16 @@ void apply_derived(SimConfig& config) {
   config.controller.rate_hz = config.scenario.inner_rate_hz;
 }
 
+config::GimbalConfig gimbal_part(const SimConfig& config) {
+  return config::GimbalConfig{.inner_rate_hz = config.scenario.inner_rate_hz,
+                              .estimator_rate_hz = config.scenario.estimator_rate_hz,
+                              .latitude_rad = config.scenario.latitude_rad,
+                              .plant = config.plant,
+                              .estimator = config.estimator,
+                              .controller = config.controller,
+                              .fusion = config.fusion};
+}
+
 double inner_period_s(const ScenarioConfig& s) { return 1.0 / s.inner_rate_hz; }
 
 int inner_steps_per_estimator_step(const ScenarioConfig& s) {

@@ -7,19 +7,19 @@
 #include <utility>
 #include <vector>
 
-#include "config_format.hpp"
 #include "fault_schema.hpp"
+#include "gimbal/config/format.hpp"
 
 namespace gimbal::sim {
 
 namespace {
 
-using detail::format_double;
+using config::format_double;
 using detail::kFaultIntegers;
 using detail::kFaultNumbers;
 using detail::spec_of;
 
-using detail::format_bound;
+using config::format_bound;
 
 std::string event_path(std::size_t i) { return "faults.event[" + std::to_string(i) + "]"; }
 

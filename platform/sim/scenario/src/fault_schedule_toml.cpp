@@ -7,9 +7,9 @@
 #include <span>
 #include <string_view>
 
-#include "config_format.hpp"
 #include "fault_schema.hpp"
-#include "toml_types.hpp"
+#include "gimbal/config/format.hpp"
+#include "gimbal/config/toml_reader.hpp"
 
 namespace gimbal::sim::detail {
 
@@ -105,9 +105,9 @@ class EventReader {
   }
 
  private:
-  static std::optional<double> number(const toml::node& n) { return toml_number(n); }
+  static std::optional<double> number(const toml::node& n) { return config::toml_number(n); }
 
-  static std::string type_of(const toml::node& n) { return std::string(toml_type_name(n)); }
+  static std::string type_of(const toml::node& n) { return std::string(config::toml_type_name(n)); }
 
   /// Every key of the element is one the kind takes.
   void check_keys(const FaultKindSpec& spec) {
@@ -257,7 +257,7 @@ void read_faults(const toml::table& root, FaultSchedule& schedule,
 std::string write_faults(const FaultSchedule& schedule) {
   std::string out;
   for (const FaultEvent& e : schedule.events) {
-    out += "\n[[faults.event]]\ntime_s = " + format_double(e.time_s) + "\nkind = \"" +
+    out += "\n[[faults.event]]\ntime_s = " + config::format_double(e.time_s) + "\nkind = \"" +
            std::string(to_string(e.kind)) + "\"\n";
     for_each_value(e, [&out](std::string_view key, const std::string& value) {
       out.append(key).append(" = ").append(value).append("\n");

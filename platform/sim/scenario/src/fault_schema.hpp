@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "config_format.hpp"
+#include "gimbal/config/format.hpp"
 #include "gimbal/scenario/fault_schedule.hpp"
 
 namespace gimbal::sim::detail {
@@ -163,7 +163,7 @@ void for_each_value(const FaultEvent& e, F&& f) {
   }
   for (const FaultNumberKey& key : kFaultNumbers) {
     if ((k.keys & key.bit) != 0) {
-      f(key.name, format_double(to_toml_unit(e.*key.field, key.unit)));
+      f(key.name, config::format_double(config::to_toml_unit(e.*key.field, key.unit)));
     }
   }
 }

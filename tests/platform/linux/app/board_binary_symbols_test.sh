@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The board's gimbal-fw links no simulator: its symbol table (nm -C of the toolchain) holds the
-# firmware and none of the plant, the lock-step board, the closed-loop runners, the simulated
-# devices or the motion and sensor models. gimbal-fw-sim, built from the same sources plus the
-# simulated platform, must hold them (so that the pattern below is known to match).
+# firmware and nothing of namespace gimbal::sim, the simulated room (platform/sim: the plant,
+# the lock-step board, the closed-loop runners, the simulated devices, the motion and sensor
+# models, the scenario's config). gimbal-fw-sim, built from the same sources plus the simulated
+# platform, must hold them (so that the pattern below is known to match).
 # Usage: board_binary_symbols_test.sh NM GIMBAL_FW GIMBAL_FW_SIM
 set -euo pipefail
 nm=$1
 board=$2
 sim=$3
-simulator='gimbal::(plant|lockstep|loop|sim::can)::|gimbal::sim::(VehicleMotion|MotionTrack|DtgModel|InsModel|EncoderModel|GaussMarkov|Rng|Xoshiro256StarStar|SimDtgDevice|SimEncoderSource|SimInsNode|SimTorqueOutput|SimClock|SimTickWaiter|SimCpu)\b'
+simulator='gimbal::sim::'
 firmware='gimbal::fw::Firmware::inner_task'
 
 board_syms=$("$nm" -C "$board")

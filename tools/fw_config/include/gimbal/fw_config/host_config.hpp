@@ -1,6 +1,6 @@
 // The gimbal-fw config file (docs/config.md, "gimbal-fw"): one TOML document that holds the
-// scenario and model sections of gimbal-sim (SimConfig: [scenario], [sensors], [plant],
-// [estimator], [controller], [fusion]) and three sections of the firmware process:
+// gimbal's sections (config::GimbalConfig: [scenario]'s rates and latitude, [plant],
+// [estimator], [fusion], [controller]) and three sections of the firmware process:
 //
 //   [firmware]   task rates beyond the inner and estimator ones, overrun policy, CAN budget,
 //                health thresholds ([firmware.health]) and guidance gains ([firmware.guidance])
@@ -8,8 +8,11 @@
 //   [board]      the devices of --platform linux: CAN interface, spidev, GPIO lines of the
 //                encoders, PWM channels of the amplifiers
 //
-// Every key is optional (defaults: the paper's scenario, the reference board's map); unknown
-// keys, wrong types and values out of range are refused with the key and the line.
+// Every key is optional (defaults: the paper's gimbal, the reference board's map); unknown
+// keys, wrong types and values out of range are refused with the key and the line. The same
+// file may hold the simulated world's sections ([sensors], [verdict], [faults], the rest of
+// [scenario]): this reader leaves them to gimbal-sim's (gimbal-fw-sim reads both), so the
+// board's binary holds no simulator code.
 // Host/board Linux code (toml++, exceptions allowed).
 #pragma once
 
@@ -20,11 +23,11 @@
 #include <string_view>
 #include <vector>
 
+#include "gimbal/config/gimbal_config.hpp"
 #include "gimbal/firmware/app/firmware_config.hpp"
 #include "gimbal/platform/linux/gpiod_edge_source.hpp"
 #include "gimbal/platform/linux/pwm_torque_output.hpp"
 #include "gimbal/platform/linux/realtime.hpp"
-#include "gimbal/scenario/config.hpp"
 
 namespace gimbal::hostcfg {
 
@@ -61,7 +64,7 @@ struct BoardConfig {
 };
 
 struct HostConfig {
-  sim::SimConfig sim;
+  config::GimbalConfig gimbal;
   FirmwareSettings firmware;
   BoardConfig board;
   platform::linux_os::RealtimeConfig realtime;
@@ -72,10 +75,10 @@ struct HostConfig {
     std::string_view toml_text, std::string_view source_name = "<string>");
 [[nodiscard]] std::expected<HostConfig, std::string> load_host_config_file(
     const std::filesystem::path& path);
-/// The three host sections as TOML (the SimConfig part is sim::to_toml()).
+/// The three host sections as TOML (the gimbal's are config::gimbal_to_toml()).
 [[nodiscard]] std::string host_sections_to_toml(const HostConfig& c);
 
-/// The firmware's config for --platform linux: rates and models from the scenario sections,
+/// The firmware's config for --platform linux: rates and models from the gimbal's sections,
 /// drivers from [board], the rest from [firmware].
 [[nodiscard]] fw::FirmwareConfig firmware_config_for_board(const HostConfig& c);
 /// Applies [firmware] to a firmware config (after the platform filled the drivers).

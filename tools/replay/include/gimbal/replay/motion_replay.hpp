@@ -43,8 +43,8 @@ struct MotionInput {
 
 struct MotionReplayResult {
   std::shared_ptr<const sim::MotionTrack> track;
-  loop::RunOutput filter_on;
-  loop::RunOutput filter_off;
+  sim::closed_loop::RunOutput filter_on;
+  sim::closed_loop::RunOutput filter_off;
   double duration_s = 0.0;
   /// RMS of (recorded INS body rate - the track's w_b_0_b) per axis (deg/s): how well the
   /// smoothed Euler angles agree with what the INS gyros measured.

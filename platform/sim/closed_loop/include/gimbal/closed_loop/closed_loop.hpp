@@ -30,7 +30,7 @@
 
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 /// One decimated output record (degrees, deg/h, microradians at the edge, as in the CSV).
 struct SeriesRecord {
@@ -115,4 +115,4 @@ struct RunOptions {
 [[nodiscard]] std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& config,
                                                                     const RunOptions& options = {});
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

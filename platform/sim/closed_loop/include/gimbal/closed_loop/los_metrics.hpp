@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 /// Azimuth (about down, from x_0 towards y_0) and elevation (positive up) of a direction in an
 /// NED-like inertial frame, in rad.
@@ -79,4 +79,4 @@ class ToneAmplitude {
 /// Median and 95th percentile (linear interpolation between order statistics).
 [[nodiscard]] double percentile(std::vector<double> v, double p);
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

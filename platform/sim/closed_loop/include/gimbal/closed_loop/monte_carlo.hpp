@@ -10,7 +10,7 @@
 
 #include "gimbal/closed_loop/closed_loop.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 struct MonteCarloOptions {
   unsigned threads = 2;
@@ -30,4 +30,4 @@ struct SummaryStats {
 };
 [[nodiscard]] SummaryStats summarize(const std::vector<RunSummary>& runs);
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

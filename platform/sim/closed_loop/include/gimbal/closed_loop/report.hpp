@@ -12,7 +12,7 @@
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/closed_loop/monte_carlo.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 /// Header line and one line per record.
 [[nodiscard]] std::string series_csv(const std::vector<SeriesRecord>& series);
@@ -27,4 +27,4 @@ namespace gimbal::loop {
 /// -3 dB bandwidth of the designed closed loop (kp s + ki) / (s^2 + kp s + ki), in Hz.
 [[nodiscard]] double closed_loop_bandwidth_hz(double wn_hz, double xi);
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

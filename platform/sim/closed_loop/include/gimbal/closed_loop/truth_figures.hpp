@@ -21,7 +21,7 @@
 #include "gimbal/plant/gimbal_dynamics.hpp"
 #include "gimbal/scenario/motion.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 /// What the truth looks like at one inner step t_k.
 struct TruthAt {
@@ -42,7 +42,7 @@ class TruthFigures {
   void add_torque(double tau_a_N_m, double tau_e_N_m, bool saturated);
   /// The series record of the last observe() (torques and NIS as given).
   [[nodiscard]] SeriesRecord record(const TruthAt& truth, const est::AttitudeBiasEkf& ekf,
-                                    const plant::GimbalState& state, double tau_a_N_m,
+                                    const sim::plant::GimbalState& state, double tau_a_N_m,
                                     double tau_e_N_m, double last_nis) const;
   /// Writes every figure into s (the last observe() is the end of the run).
   void finish(RunSummary& s, std::uint64_t total_steps, double inner_period_s) const;
@@ -83,4 +83,4 @@ class TruthFigures {
   double last_j_el_ = 0.0;
 };
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

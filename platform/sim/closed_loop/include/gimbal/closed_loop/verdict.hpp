@@ -20,7 +20,7 @@
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::loop {
+namespace gimbal::sim::closed_loop {
 
 struct RunVerdict {
   bool diverged = false;
@@ -39,4 +39,4 @@ struct RunVerdict {
 [[nodiscard]] nlohmann::json verdicts_json(const std::vector<RunVerdict>& runs,
                                            const sim::VerdictLimits& limits);
 
-}  // namespace gimbal::loop
+}  // namespace gimbal::sim::closed_loop

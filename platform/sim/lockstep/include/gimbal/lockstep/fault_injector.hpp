@@ -34,7 +34,7 @@
 #include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/scenario/fault_schedule.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 /// Makes a CPU stall of ns nanoseconds.
 using CpuStall = std::function<void(std::uint64_t ns)>;
@@ -96,4 +96,4 @@ class FaultInjector {
   double last_activity_s_ = -std::numeric_limits<double>::infinity();
 };
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

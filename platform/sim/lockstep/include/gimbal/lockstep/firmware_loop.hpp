@@ -27,7 +27,7 @@
 #include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/scenario/config.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 inline constexpr std::uint64_t kMaxBootTicks = 4000;
 
@@ -69,7 +69,7 @@ struct CanRecording {
 };
 
 struct FirmwareRunOutput {
-  loop::RunOutput run;  ///< the same figures and series as run_closed_loop
+  sim::closed_loop::RunOutput run;  ///< the same figures and series as run_closed_loop
   fw::FirmwareCounters counters;
   fw::HealthCounters health;
   fw::FusionCounters fusion;
@@ -83,8 +83,8 @@ struct FirmwareRunOutput {
 };
 
 [[nodiscard]] std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
-    const sim::SimConfig& config, const loop::RunOptions& options = {},
+    const sim::SimConfig& config, const sim::closed_loop::RunOptions& options = {},
     const FirmwareFaultPlan& faults = {}, const TickHook& hook = {},
     const CanRecording& recording = {}, const FaultHook& fault_hook = {});
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

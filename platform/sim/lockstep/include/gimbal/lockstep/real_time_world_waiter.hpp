@@ -31,7 +31,7 @@
 #include "gimbal/hal/tick_waiter.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 struct WorldWaitLimits {
   const std::atomic<bool>* stop = nullptr;  ///< a stop request (a signal handler's flag)
@@ -67,4 +67,4 @@ class RealTimeWorldWaiter final : public hal::TickWaiter {
   bool stopped_ = false;
 };
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -51,7 +51,7 @@
 #include "gimbal/scenario/sensors/ins_model.hpp"
 #include "gimbal/sim/can/sim_can_bus.hpp"
 
-namespace gimbal::lockstep {
+namespace gimbal::sim::lockstep {
 
 inline constexpr std::uint32_t kEncoderLines = 10000;  ///< per simulated encoder disk
 
@@ -99,7 +99,7 @@ class SimBoard final : public sim::SimWorld {
   }
 
   // The truth now (after the last advance_to).
-  [[nodiscard]] const plant::GimbalState& state() const { return state_; }
+  [[nodiscard]] const sim::plant::GimbalState& state() const { return state_; }
   [[nodiscard]] const sim::MotionSample& motion_sample() const { return ms_; }
   [[nodiscard]] const est::JointAngles& joints_true() const { return joints_; }
   [[nodiscard]] Eigen::Matrix3d C_0_n() const;
@@ -128,8 +128,8 @@ class SimBoard final : public sim::SimWorld {
   double T_s_ = 0.0;
   std::uint64_t T_ns_ = 0;
   sim::VehicleMotion motion_;
-  plant::GimbalDynamics dyn_;
-  plant::GimbalState state_{};
+  sim::plant::GimbalDynamics dyn_;
+  sim::plant::GimbalState state_{};
   sim::MotionSample ms_{};
   est::JointAngles joints_{};
   Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();
@@ -157,4 +157,4 @@ class SimBoard final : public sim::SimWorld {
   std::uint64_t ins_sent_ = 0;
 };
 
-}  // namespace gimbal::lockstep
+}  // namespace gimbal::sim::lockstep

@@ -108,7 +108,7 @@ struct MotionSample {
 };
 
 /// The plant's input: C_n_t, w_t_0_t, alpha_t_0_t, a_t_0_t.
-[[nodiscard]] plant::BaseMotion base_motion(const MotionSample& s);
+[[nodiscard]] sim::plant::BaseMotion base_motion(const MotionSample& s);
 
 class MotionTrack;  // motion_track.hpp
 

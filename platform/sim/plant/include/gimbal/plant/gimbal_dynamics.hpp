@@ -26,7 +26,7 @@
 
 #include "gimbal/control/gimbal_params.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 
 /// Kinematics of the revolving base t with respect to inertial space at one instant.
 struct BaseMotion {
@@ -119,4 +119,4 @@ class GimbalDynamics {
   double M_ee_kg_m2_ = 0.0;               ///< J_Gm_yy + m_m (x^2 + z^2) of r_Gm
 };
 
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

@@ -4,13 +4,13 @@
 
 #include "gimbal/plant/gimbal_dynamics.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 
 /// base_at(t_s) -> BaseMotion. Called at t, t + h/2 (twice reused) and t + h.
 template <typename BaseAt>
 [[nodiscard]] GimbalState rk4_step(const GimbalDynamics& dyn, const GimbalState& s, double t_s,
                                    double h_s, const JointTorques& u, BaseAt&& base_at);
 
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant
 
 #include "gimbal/plant/integrator_impl.hpp"

@@ -11,7 +11,7 @@
 
 #include "gimbal/plant/gimbal_dynamics.hpp"
 
-namespace gimbal::plant {
+namespace gimbal::sim::plant {
 namespace detail {
 
 /// f(x): the state's time derivative, stored in the same four fields.
@@ -60,4 +60,4 @@ GimbalState rk4_step(const GimbalDynamics& dyn, const GimbalState& s, double t_s
                    k4.theta_m_rate_rad_s)};
 }
 
-}  // namespace gimbal::plant
+}  // namespace gimbal::sim::plant

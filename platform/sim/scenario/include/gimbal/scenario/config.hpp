@@ -8,6 +8,10 @@
 // Errors are values: loading returns every problem found (one per line), each naming the full
 // key path (e.g. "sensors.dtg.fixed_bias_deg_h") and the reason: TOML syntax error (with
 // line), unknown key, wrong type, wrong array length, non-finite number, out-of-range value.
+// The document is read with the one TOML reader (gimbal/config/toml_reader.hpp), and the
+// gimbal's own keys ([scenario]'s rates, [plant], [estimator], [fusion], [controller]) through
+// the schema the board's gimbal-fw reads them with (gimbal/config/gimbal_schema.hpp); the
+// sections of the gimbal-fw process (config::kHostSections) are left to it.
 //
 // Derived fields: the scenario's rates and latitude are the single source of
 // estimator.rate_hz, estimator.latitude_rad and controller.rate_hz. apply_derived() copies
@@ -24,6 +28,7 @@
 #include <string>
 #include <string_view>
 
+#include "gimbal/config/gimbal_config.hpp"
 #include "gimbal/control/gimbal_params.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
@@ -66,19 +71,6 @@ struct SensorsConfig {
   bool operator==(const SensorsConfig&) const = default;
 };
 
-/// The largest history the firmware's FusionEstimator holds (gimbal::fw::kMaxHistorySteps;
-/// closed_loop.cpp checks that the two agree).
-inline constexpr std::uint32_t kMaxFusionHistorySteps = 64;
-
-/// How the estimator fuses the INS (docs/firmware/estimation.md): at each message's validity
-/// time from a history of history_steps estimator steps, or (off) at the last step on arrival,
-/// as the paper does.
-struct FusionSettings {
-  bool latency_compensation = true;
-  std::uint32_t history_steps = 32;  ///< 1 .. kMaxFusionHistorySteps
-  bool operator==(const FusionSettings&) const = default;
-};
-
 /// When a gimbal-sim run counts as failed (docs/results.md, "Verdict"): the filter diverged
 /// (more of its INS updates gated out than max_rejected_fraction, or its attitude error above
 /// max_attitude_error_deg at any time once aligned), or the elevation joint reached +-90 deg,
@@ -93,7 +85,7 @@ struct VerdictLimits {
 struct SimConfig {
   ScenarioConfig scenario;
   SensorsConfig sensors;
-  FusionSettings fusion;
+  config::FusionSettings fusion;
   ctl::GimbalParams plant;
   est::EkfConfig estimator;
   ctl::StabilizerConfig controller;
@@ -102,16 +94,6 @@ struct SimConfig {
   FaultSchedule faults;
 };
 
-/// Top-level TOML sections that belong to the gimbal-fw process (tools/fw_config) and that
-/// this loader leaves alone, so one file configures both programs.
-inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "realtime", "board"};
-
-/// The largest config document the loaders read (bytes): a full one is about 10 kB, one with
-/// the largest [faults] schedule about 200 kB. Larger input is refused before it is parsed, so
-/// that what a document can cost in memory is bounded.
-inline constexpr std::size_t kMaxConfigBytes = 4U << 20U;
-/// A refused document's report lists this many problems, then "... and N more problems".
-inline constexpr std::size_t kMaxReportedConfigProblems = 20;
 /// The most elements a list of sinusoid terms may hold.
 inline constexpr std::size_t kMaxTerms = 256;
 /// The most records a run's output series may hold (duration x inner rate / decimation); at
@@ -127,14 +109,12 @@ inline constexpr std::uint64_t kMaxSeriesRecords = 1'000'000;
     std::string_view toml_text, std::string_view source_name = "<string>");
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_file(
     const std::filesystem::path& path);
-/// A config file's text, read without ever holding more than kMaxConfigBytes + 1 bytes of it;
-/// refused (naming the file) when it cannot be read or is larger than kMaxConfigBytes.
-[[nodiscard]] std::expected<std::string, std::string> read_config_text(
-    const std::filesystem::path& path);
-
 /// Copies scenario.estimator_rate_hz, scenario.latitude_rad and scenario.inner_rate_hz into
 /// estimator.rate_hz, estimator.latitude_rad and controller.rate_hz.
 void apply_derived(SimConfig& config);
+
+/// The gimbal's part of the config: what the board's gimbal-fw reads from the same file.
+[[nodiscard]] config::GimbalConfig gimbal_part(const SimConfig& config);
 
 /// Range and consistency checks of a config built in code (the loader runs them too).
 [[nodiscard]] std::expected<void, std::string> validate_config(const SimConfig& config);

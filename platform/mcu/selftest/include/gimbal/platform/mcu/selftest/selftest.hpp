@@ -100,7 +100,7 @@ class ClosedLoopSelftest {
  private:
   SelftestConfig config_;
   sim::VehicleMotion motion_;
-  plant::GimbalDynamics dyn_;
+  sim::plant::GimbalDynamics dyn_;
   sim::DtgModel dtg_;
   sim::InsModel ins_;
   sim::EncoderModel encoders_;

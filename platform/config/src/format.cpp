@@ -1,4 +1,4 @@
-#include "config_format.hpp"
+#include "gimbal/config/format.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,9 +7,9 @@
 #include <limits>
 #include <string_view>
 
-#include "gimbal/scenario/config.hpp"
+#include "gimbal/config/range.hpp"
 
-namespace gimbal::sim::detail {
+namespace gimbal::config {
 
 std::string format_double(double x) {
   if (std::isnan(x)) {
@@ -78,4 +78,47 @@ std::string join_problems(const std::vector<std::string>& problems, std::size_t 
   return out;
 }
 
-}  // namespace gimbal::sim::detail
+std::string toml_string(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+    }
+    out += c;
+  }
+  out += '"';
+  return out;
+}
+
+std::string describe(const Range& r) {
+  const bool has_lo = std::isfinite(r.lo);
+  const bool has_hi = std::isfinite(r.hi);
+  if (has_lo && has_hi) {
+    return "must be in " + std::string(r.lo_open ? "(" : "[") + format_bound(r.lo) + ", " +
+           format_bound(r.hi) + (r.hi_open ? ")" : "]");
+  }
+  if (has_lo) {
+    return std::string("must be ") + (r.lo_open ? "> " : ">= ") + format_bound(r.lo);
+  }
+  if (has_hi) {
+    return std::string("must be ") + (r.hi_open ? "< " : "<= ") + format_bound(r.hi);
+  }
+  return "must be a finite number";
+}
+
+std::string range_problem(double v, const Range& r) {
+  if (std::isnan(v) || (std::isinf(v) && !r.allow_inf)) {
+    return "must be a finite number (got " + format_double(v) + ")";
+  }
+  const bool lo_ok = r.lo_open ? v > r.lo : v >= r.lo;
+  const bool hi_ok = r.hi_open ? v < r.hi : v <= r.hi;
+  if (!lo_ok || !hi_ok) {
+    return describe(r) + " (got " + format_double(v) + ")";
+  }
+  if (std::isfinite(v) && (v < r.sane_lo || v > r.sane_hi)) {
+    return describe(Range{.lo = r.sane_lo, .hi = r.sane_hi}) + " (got " + format_double(v) + ")";
+  }
+  return {};
+}
+
+}  // namespace gimbal::config

@@ -1,12 +1,16 @@
-// Number formatting shared by the config writer and the validator's messages, and the one
-// way a refused document's problems are reported (internal).
+// Number and string formatting shared by the config writers and the messages, and the one way
+// a refused document's problems are reported.
 #pragma once
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
-namespace gimbal::sim::detail {
+namespace gimbal::config {
+
+/// A refused document's report lists this many problems, then "... and N more problems".
+inline constexpr std::size_t kMaxReportedConfigProblems = 20;
 
 /// Shortest decimal that reads back as the same double, in TOML float syntax ("100.0",
 /// "1e-05", "inf", "-inf", "nan").
@@ -20,10 +24,13 @@ namespace gimbal::sim::detail {
 /// (computed as the loader computes it) is exactly si; si / unit when none is.
 [[nodiscard]] double to_toml_unit(double si, double unit);
 
+/// s as a TOML basic string, quotes and backslashes escaped.
+[[nodiscard]] std::string toml_string(std::string_view s);
+
 /// The problems one per line, the first kMaxReportedConfigProblems of them, then "... and N
 /// more problems" for the rest (N counts the lines left out and `dropped`, problems counted but
 /// never kept).
 [[nodiscard]] std::string join_problems(const std::vector<std::string>& problems,
                                         std::size_t dropped = 0);
 
-}  // namespace gimbal::sim::detail
+}  // namespace gimbal::config

@@ -1,0 +1,133 @@
+#include "gimbal/config/gimbal_config.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "gimbal/config/gimbal_schema.hpp"
+#include "gimbal/config/range_validator.hpp"
+#include "gimbal/config/toml_reader.hpp"
+#include "gimbal/config/toml_writer.hpp"
+#include "gimbal/control/linear_model.hpp"
+
+namespace gimbal::config {
+
+namespace {
+
+bool near_integer(double x) { return std::abs(x - std::round(x)) <= 1e-9 * std::max(1.0, x); }
+
+void check_inertia(RangeValidator& v, const std::string& path, const Eigen::Matrix3d& j) {
+  if (!j.allFinite()) {
+    return;  // reported per element
+  }
+  const double scale = j.cwiseAbs().maxCoeff();
+  if ((j - j.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+    v.add(path, "must be symmetric");
+    return;
+  }
+  const Eigen::LLT<Eigen::Matrix3d> llt(j);
+  if (scale <= 0.0 || llt.info() != Eigen::Success ||
+      llt.matrixL().toDenseMatrix().diagonal().minCoeff() <= 1e-12 * std::sqrt(scale)) {
+    v.add(path, "must be positive definite");
+    return;
+  }
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(j).eigenvalues();
+  if (moments.minCoeff() < kMinInertia_kg_m2 || moments.maxCoeff() > kMaxInertia_kg_m2) {
+    v.add(path, "the principal moments must be in [" + format_bound(kMinInertia_kg_m2) + ", " +
+                    format_bound(kMaxInertia_kg_m2) + "] kg m^2 (got " +
+                    format_double(moments.minCoeff()) + " .. " + format_double(moments.maxCoeff()) +
+                    ")");
+  }
+}
+
+}  // namespace
+
+GimbalConfig default_gimbal_config() {
+  GimbalConfig c;
+  apply_derived(c);
+  return c;
+}
+
+void apply_derived(GimbalConfig& c) {
+  c.estimator.rate_hz = c.estimator_rate_hz;
+  c.estimator.latitude_rad = c.latitude_rad;
+  c.controller.rate_hz = c.inner_rate_hz;
+}
+
+void read_gimbal(TomlReader& r, GimbalConfig& c) { visit_gimbal(r, c); }
+
+void check_gimbal_rules(RangeValidator& v, const GimbalConfig& c) {
+  if (c.inner_rate_hz > 0.0 && c.estimator_rate_hz > 0.0) {
+    const double ratio = c.inner_rate_hz / c.estimator_rate_hz;
+    if (ratio < 1.0 - 1e-12 || !near_integer(ratio)) {
+      v.add("scenario.estimator_rate_hz", "scenario.inner_rate_hz (" +
+                                              format_double(c.inner_rate_hz) +
+                                              ") must be an integer multiple of it (got " +
+                                              format_double(c.estimator_rate_hz) + ")");
+    }
+  }
+  if (c.controller.wn_hz >= 0.5 * c.inner_rate_hz) {
+    v.add("controller.wn_hz", "must be below half of scenario.inner_rate_hz (got " +
+                                  format_double(c.controller.wn_hz) + ")");
+  }
+  check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
+  check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
+  // Derived copies (apply_derived).
+  if (c.estimator.rate_hz != c.estimator_rate_hz) {
+    v.add("estimator.rate_hz", "differs from scenario.estimator_rate_hz (call apply_derived)");
+  }
+  if (c.estimator.latitude_rad != c.latitude_rad) {
+    v.add("estimator.latitude_rad", "differs from scenario.latitude_deg (call apply_derived)");
+  }
+  if (c.controller.rate_hz != c.inner_rate_hz) {
+    v.add("controller.rate_hz", "differs from scenario.inner_rate_hz (call apply_derived)");
+  }
+}
+
+void check_gimbal_stabilizer(RangeValidator& v, const GimbalConfig& c) {
+  ctl::Stabilizer stabilizer;
+  const ctl::StabilizerStatus st =
+      stabilizer.configure(c.controller, ctl::linearize_at_paper_point(c.plant));
+  switch (st) {
+    case ctl::StabilizerStatus::kOk:
+      return;
+    case ctl::StabilizerStatus::kBadGains:
+      v.add("controller.wn_hz",
+            "refused by the stabilizer with controller.xi at "
+            "scenario.inner_rate_hz: 2 pi wn_hz / inner_rate_hz must be < 1 "
+            "(got " +
+                format_double(c.controller.wn_hz) + ")");
+      return;
+    case ctl::StabilizerStatus::kSingularModel:
+      v.add("plant",
+            "refused by the stabilizer: the model linearized at the paper's point is "
+            "singular");
+      return;
+    default:
+      v.add("controller",
+            "refused by the stabilizer (status " + std::to_string(static_cast<int>(st)) + ")");
+      return;
+  }
+}
+
+std::expected<void, std::string> validate_gimbal_config(const GimbalConfig& c) {
+  RangeValidator v;
+  visit_gimbal(v, c);
+  check_gimbal_rules(v, c);
+  if (v.errors().empty()) {
+    check_gimbal_stabilizer(v, c);
+  }
+  if (v.errors().empty()) {
+    return {};
+  }
+  return std::unexpected(join_problems(v.errors()));
+}
+
+std::string gimbal_to_toml(const GimbalConfig& c) {
+  TomlWriter w;
+  visit_gimbal(w, c);
+  return w.text();
+}
+
+}  // namespace gimbal::config
