@@ -1,5 +1,6 @@
 add_library(gimbal_control
   src/linear_model.cpp
+  src/notch_filter.cpp
   src/pole_matching.cpp
   src/stabilizer.cpp
 )
