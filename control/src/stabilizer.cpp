@@ -59,7 +59,16 @@ StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const Lin
     return StabilizerStatus::kSingularModel;
   }
 
+  std::array<NotchCascade, 2> notches{};
+  if (notches[0].configure(config.notch_a, config.notch_count_a, config.rate_hz) !=
+          NotchStatus::kOk ||
+      notches[1].configure(config.notch_e, config.notch_count_e, config.rate_hz) !=
+          NotchStatus::kOk) {
+    return StabilizerStatus::kBadNotch;
+  }
+
   config_ = config;
+  notches_ = notches;
   dt_s_ = dt_s;
   kp_ = 2.0 * config.xi * wn_rad_s;
   ki_ = wn_rad_s * wn_rad_s;
@@ -74,7 +83,12 @@ StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const Lin
   return StabilizerStatus::kOk;
 }
 
-void Stabilizer::reset() { integral_.setZero(); }
+void Stabilizer::reset() {
+  integral_.setZero();
+  for (NotchCascade& n : notches_) {
+    n.reset();
+  }
+}
 
 Eigen::Vector2d Stabilizer::torque(const Eigen::Vector2d& e, const Eigen::Vector2d& integral,
                                    const Eigen::Vector4d& x) const {
@@ -110,7 +124,10 @@ StabilizerOutput Stabilizer::step(const StabilizerInput& in) {
   }
   integral_ += d_integral;
   // Same as torque(e, integral_, x): the command is linear in the integral.
-  const Eigen::Vector2d tau = tau_before + b_prime_inv_ * (ki_d_ * d_integral);
+  Eigen::Vector2d tau = tau_before + b_prime_inv_ * (ki_d_ * d_integral);
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    tau(i) = notches_[static_cast<std::size_t>(i)].step(tau(i));
+  }
 
   out.saturated_a = std::abs(tau(0)) > tau_max_N_m_(0);
   out.saturated_e = std::abs(tau(1)) > tau_max_N_m_(1);

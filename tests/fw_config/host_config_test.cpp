@@ -163,5 +163,63 @@ TEST(HostConfig, TheWorldsSectionsAreGimbalSimsToCheck) {
   }
 }
 
+// The stabilizer's notches (the auto-tune's overlay writes them), read by both programs.
+TEST(HostConfig, NotchesAreReadCheckedAndWrittenBack) {
+  const char* doc =
+      "[controller]\nnotch_elevation = [{ center_hz = 150.0, bandwidth_hz = 30.0, depth_db = 20.0 "
+      "}, { center_hz = 410.0, bandwidth_hz = 60.0, depth_db = 12.0 }]\n"
+      "[[controller.notch_azimuth]]\ncenter_hz = 220.0\nbandwidth_hz = 40.0\ndepth_db = 30.0\n";
+  auto c = load_host_config_string(doc, "f.toml");
+  ASSERT_TRUE(c.has_value()) << c.error();
+  const ctl::StabilizerConfig& k = c->gimbal.controller;
+  ASSERT_EQ(k.notch_count_e, 2);
+  ASSERT_EQ(k.notch_count_a, 1);
+  EXPECT_EQ(k.notch_e[1],
+            (ctl::NotchConfig{.center_hz = 410.0, .bandwidth_hz = 60.0, .depth_db = 12.0}));
+  EXPECT_EQ(k.notch_a[0].center_hz, 220.0);
+  // The firmware runs what was read.
+  EXPECT_EQ(firmware_config_for_board(*c).controller, k);
+  // gimbal-sim reads the same, and both write it back as read.
+  auto world = sim::load_config_string(doc, "f.toml");
+  ASSERT_TRUE(world.has_value()) << world.error();
+  EXPECT_EQ(world->controller, k);
+  auto back = load_host_config_string(config::gimbal_to_toml(c->gimbal), "back.toml");
+  ASSERT_TRUE(back.has_value()) << back.error();
+  EXPECT_EQ(back->gimbal.controller, k);
+}
+
+TEST(HostConfig, BadNotchesAreRefusedNamingTheNotch) {
+  const Bad cases[] = {
+      {"[controller]\nnotch_elevation = [{ center_hz = 150.0, bandwidth_hz = 30.0, depth_db = "
+       "90.0 }]\n",
+       "controller.notch_elevation[0].depth_db: must be in (0, 80] (got 90.0)"},
+      {"[controller]\nnotch_elevation = [{ center_hz = 950.0, bandwidth_hz = 30.0, depth_db = "
+       "20.0 }]\n",
+       "controller.notch_elevation[0]: the center must be > 0 and below 0.45 x the sample rate"},
+      {"[controller]\nnotch_azimuth = [{ center_hz = 150.0, bandwidth_hz = 30.0 }]\n",
+       "controller.notch_azimuth[0].depth_db (line 2): missing key"},
+      {"[controller]\nnotch_azimuth = [{ center_hz = 150.0, bandwidth_hz = 30.0, depth_db = 3.0, "
+       "q = 1 }]\n",
+       "controller.notch_azimuth[0].q (line 2): unknown key"},
+      {"[controller]\nnotch_azimuth = [{ center_hz = 150.0, bandwidth_hz = 400.0, depth_db = 3.0 "
+       "}]\n",
+       "controller.notch_azimuth[0]: the bandwidth must be > 0 and narrow enough"},
+      {"[controller]\nnotch_azimuth = [{center_hz=1.0,bandwidth_hz=1.0,depth_db=1.0}, "
+       "{center_hz=1.0,bandwidth_hz=1.0,depth_db=1.0}, "
+       "{center_hz=1.0,bandwidth_hz=1.0,depth_db=1.0}, "
+       "{center_hz=1.0,bandwidth_hz=1.0,depth_db=1.0}, "
+       "{center_hz=1.0,bandwidth_hz=1.0,depth_db=1.0}]\n",
+       "controller.notch_azimuth (line 2): at most 4 elements (got 5)"},
+  };
+  for (const Bad& b : cases) {
+    auto c = load_host_config_string(b.toml, "test.toml");
+    ASSERT_FALSE(c.has_value()) << b.toml;
+    EXPECT_NE(c.error().find(b.says), std::string::npos) << c.error();
+    auto world = sim::load_config_string(b.toml, "test.toml");
+    ASSERT_FALSE(world.has_value()) << b.toml;
+    EXPECT_NE(world.error().find(b.says), std::string::npos) << world.error();
+  }
+}
+
 }  // namespace
 }  // namespace gimbal::hostcfg

@@ -41,6 +41,30 @@ void check_inertia(RangeValidator& v, const std::string& path, const Eigen::Matr
   }
 }
 
+/// Each notch as the stabilizer will design it at the inner rate (its own check, not a copy),
+/// once its keys are in range.
+void check_notches(RangeValidator& v, const std::string& path,
+                   const std::array<ctl::NotchConfig, ctl::kMaxNotchesPerAxis>& notches,
+                   std::size_t count, double inner_rate_hz) {
+  if (!(inner_rate_hz > 0.0) || count > notches.size()) {
+    return;  // reported by the per-key ranges
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const ctl::NotchConfig& n = notches[i];
+    if (!(n.center_hz > 0.0 && n.bandwidth_hz > 0.0 && n.depth_db > 0.0 && n.depth_db <= 80.0)) {
+      continue;  // reported by the per-key ranges
+    }
+    ctl::BiquadCoefficients q;
+    if (const ctl::NotchStatus st = ctl::design_notch(n, inner_rate_hz, q);
+        st != ctl::NotchStatus::kOk) {
+      v.add(path + "[" + std::to_string(i) + "]",
+            std::string(ctl::to_string(st)) + " at scenario.inner_rate_hz (center " +
+                format_double(n.center_hz) + " Hz, bandwidth " + format_double(n.bandwidth_hz) +
+                " Hz)");
+    }
+  }
+}
+
 }  // namespace
 
 GimbalConfig default_gimbal_config() {
@@ -73,6 +97,10 @@ void check_gimbal_rules(RangeValidator& v, const GimbalConfig& c) {
   }
   check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
   check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
+  check_notches(v, "controller.notch_azimuth", c.controller.notch_a, c.controller.notch_count_a,
+                c.inner_rate_hz);
+  check_notches(v, "controller.notch_elevation", c.controller.notch_e, c.controller.notch_count_e,
+                c.inner_rate_hz);
   // Derived copies (apply_derived).
   if (c.estimator.rate_hz != c.estimator_rate_hz) {
     v.add("estimator.rate_hz", "differs from scenario.estimator_rate_hz (call apply_derived)");

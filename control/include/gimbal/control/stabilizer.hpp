@@ -28,6 +28,13 @@
 // the command leaves the clamp, so the loop recovers without the overshoot of a wound-up
 // integrator.
 //
+// Notch filters: each axis's command (the inverted torque plus trim) goes through up to
+// kMaxNotchesPerAxis notches (notch_filter.hpp) before the clamp, so that the clamp and the
+// saturation flags see what the amplifier gets. They pass DC exactly, so the trim and the
+// integrators' steady state are theirs unchanged; the anti-windup decision is made on the
+// command before them (a notch changes a resonance's band, not the low-frequency saturation
+// the scheme is about). None by default: the paper's loop.
+//
 // Timing assumption of the design: the torque computed from the sample at kT is applied from
 // kT over one period (no extra sample of delay).
 //
@@ -35,8 +42,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
+#include <cstdint>
 
 #include "gimbal/control/linear_model.hpp"
+#include "gimbal/control/notch_filter.hpp"
 
 namespace gimbal::ctl {
 
@@ -50,6 +60,12 @@ struct StabilizerConfig {
   /// Conditional integration while saturated. Always true in flight code; false exists only so
   /// that tests can show the windup the scheme prevents.
   bool anti_windup = true;
+  /// Notches on the azimuth and elevation torque commands: the first notch_count_* entries.
+  std::array<NotchConfig, kMaxNotchesPerAxis> notch_a{};
+  std::array<NotchConfig, kMaxNotchesPerAxis> notch_e{};
+  std::uint8_t notch_count_a = 0;
+  std::uint8_t notch_count_e = 0;
+  bool operator==(const StabilizerConfig&) const = default;
 };
 
 struct StabilizerInput {
@@ -71,6 +87,7 @@ enum class StabilizerStatus {
   kSingularModel,  ///< model not finite or B' = C_l B_l not invertible
   kNotConfigured,  ///< step() before a successful configure()
   kBadInput,       ///< step() input not finite: zero torque, integrators held
+  kBadNotch,       ///< a notch refused by design_notch() at rate_hz, or too many of them
 };
 
 struct StabilizerOutput {
@@ -93,13 +110,14 @@ class Stabilizer {
   /// Accepts rate_hz finite and > 0; wn_hz finite and > 0 with wn T < 1 rad (wn_hz <
   /// rate_hz / (2 pi): 318 Hz at 2 kHz; beyond it a fraction of a sample of unmodelled delay
   /// costs a large share of the phase margin); xi finite and > 0; torque limits finite and
-  /// > 0; max_elevation_rad in (0, pi/2); a finite model with B' invertible. Checked in that
-  /// order; the first failure is returned. Resets the integrators in either case.
+  /// > 0; max_elevation_rad in (0, pi/2); a finite model with B' invertible; every notch
+  /// accepted by design_notch() at rate_hz. Checked in that order; the first failure is
+  /// returned. Resets the integrators and the notches in either case.
   [[nodiscard]] StabilizerStatus configure(const StabilizerConfig& config,
                                            const LinearModel& model);
   /// One inner-loop period. Not configured or non-finite input: zero torque and a status.
   [[nodiscard]] StabilizerOutput step(const StabilizerInput& in);
-  void reset();  ///< clears the integrators
+  void reset();  ///< clears the integrators and the notches' state
 
   [[nodiscard]] double kp() const { return kp_; }  ///< continuous design gain 2 xi wn, 1/s
   [[nodiscard]] double ki() const { return ki_; }  ///< continuous design gain wn^2, 1/s^2
@@ -117,6 +135,7 @@ class Stabilizer {
   Eigen::Vector2d tau_trim_N_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d tau_max_N_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
+  std::array<NotchCascade, 2> notches_{};  ///< [az, el]
   double kp_ = 0.0;
   double ki_ = 0.0;
   double kp_d_ = 0.0;

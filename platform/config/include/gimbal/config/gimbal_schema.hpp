@@ -104,6 +104,15 @@ void visit_estimator(V& v, E& e) {
   v.number("innovation_gate_nis", e.innovation_gate_nis, kOne, at_most(kNonNegative, kMaxNisGate));
 }
 
+template <class V, class N>
+void visit_notch(V& v, N& n) {
+  constexpr Range kDepth{0.0, 80.0, true, false, false};
+  // And below 0.45 x inner_rate_hz, with a damping ratio <= 1 (check_gimbal_rules()).
+  v.number("center_hz", n.center_hz, kOne, at_most(kPositive, kMaxRate_hz));
+  v.number("bandwidth_hz", n.bandwidth_hz, kOne, at_most(kPositive, kMaxRate_hz));
+  v.number("depth_db", n.depth_db, kOne, kDepth);
+}
+
 template <class V, class C>
 void visit_controller(V& v, C& c) {
   v.number("wn_hz", c.wn_hz, kOne, kPositive);
@@ -112,6 +121,10 @@ void visit_controller(V& v, C& c) {
   v.number("tau_max_e_N_m", c.tau_max_e_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
   v.number("max_elevation_deg", c.max_elevation_rad, kDeg, open(0.0, 90.0));
   v.boolean("anti_windup", c.anti_windup);
+  v.fixed_table_array("notch_azimuth", c.notch_a, c.notch_count_a,
+                      [](auto& ev, auto& n) { visit_notch(ev, n); });
+  v.fixed_table_array("notch_elevation", c.notch_e, c.notch_count_e,
+                      [](auto& ev, auto& n) { visit_notch(ev, n); });
 }
 
 /// [plant], [estimator], [fusion] and [controller], in the order the writers emit them.

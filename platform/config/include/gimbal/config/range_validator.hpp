@@ -87,6 +87,21 @@ class RangeValidator {
     }
   }
 
+  template <class T, std::size_t N, class C, class F>
+  void fixed_table_array(std::string_view key, const std::array<T, N>& arr, const C& count,
+                         F&& fn) {
+    if (std::cmp_greater(count, N)) {
+      add(path_of(key),
+          "at most " + std::to_string(N) + " elements (got " + std::to_string(count) + ")");
+      return;
+    }
+    for (std::size_t i = 0; std::cmp_less(i, count); ++i) {
+      path_.push_back(std::string(key) + "[" + std::to_string(i) + "]");
+      fn(*this, arr[i]);
+      path_.pop_back();
+    }
+  }
+
   void add(const std::string& path, const std::string& reason) {
     errors_.push_back(path + ": " + reason);
   }

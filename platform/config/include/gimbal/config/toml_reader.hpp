@@ -227,6 +227,22 @@ class TomlReader {
     }
   }
 
+  /// At most N tables into the first elements of arr, their number into count (a fixed-size
+  /// list, as the portable configs hold one). Replaced only when every element reads cleanly.
+  template <class T, std::size_t N, class C, class F>
+  void fixed_table_array(std::string_view key, std::array<T, N>& arr, C& count, F&& fn) {
+    const bool present = frames_.back().table->get(key) != nullptr;
+    const std::size_t errors_before = errors_.size() + dropped_;
+    std::vector<T> list;
+    table_array(key, list, N, std::forward<F>(fn));
+    if (!present || errors_.size() + dropped_ != errors_before) {
+      return;
+    }
+    arr = std::array<T, N>{};
+    std::copy(list.begin(), list.end(), arr.begin());
+    count = static_cast<C>(list.size());
+  }
+
  protected:
   /// The node of key in the current table (nullptr when absent), remembered as read.
   const toml::node* take(std::string_view key);

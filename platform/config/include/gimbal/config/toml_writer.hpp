@@ -108,6 +108,15 @@ class TomlWriter {
     put(key, out + "]");
   }
 
+  template <class T, std::size_t N, class C, class F>
+  void fixed_table_array(std::string_view key, const std::array<T, N>& arr, const C& count,
+                         F&& fn) {
+    const std::vector<T> list(
+        arr.begin(), arr.begin() + static_cast<std::ptrdiff_t>(
+                                       std::min<std::size_t>(static_cast<std::size_t>(count), N)));
+    table_array(key, list, std::forward<F>(fn));
+  }
+
  protected:
   void put(std::string_view key, const std::string& value) {
     if (in_inline_) {
