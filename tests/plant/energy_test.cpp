@@ -12,14 +12,6 @@ namespace {
 
 constexpr double kStep_s = 1.0 / 2000.0;
 
-// A fixed base, tilted so that gravity loads both axes (on a level base the azimuth axis is
-// vertical and gravity would not touch it).
-BaseMotion tilted_fixed_base() {
-  BaseMotion b;
-  b.C_n_t = est::R1(0.2) * est::R2(-0.1);
-  return b;
-}
-
 double kinetic_energy_J(const GimbalDynamics& dyn, const GimbalState& s, const BaseMotion& b) {
   return dyn.mechanical_energy_fixed_base_J(s, b) -
          dyn.mechanical_energy_fixed_base_J({s.psi_m_rad, s.theta_m_rad, 0.0, 0.0}, b);
@@ -40,7 +32,7 @@ double kinetic_energy_J(const GimbalDynamics& dyn, const GimbalState& s, const B
 // them.
 TEST(GimbalEnergy, FrictionlessFreeGimbalConservesEnergyOver10sAt2kHz) {
   const GimbalDynamics dyn(test::without_friction(test::exaggerated_params()));
-  const BaseMotion base = tilted_fixed_base();
+  const BaseMotion base = test::tilted_fixed_base();
   auto base_at = [&base](double) -> const BaseMotion& { return base; };
   GimbalState s{0.3, 0.2, 1.0, 0.7};
   const double e0_J = dyn.mechanical_energy_fixed_base_J(s, base);
@@ -64,7 +56,7 @@ TEST(GimbalEnergy, FrictionlessFreeGimbalConservesEnergyOver10sAt2kHz) {
 
 TEST(GimbalEnergy, WithFrictionEnergyDecreasesMonotonically) {
   const GimbalDynamics dyn(test::exaggerated_params());
-  const BaseMotion base = tilted_fixed_base();
+  const BaseMotion base = test::tilted_fixed_base();
   auto base_at = [&base](double) -> const BaseMotion& { return base; };
   GimbalState s{0.3, 0.2, 1.0, 0.7};
   const double e0_J = dyn.mechanical_energy_fixed_base_J(s, base);
@@ -87,7 +79,7 @@ TEST(GimbalEnergy, WithFrictionEnergyDecreasesMonotonically) {
 TEST(GimbalEnergy, EnergyLostEqualsFrictionWork) {
   const ctl::GimbalParams p = test::exaggerated_params();
   const GimbalDynamics dyn(p);
-  const BaseMotion base = tilted_fixed_base();
+  const BaseMotion base = test::tilted_fixed_base();
   auto base_at = [&base](double) -> const BaseMotion& { return base; };
   auto friction_power_W = [&p](const GimbalState& st) {
     return p.b_a_N_m_s_rad * st.psi_m_rate_rad_s * st.psi_m_rate_rad_s +

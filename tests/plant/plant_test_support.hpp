@@ -11,6 +11,14 @@ namespace gimbal::sim::plant::test {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+/// A fixed base, tilted so that gravity loads both axes (on a level base the azimuth axis is
+/// vertical and gravity would not touch it).
+inline BaseMotion tilted_fixed_base() {
+  BaseMotion b;
+  b.C_n_t = est::R1(0.2) * est::R2(-0.1);
+  return b;
+}
+
 /// The project defaults: mass imbalance, products of inertia, friction.
 inline ctl::GimbalParams default_params() { return ctl::GimbalParams{}; }
 

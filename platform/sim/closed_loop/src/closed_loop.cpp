@@ -68,6 +68,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
 
   sim::plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
                                 sc.initial_psi_m_rate_rad_s, sc.initial_theta_m_rate_rad_s};
+  sim::plant::DriveState drive_state{};
   auto base_at = [&motion](double t_s) { return sim::base_motion(motion.sample(t_s)); };
 
   // Figures.
@@ -159,7 +160,8 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
 
     // 5. Plant from t_k to t_k+1 with the torque held.
     const sim::plant::JointTorques torque{u.tau_a_N_m, u.tau_e_N_m};
-    if (!advance_plant(dyn, state, t, h, sc.plant_substeps, torque, base_at)) {
+    if (!advance_plant(dyn, config.truth.drive, state, drive_state, t, h, sc.plant_substeps, torque,
+                       base_at)) {
       return std::unexpected(diverged(t + T, "the plant state"));
     }
     if (options.progress && k % progress_every == 0) {

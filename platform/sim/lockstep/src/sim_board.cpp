@@ -183,8 +183,8 @@ void SimBoard::advance_to(std::uint64_t t_ns) {
     const sim::plant::JointTorques torque{applied.tau_a_N_m, applied.tau_e_N_m};
     auto base_at = [this](double t_s) { return sim::base_motion(motion_.sample(t_s)); };
     const int substeps = config_.scenario.plant_substeps;
-    plant_finite_ = sim::closed_loop::advance_plant(dyn_, state_, t0, dt / substeps, substeps,
-                                                    torque, base_at) &&
+    plant_finite_ = sim::closed_loop::advance_plant(dyn_, config_.truth.drive, state_, drive_state_,
+                                                    t0, dt / substeps, substeps, torque, base_at) &&
                     plant_finite_;
     rest_on_stops(state_);
     clock_.set_ns(to_ns);

@@ -69,6 +69,7 @@ inline constexpr double kMaxQuantization_deg_s = 10.0;
 inline constexpr double kMinQuantization_deg_s = 1e-9;  // below, x / q overflows for x ~ 1e300
 inline constexpr std::int64_t kMinCountsPerRev = 360;   // 1 deg: coarser is no encoder
 inline constexpr double kMaxLatency_s = 10.0;
+inline constexpr double kMaxStiffness = 1e8;  // N m/rad: a 10-kHz mode on a 0.02 kg m^2 rotor
 
 inline constexpr Range kOmega = at_most(kNonNegative, kMaxOmega_rad_s);
 inline constexpr Range kPhase = sane(kAny, -kMaxPhase_rad, kMaxPhase_rad);
@@ -170,6 +171,17 @@ void visit_ins(V& v, I& i) {
   v.number("rate_arw_deg_sqrt_h", i.rate_arw_rad_sqrt_s, kDegSqrtH, kArw);
 }
 
+template <class V, class M>
+void visit_torsional_mode(V& v, M& m) {
+  // A stiff shaft needs a rotor: rotor_inertia_kg_m2 > 0 when stiffness_N_m_rad > 0
+  // (config_validate.cpp).
+  v.number("rotor_inertia_kg_m2", m.rotor_inertia_kg_m2, kOne,
+           at_most(kNonNegative, config::kMaxInertia_kg_m2));
+  v.number("stiffness_N_m_rad", m.stiffness_N_m_rad, kOne, at_most(kNonNegative, kMaxStiffness));
+  v.number("damping_N_m_s_rad", m.damping_N_m_s_rad, kOne,
+           at_most(kNonNegative, config::kMaxDamping_N_m_s_rad));
+}
+
 /// Every key of the document, in the order the writer emits them.
 template <class V, class Cfg>
 void visit_config(V& v, Cfg& c) {
@@ -191,6 +203,10 @@ void visit_config(V& v, Cfg& c) {
     v.number("max_attitude_error_deg", c.verdict.max_attitude_error_rad, kDeg,
              Range{0.0, 180.0, true, false, false});
     v.boolean("fail_on_gimbal_lock", c.verdict.fail_on_gimbal_lock);
+  });
+  v.section("truth", [&] {
+    v.section("drive_azimuth", [&] { visit_torsional_mode(v, c.truth.drive.azimuth); });
+    v.section("drive_elevation", [&] { visit_torsional_mode(v, c.truth.drive.elevation); });
   });
 }
 

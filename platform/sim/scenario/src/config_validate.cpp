@@ -1,6 +1,7 @@
 // Range and consistency checks of a SimConfig. Per-key ranges come from config_schema.hpp;
 // the cross-field rules are below. Every message names the TOML key path.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -82,6 +83,19 @@ double peak_abs_deg(const AngleProfile& a, const std::vector<SineTerm>& structur
   return peak / est::units::kDeg;
 }
 
+/// A shaft with stiffness drives a rotor of some inertia.
+void check_drive_train(Validator& v, const SimConfig& c) {
+  const std::array<std::pair<const plant::TorsionalMode*, const char*>, 2> modes = {
+      {{&c.truth.drive.azimuth, "truth.drive_azimuth.rotor_inertia_kg_m2"},
+       {&c.truth.drive.elevation, "truth.drive_elevation.rotor_inertia_kg_m2"}}};
+  for (const auto& [m, key] : modes) {
+    if (m->stiffness_N_m_rad > 0.0 && !(m->rotor_inertia_kg_m2 > 0.0)) {
+      v.add(key,
+            "must be > 0 with a stiffness (got " + format_double(m->rotor_inertia_kg_m2) + ")");
+    }
+  }
+}
+
 void check_cross_field(Validator& v, const SimConfig& c) {
   const ScenarioConfig& s = c.scenario;
   if (c.sensors.ins.rate_hz > s.inner_rate_hz) {
@@ -113,6 +127,7 @@ void check_cross_field(Validator& v, const SimConfig& c) {
   }
   check_duration(v, s);
   check_resolutions(v, c);
+  check_drive_train(v, c);
 }
 
 }  // namespace

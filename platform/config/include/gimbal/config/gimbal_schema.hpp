@@ -54,7 +54,8 @@ inline constexpr std::array<std::string_view, 8> kWorldScenarioKeys = {
     "duration_s",        "seed",    "plant_substeps", "earth_rate_enabled", "bias_estimation",
     "output_decimation", "initial", "motion"};
 /// The top-level sections that are the simulated world's.
-inline constexpr std::array<std::string_view, 3> kWorldSections = {"sensors", "verdict", "faults"};
+inline constexpr std::array<std::string_view, 4> kWorldSections = {"sensors", "verdict", "truth",
+                                                                   "faults"};
 /// The top-level sections of the gimbal-fw process (tools/fw_config), which gimbal-sim's reader
 /// leaves alone, so that one file configures both programs.
 inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "realtime", "board"};

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <fmt/format.h>
 #include <string>
 
@@ -14,18 +15,28 @@ namespace gimbal::sim::closed_loop {
   return fmt::format("simulation diverged at t = {:.4f} s: {} is not finite", t_s, what);
 }
 
-/// The plant from t over `substeps` RK4 steps of h with the torque held; false when the state
-/// is no longer finite.
+/// The plant and its drive train (drive_train.hpp) from t over `substeps` RK4 steps of h with
+/// the motor torques held; false when the state is no longer finite.
 template <typename BaseAt>
 [[nodiscard]] bool advance_plant(const sim::plant::GimbalDynamics& dyn,
-                                 sim::plant::GimbalState& state, double t_s, double h_s,
+                                 const sim::plant::DriveTrain& drive,
+                                 sim::plant::GimbalState& state,
+                                 sim::plant::DriveState& drive_state, double t_s, double h_s,
                                  int substeps, const sim::plant::JointTorques& torque,
                                  BaseAt&& base_at) {
+  sim::plant::PlantState s{state, drive_state};
   for (int i = 0; i < substeps; ++i) {
-    state = sim::plant::rk4_step(dyn, state, t_s + i * h_s, h_s, torque, base_at);
+    s = sim::plant::rk4_step(dyn, drive, s, t_s + i * h_s, h_s, torque, base_at);
   }
-  return std::isfinite(state.psi_m_rad) && std::isfinite(state.theta_m_rad) &&
-         std::isfinite(state.psi_m_rate_rad_s) && std::isfinite(state.theta_m_rate_rad_s);
+  state = s.gimbal;
+  drive_state = s.drive;
+  bool finite = std::isfinite(state.psi_m_rad) && std::isfinite(state.theta_m_rad) &&
+                std::isfinite(state.psi_m_rate_rad_s) && std::isfinite(state.theta_m_rate_rad_s);
+  for (std::size_t i = 0; i < 2; ++i) {
+    finite =
+        finite && std::isfinite(s.drive.twist_rad[i]) && std::isfinite(s.drive.twist_rate_rad_s[i]);
+  }
+  return finite;
 }
 
 }  // namespace gimbal::sim::closed_loop

@@ -130,6 +130,7 @@ class SimBoard final : public sim::SimWorld {
   sim::VehicleMotion motion_;
   sim::plant::GimbalDynamics dyn_;
   sim::plant::GimbalState state_{};
+  sim::plant::DriveState drive_state_{};  ///< the shafts' twist ([truth] drive modes)
   sim::MotionSample ms_{};
   est::JointAngles joints_{};
   Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();

@@ -2,6 +2,7 @@
 // stage times, torques held over the step (zero-order hold, as the amplifiers do).
 #pragma once
 
+#include "gimbal/plant/drive_train.hpp"
 #include "gimbal/plant/gimbal_dynamics.hpp"
 
 namespace gimbal::sim::plant {
@@ -10,6 +11,13 @@ namespace gimbal::sim::plant {
 template <typename BaseAt>
 [[nodiscard]] GimbalState rk4_step(const GimbalDynamics& dyn, const GimbalState& s, double t_s,
                                    double h_s, const JointTorques& u, BaseAt&& base_at);
+
+/// The gimbal with its drive train (drive_train.hpp), the motor torques held over the step. A
+/// rigid drive train takes the rk4_step above, so its result is that one's bit for bit.
+template <typename BaseAt>
+[[nodiscard]] PlantState rk4_step(const GimbalDynamics& dyn, const DriveTrain& drive,
+                                  const PlantState& s, double t_s, double h_s,
+                                  const JointTorques& motor, BaseAt&& base_at);
 
 }  // namespace gimbal::sim::plant
 

@@ -32,6 +32,7 @@
 #include "gimbal/control/gimbal_params.hpp"
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/plant/drive_train.hpp"
 #include "gimbal/scenario/fault_schedule.hpp"
 #include "gimbal/scenario/motion.hpp"
 #include "gimbal/scenario/motion_track.hpp"
@@ -82,6 +83,13 @@ struct VerdictLimits {
   bool operator==(const VerdictLimits&) const = default;
 };
 
+/// [truth]: the simulated gimbal where it differs from [plant], the firmware's model of it (the
+/// plant is [plant] otherwise): a torsional mode in each axis's drive train.
+struct TruthConfig {
+  plant::DriveTrain drive;
+  bool operator==(const TruthConfig&) const = default;
+};
+
 struct SimConfig {
   ScenarioConfig scenario;
   SensorsConfig sensors;
@@ -90,6 +98,7 @@ struct SimConfig {
   est::EkfConfig estimator;
   ctl::StabilizerConfig controller;
   VerdictLimits verdict;
+  TruthConfig truth;
   /// [faults]: what the runs through the firmware inject (empty: none).
   FaultSchedule faults;
 };
