@@ -1,4 +1,5 @@
 add_library(gimbal_control
+  src/excitation.cpp
   src/linear_model.cpp
   src/notch_filter.cpp
   src/pole_matching.cpp

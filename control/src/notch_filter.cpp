@@ -13,8 +13,6 @@ namespace {
 constexpr double kMaxCenterFraction = 0.45;
 constexpr double kMaxDepth_db = 80.0;
 
-bool finite(double x) { return std::isfinite(x); }
-
 }  // namespace
 
 const char* to_string(NotchStatus s) {
@@ -38,8 +36,8 @@ const char* to_string(NotchStatus s) {
 }
 
 NotchStatus design_notch(const NotchConfig& c, double sample_rate_hz, BiquadCoefficients& out) {
-  if (!finite(c.center_hz) || !finite(c.bandwidth_hz) || !finite(c.depth_db) ||
-      !finite(sample_rate_hz)) {
+  if (!std::isfinite(c.center_hz) || !std::isfinite(c.bandwidth_hz) || !std::isfinite(c.depth_db) ||
+      !std::isfinite(sample_rate_hz)) {
     return NotchStatus::kNotFinite;
   }
   if (sample_rate_hz <= 0.0) {
@@ -81,7 +79,7 @@ FrequencyPoint biquad_response(const BiquadCoefficients& q, double frequency_hz,
 }
 
 double Biquad::step(double x) {
-  if (!finite(x)) {
+  if (!std::isfinite(x)) {
     reset();
     return x;
   }
