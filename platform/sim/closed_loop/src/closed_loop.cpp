@@ -41,7 +41,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   // World, plant and sensors.
   const sim::VehicleMotion motion(sc.motion, sc.motion_track, sc.earth_rate_enabled,
                                   sc.latitude_rad);
-  const sim::plant::GimbalDynamics dyn(config.plant);
+  const sim::plant::GimbalDynamics dyn(sim::true_plant(config));
   sim::DtgModel dtg(config.sensors.dtg, T, sc.seed);
   sim::InsModel ins(config.sensors.ins, sc.seed);
   sim::EncoderModel encoders(config.sensors.encoders, sc.seed);

@@ -114,7 +114,7 @@ SimBoard::SimBoard(const sim::SimConfig& config)
     : config_(config),
       motion_(config.scenario.motion, config.scenario.motion_track,
               config.scenario.earth_rate_enabled, config.scenario.latitude_rad),
-      dyn_(config.plant),
+      dyn_(sim::true_plant(config)),
       state_{config.scenario.initial_psi_m_rad, config.scenario.initial_theta_m_rad,
              config.scenario.initial_psi_m_rate_rad_s, config.scenario.initial_theta_m_rate_rad_s},
       ms_(motion_.sample(0.0)),

@@ -26,6 +26,18 @@ config::GimbalConfig gimbal_part(const SimConfig& config) {
                               .fusion = config.fusion};
 }
 
+ctl::GimbalParams true_plant(const SimConfig& config) {
+  ctl::GimbalParams p = config.plant;
+  const double k = config.truth.inertia_scale;
+  p.m_a_kg *= k;
+  p.m_m_kg *= k;
+  p.J_Ga_a_kg_m2 *= k;
+  p.J_Gm_m_kg_m2 *= k;
+  p.b_a_N_m_s_rad += config.truth.friction_add_a_N_m_s_rad;
+  p.b_e_N_m_s_rad += config.truth.friction_add_e_N_m_s_rad;
+  return p;
+}
+
 double inner_period_s(const ScenarioConfig& s) { return 1.0 / s.inner_rate_hz; }
 
 int inner_steps_per_estimator_step(const ScenarioConfig& s) {

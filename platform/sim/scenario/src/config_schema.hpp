@@ -205,6 +205,11 @@ void visit_config(V& v, Cfg& c) {
     v.boolean("fail_on_gimbal_lock", c.verdict.fail_on_gimbal_lock);
   });
   v.section("truth", [&] {
+    v.number("inertia_scale", c.truth.inertia_scale, kOne, sane(kPositive, 0.1, 10.0));
+    v.number("friction_add_a_N_m_s_rad", c.truth.friction_add_a_N_m_s_rad, kOne,
+             at_most(kNonNegative, config::kMaxDamping_N_m_s_rad));
+    v.number("friction_add_e_N_m_s_rad", c.truth.friction_add_e_N_m_s_rad, kOne,
+             at_most(kNonNegative, config::kMaxDamping_N_m_s_rad));
     v.section("drive_azimuth", [&] { visit_torsional_mode(v, c.truth.drive.azimuth); });
     v.section("drive_elevation", [&] { visit_torsional_mode(v, c.truth.drive.elevation); });
   });

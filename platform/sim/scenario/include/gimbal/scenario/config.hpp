@@ -84,8 +84,12 @@ struct VerdictLimits {
 };
 
 /// [truth]: the simulated gimbal where it differs from [plant], the firmware's model of it (the
-/// plant is [plant] otherwise): a torsional mode in each axis's drive train.
+/// plant is [plant] otherwise): its masses and inertias scaled, friction added, a torsional
+/// mode in each axis's drive train.
 struct TruthConfig {
+  double inertia_scale = 1.0;             ///< both gimbals' masses and inertia tensors times this
+  double friction_add_a_N_m_s_rad = 0.0;  ///< added to [plant] b_a
+  double friction_add_e_N_m_s_rad = 0.0;  ///< added to [plant] b_e
   plant::DriveTrain drive;
   bool operator==(const TruthConfig&) const = default;
 };
@@ -121,6 +125,10 @@ inline constexpr std::uint64_t kMaxSeriesRecords = 1'000'000;
 /// Copies scenario.estimator_rate_hz, scenario.latitude_rad and scenario.inner_rate_hz into
 /// estimator.rate_hz, estimator.latitude_rad and controller.rate_hz.
 void apply_derived(SimConfig& config);
+
+/// The simulated gimbal: [plant] with [truth]'s scale and friction (the drive train is
+/// truth.drive). [plant] itself when [truth] is at its defaults, bit for bit.
+[[nodiscard]] ctl::GimbalParams true_plant(const SimConfig& config);
 
 /// The gimbal's part of the config: what the board's gimbal-fw reads from the same file.
 [[nodiscard]] config::GimbalConfig gimbal_part(const SimConfig& config);

@@ -1,6 +1,7 @@
-// A gimbal with a torsional mode between motor and payload ([truth] drive_elevation), which the
-// paper's rigid-body loop does not model: untuned, the loop shakes; with its bandwidth lowered
-// and a notch on the mode, it is back to a few microradians.
+// A simulated gimbal that differs from the firmware's model of it ([truth]): lighter or heavier,
+// with more friction, or with a torsional mode between motor and payload, which the paper's
+// rigid-body loop does not model (untuned, the loop shakes; with its bandwidth lowered and a
+// notch on the mode, it is back to a few microradians).
 #include <gtest/gtest.h>
 
 #include "gimbal/closed_loop/closed_loop.hpp"
@@ -49,6 +50,42 @@ TEST(TorsionalMode, ALowerBandwidthAndANotchOnTheModeSettleIt) {
   // 0.136 deg).
   EXPECT_LT(notched->summary.los_jitter_rms_urad, 20.0);
   EXPECT_LT(notched->summary.los_drift_total_deg, 0.3);
+}
+
+TEST(TruthPlant, ByDefaultTheSimulatedGimbalIsTheModel) {
+  const sim::SimConfig c = sim::default_config();
+  const ctl::GimbalParams p = sim::true_plant(c);
+  EXPECT_EQ(p.m_m_kg, c.plant.m_m_kg);
+  EXPECT_EQ(p.J_Gm_m_kg_m2, c.plant.J_Gm_m_kg_m2);
+  EXPECT_EQ(p.b_e_N_m_s_rad, c.plant.b_e_N_m_s_rad);
+}
+
+TEST(TruthPlant, TheScaleScalesTheJointMassMatrixAndFrictionAdds) {
+  sim::SimConfig c = sim::default_config();
+  c.truth.inertia_scale = 0.6;
+  c.truth.friction_add_e_N_m_s_rad = 0.5;
+  const ctl::GimbalParams p = sim::true_plant(c);
+  const Eigen::Matrix2d model = sim::plant::GimbalDynamics(c.plant).mass_matrix_kg_m2(0.3);
+  const Eigen::Matrix2d truth = sim::plant::GimbalDynamics(p).mass_matrix_kg_m2(0.3);
+  EXPECT_LT((truth - 0.6 * model).norm(), 1e-12 * model.norm());
+  EXPECT_DOUBLE_EQ(p.b_e_N_m_s_rad, c.plant.b_e_N_m_s_rad + 0.5);
+  EXPECT_EQ(p.b_a_N_m_s_rad, c.plant.b_a_N_m_s_rad);
+}
+
+// The dynamic inversion with the inertia 40 % too high or 60 % too low changes the loop gain by
+// 1.67 or 0.63: the paper's loop stays stable on both (6.8 and 7.1 urad in 20-s gimbal-sim runs,
+// with 0.5 N m s/rad of friction added).
+TEST(TruthPlant, ThePaperLoopHoldsALighterAndAHeavierGimbal) {
+  for (const double scale : {0.6, 1.6}) {
+    sim::SimConfig c = sim::default_config();
+    c.scenario.duration_s = 10.0;
+    c.truth.inertia_scale = scale;
+    c.truth.friction_add_e_N_m_s_rad = 0.5;
+    auto r = run_closed_loop(c);
+    ASSERT_TRUE(r) << r.error();
+    EXPECT_LT(r->summary.los_jitter_rms_urad, 10.0) << scale;
+    EXPECT_LT(r->summary.los_drift_total_deg, 0.3) << scale;
+  }
 }
 
 }  // namespace
