@@ -16,7 +16,10 @@ namespace {
 
 using est::units::kSPerNs;
 
-GuidanceMode guidance_mode(Mode m, bool hold) {
+GuidanceMode guidance_mode(Mode m, Mode tune_base, bool hold) {
+  if (m == Mode::kTune) {
+    m = tune_base;  // the loop the excitation runs under
+  }
   switch (m) {
     case Mode::kSlew:
       return GuidanceMode::kSlew;
@@ -287,7 +290,7 @@ void Firmware::run_loop(std::uint64_t now_ns, std::uint64_t periods) {
   in.ins = ins_.at(now_ns);
   in.bias_correction = config_.bias_correction && out.bias_correction;
   in.torque_enabled = out.torque_enabled;
-  in.mode = guidance_mode(modes_.mode(), out.hold_active);
+  in.mode = guidance_mode(modes_.mode(), modes_.tune_base_mode(), out.hold_active);
   in.earth_fixed = out.earth_fixed;
   in.slew_q_rad_s = modes_.slew_q_rad_s();
   in.slew_r_rad_s = modes_.slew_r_rad_s();

@@ -50,6 +50,8 @@ const char* to_string(Mode m) {
       return "CAGE";
     case Mode::kSafe:
       return "SAFE";
+    case Mode::kTune:
+      return "TUNE";
   }
   return "?";
 }
@@ -78,6 +80,14 @@ const char* to_string(TransitionReason r) {
       return "boot timeout";
     case TransitionReason::kSafeExitCommand:
       return "safe exit command";
+    case TransitionReason::kTuneStart:
+      return "tune start";
+    case TransitionReason::kTuneDone:
+      return "tune done";
+    case TransitionReason::kTuneStopped:
+      return "tune stopped";
+    case TransitionReason::kTuneAborted:
+      return "tune aborted";
   }
   return "?";
 }
@@ -108,6 +118,8 @@ void ModeMachine::reset(std::uint64_t now_ns) {
   slew_r_rad_s_ = 0.0;
   cage_psi_m_rad_ = config_.cage_psi_m_default_rad;
   cage_theta_m_rad_ = config_.cage_theta_m_default_rad;
+  tune_base_ = Mode::kStabilize;
+  tune_aborts_ = 0;
   boot_armed_ = true;
   align_armed_ = true;
   ins_seen_in_align_ = false;
@@ -200,6 +212,12 @@ void ModeMachine::step(const ModeConditions& c, std::uint64_t now_ns) {
         enter(Mode::kStabilize, TransitionReason::kSlewCommandTimeout, now_ns);
       }
       break;
+    case Mode::kTune:  // the base mode's automatic exit; CAGE's loop has none but SAFE
+      if (tune_base_ == Mode::kStabilize && !c.estimator_aligned) {
+        enter(Mode::kAlign, TransitionReason::kAlignmentLost, now_ns);
+        align_armed_ = true;
+      }
+      break;
     case Mode::kCage:  // the cage loop needs only the encoders: no automatic exit but SAFE
     case Mode::kSafe:  // left only by command
       break;
@@ -213,7 +231,9 @@ CmdResult ModeMachine::mode_request(Mode target, const ModeConditions& c, std::u
   if (c.fatal_fault) {
     return CmdResult::kRejectedTransition;
   }
-  const bool operating = mode_ == Mode::kStabilize || mode_ == Mode::kSlew || mode_ == Mode::kCage;
+  // TUNE too: a mode request ends the run, as the operator takes the gimbal back.
+  const bool operating = mode_ == Mode::kStabilize || mode_ == Mode::kSlew ||
+                         mode_ == Mode::kCage || mode_ == Mode::kTune;
   switch (target) {
     case Mode::kAlign:
       if (mode_ == Mode::kSafe) {
@@ -235,16 +255,45 @@ CmdResult ModeMachine::mode_request(Mode target, const ModeConditions& c, std::u
       }
       return CmdResult::kRejectedTransition;
     case Mode::kCage:
-      if ((mode_ == Mode::kStabilize || mode_ == Mode::kSlew) && c.encoders_healthy) {
+      if ((mode_ == Mode::kStabilize || mode_ == Mode::kSlew || mode_ == Mode::kTune) &&
+          c.encoders_healthy) {
         enter(Mode::kCage, TransitionReason::kCommand, now_ns);
         return CmdResult::kAccepted;
       }
       return CmdResult::kRejectedTransition;
     case Mode::kBoot:  // not requestable (ModeReq 0 means no change)
     case Mode::kSafe:  // handled before
+    case Mode::kTune:  // by tune_command() only (ModeReq stops at 5)
       break;
   }
   return CmdResult::kRejectedTransition;
+}
+
+CmdResult ModeMachine::tune_command(bool start, const ModeConditions& c, std::uint64_t now_ns) {
+  if (!start) {
+    if (mode_ == Mode::kTune) {
+      enter(tune_base_, TransitionReason::kTuneStopped, now_ns);
+    }
+    return CmdResult::kAccepted;
+  }
+  const bool from_stabilize = mode_ == Mode::kStabilize && c.estimator_aligned;
+  const bool from_cage = mode_ == Mode::kCage && c.encoders_healthy;
+  if (c.fatal_fault || !(from_stabilize || from_cage)) {
+    return CmdResult::kRejectedTransition;
+  }
+  tune_base_ = mode_;
+  enter(Mode::kTune, TransitionReason::kTuneStart, now_ns);
+  return CmdResult::kAccepted;
+}
+
+void ModeMachine::tune_finished(bool aborted, std::uint64_t now_ns) {
+  if (mode_ != Mode::kTune) {
+    return;
+  }
+  if (aborted) {
+    ++tune_aborts_;
+  }
+  enter(tune_base_, aborted ? TransitionReason::kTuneAborted : TransitionReason::kTuneDone, now_ns);
 }
 
 CmdResult ModeMachine::command(const drivers::can::CmdMode& cmd, const ModeConditions& c,
@@ -320,6 +369,13 @@ ModeOutputs ModeMachine::outputs() const {
       break;
     case Mode::kCage:
       o.torque_enabled = true;
+      break;
+    case Mode::kTune:  // the base mode's loop, plus the excitation
+      o.torque_enabled = true;
+      o.bias_correction = tune_base_ == Mode::kStabilize;
+      o.hold_active = tune_base_ == Mode::kStabilize && hold_req_;
+      o.earth_fixed = tune_base_ == Mode::kStabilize && earth_fixed_req_;
+      o.tune_active = true;
       break;
     case Mode::kBoot:
     case Mode::kSafe:

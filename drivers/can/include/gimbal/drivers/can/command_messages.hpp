@@ -12,7 +12,8 @@ namespace gimbal::drivers::can {
 
 /// Modes as telemetry reports them (GMB_TlmStatus.Mode) and commands request them
 /// (GMB_CmdMode.ModeReq, where 0 means "no change").
-enum class Mode : std::uint8_t { kBoot = 0, kAlign, kStabilize, kSlew, kCage, kSafe };
+/// kTune is reported only: a tuning run is entered by its own command, with its parameters.
+enum class Mode : std::uint8_t { kBoot = 0, kAlign, kStabilize, kSlew, kCage, kSafe, kTune };
 enum class CmdResult : std::uint8_t {
   kNone = 0,
   kAccepted,

@@ -103,7 +103,7 @@ struct TlmStatus {
   static constexpr const char* kName = "GMB_TlmStatus";
   static constexpr std::uint32_t kPeriodMs = 20;
   static constexpr bool kHasTimeTag = false;
-  static constexpr std::array kSignals{spec::integer("Mode", 12, 4, 5.0),
+  static constexpr std::array kSignals{spec::integer("Mode", 12, 4, 6.0),
                                        spec::flag("FlagInsSilent", 16),
                                        spec::flag("FlagInsInvalid", 17),
                                        spec::flag("FlagDtgFault", 18),

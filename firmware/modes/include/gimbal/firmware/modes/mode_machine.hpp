@@ -26,7 +26,7 @@ namespace gimbal::fw {
 using drivers::can::CmdResult;
 using drivers::can::Mode;
 
-inline constexpr std::size_t kModeCount = 6;
+inline constexpr std::size_t kModeCount = 7;
 
 struct ModeConditions {
   bool drivers_ready = false;  ///< DTG running, encoders initialised
@@ -44,6 +44,7 @@ struct ModeOutputs {
   bool request_align = false;    ///< level, in ALIGN: initialise from the next healthy INS sample
   bool request_bias_reset = false;      ///< one-shot (see ModeMachine, "one-shots")
   bool request_driver_restart = false;  ///< one-shot, leaving SAFE
+  bool tune_active = false;             ///< TUNE: add the excitation to the torque
 };
 
 enum class TransitionReason : std::uint8_t {
@@ -58,6 +59,10 @@ enum class TransitionReason : std::uint8_t {
   kSlewCommandTimeout,       ///< SLEW -> STABILIZE: no command frame for slew_command_timeout_ns
   kBootTimeout,              ///< BOOT -> SAFE: drivers not ready within boot_timeout_ns
   kSafeExitCommand,          ///< SAFE -> BOOT by ModeReq = Align, drivers restarted
+  kTuneStart,                ///< STABILIZE/CAGE -> TUNE by a tuning command
+  kTuneDone,                 ///< TUNE -> the mode it came from: the excitation ended
+  kTuneStopped,              ///< TUNE -> the mode it came from: a stop command
+  kTuneAborted,              ///< TUNE -> the mode it came from: a hard limit was reached
 };
 
 /// Joint limits for the cage position and command limits. Angles in rad, rates in rad/s.
@@ -105,6 +110,18 @@ class ModeMachine {
   /// Stores the cage position (used in CAGE, at once if in CAGE). Legal in every mode;
   /// kRejectedRange outside the config's joint limits or non-finite (the old one is kept).
   [[nodiscard]] CmdResult cage_command(const drivers::can::CmdCage& cmd);
+  /// A tuning run (docs/firmware/modes.md, "TUNE"). start: from STABILIZE (aligned) or CAGE
+  /// (encoders healthy) to TUNE, which keeps that mode's loop and adds the excitation
+  /// (kRejectedTransition elsewhere, and while a run is going); !start: back to the mode it
+  /// came from (kAccepted, and nothing to do, outside TUNE). The caller checks the run's
+  /// parameters before it asks.
+  [[nodiscard]] CmdResult tune_command(bool start, const ModeConditions& c, std::uint64_t now_ns);
+  /// The run ended: its excitation is over (aborted false) or a hard limit was reached (true,
+  /// counted in tune_aborts()). Back to the mode it came from; nothing outside TUNE.
+  void tune_finished(bool aborted, std::uint64_t now_ns);
+  /// In TUNE, the mode whose loop runs under the excitation (STABILIZE or CAGE).
+  [[nodiscard]] Mode tune_base_mode() const { return tune_base_; }
+  [[nodiscard]] std::uint32_t tune_aborts() const { return tune_aborts_; }
 
   [[nodiscard]] Mode mode() const { return mode_; }
   /// The levels for the current mode and requests; the one-shots as published by step().
@@ -147,6 +164,8 @@ class ModeMachine {
   double slew_r_rad_s_ = 0.0;
   double cage_psi_m_rad_ = 0.0;
   double cage_theta_m_rad_ = 0.0;
+  Mode tune_base_ = Mode::kStabilize;
+  std::uint32_t tune_aborts_ = 0;
   bool boot_armed_ = true;   ///< drivers_ready seen false since the restart request
   bool align_armed_ = true;  ///< estimator_aligned seen false since entering ALIGN
   bool ins_seen_in_align_ = false;
