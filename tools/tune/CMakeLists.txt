@@ -1,0 +1,18 @@
+# tools/tune: the identification math behind a future `gimbal-tune identify`: Welch-averaged
+# frequency responses from a tuning run's torque and gyro rate (open loop, or closed loop with
+# an excitation added at the plant input), a parametric fit of one axis's plant (inertia,
+# friction, delay, resonances) and the margins of an open loop. Host-only.
+find_package(fmt REQUIRED)
+add_library(gimbal_tune
+  src/welch.cpp
+  src/frequency_response.cpp
+  src/plant_model.cpp
+  src/rigid_estimate.cpp
+  src/resonance_peaks.cpp
+  src/levenberg_marquardt.cpp
+  src/plant_fit.cpp
+  src/margins.cpp
+)
+add_library(gimbal::tune ALIAS gimbal_tune)
+target_include_directories(gimbal_tune PUBLIC include PRIVATE src)
+target_link_libraries(gimbal_tune PRIVATE Eigen3::Eigen fmt::fmt gimbal::warnings)
