@@ -29,3 +29,6 @@ target_link_libraries(bench_firmware PRIVATE gimbal::lockstep gimbal::fw_app ben
 add_executable(bench_replay replay_bench.cpp)
 target_link_libraries(bench_replay PRIVATE gimbal::replay gimbal::lockstep gimbal::capture_recorder
   gimbal::fw_config benchmark::benchmark gimbal::warnings)
+# tools/tune: identification and fit of a 60-s tuning record (under 1 s)
+add_executable(bench_tune tune_bench.cpp)
+target_link_libraries(bench_tune PRIVATE gimbal::tune Eigen3::Eigen benchmark::benchmark gimbal::warnings)
