@@ -26,8 +26,7 @@ double prototype_gain(const NotchConfig& c, double f, double fs) {
   const double t0 = std::tan(std::numbers::pi * c.center_hz / fs);
   const double warp = std::tan(std::numbers::pi * f / fs) / t0;  // w / w0
   // The damping ratio that makes the discrete band bandwidth_hz wide (notch_filter.hpp).
-  const double zp =
-      std::tan(std::numbers::pi * c.bandwidth_hz / fs) * (1.0 + t0 * t0) / (2.0 * t0);
+  const double zp = std::tan(std::numbers::pi * c.bandwidth_hz / fs) * (1.0 + t0 * t0) / (2.0 * t0);
   const double zz = zp * std::pow(10.0, -c.depth_db / 20.0);
   const double re = 1.0 - warp * warp;
   return std::hypot(re, 2.0 * zz * warp) / std::hypot(re, 2.0 * zp * warp);
