@@ -747,5 +747,82 @@ TEST(FirmwareLatency, UncompensatedPitchBiasErrorRisesAndCompensatedComesBackWit
   EXPECT_GE(compensated, 0.9 * none);
 }
 
+// Tuning runs commanded over CAN as a host does: accepted in STABILIZE, where each runs its
+// excitation on the elevation torque for its duration and goes back to STABILIZE; refused while
+// a run is going and above the amplitude limit. (The modes that refuse a run are the mode
+// machine's tests, ModeTune.*.)
+TEST(FirmwareTune, ARunCommandedOverCanRunsItsSweepAndReturnsToStabilize) {
+  constexpr double kFirst = 0.5;      // aligned by then: a first run, 0.5 .. 4.5 s
+  constexpr double kBusy = 1.0;       // during it: refused
+  constexpr double kTooStrong = 8.0;  // 5 N m > the 2 N m limit: refused
+  constexpr double kStart = 9.0;
+  constexpr double kDuration = 4.0;
+  const sim::SimConfig c = paper(5, 16.0);
+  Host host(c.scenario.inner_rate_hz);
+  const can::CmdTune sweep{.axis = 1,
+                           .kind = 0,
+                           .start = true,
+                           .amplitude_N_m = 0.3,
+                           .f_start_hz = 2.0,
+                           .f_end_hz = 100.0,
+                           .duration_s = kDuration};
+  can::CmdResult first = can::CmdResult::kNone;
+  can::CmdResult busy = can::CmdResult::kNone;
+  bool first_ended = false;
+  can::CmdResult too_strong = can::CmdResult::kNone;
+  bool in_tune_throughout = true;
+  bool back_in_stabilize = false;
+  double tau_e_min = 1e9;
+  double tau_e_max = -1e9;
+  auto hook = [&](double t, const fw::Firmware& f, SimBoard& b) {
+    const auto near = [t](double at) { return std::abs(t - at) < 1e-7; };
+    if (near(kFirst) || near(kBusy)) {
+      host.send(b, sweep);
+    }
+    if (near(kFirst + 0.005)) {
+      first = f.last_command_result();
+    }
+    if (near(kBusy + 0.005)) {
+      busy = f.last_command_result();
+    }
+    if (near(kFirst + kDuration + 0.05)) {
+      first_ended = f.mode() == fw::Mode::kStabilize;
+    }
+    if (near(kTooStrong)) {
+      can::CmdTune strong = sweep;
+      strong.amplitude_N_m = 5.0;
+      host.send(b, strong);
+    }
+    if (near(kTooStrong + 0.005)) {
+      too_strong = f.last_command_result();
+      EXPECT_EQ(f.mode(), fw::Mode::kStabilize);
+    }
+    if (near(kStart)) {
+      host.send(b, sweep);
+    }
+    if (t > kStart + 0.01 && t < kStart + kDuration - 0.01) {
+      in_tune_throughout = in_tune_throughout && f.mode() == fw::Mode::kTune;
+      tau_e_min = std::min(tau_e_min, b.torque().applied().tau_e_N_m);
+      tau_e_max = std::max(tau_e_max, b.torque().applied().tau_e_N_m);
+    }
+    if (near(kStart + kDuration + 0.05)) {
+      back_in_stabilize = f.mode() == fw::Mode::kStabilize;
+    }
+  };
+  auto r = run_closed_loop_through_firmware(c, {}, {}, hook);
+  ASSERT_TRUE(r.has_value()) << r.error();
+  EXPECT_EQ(first, can::CmdResult::kAccepted);
+  EXPECT_EQ(busy, can::CmdResult::kRejectedTransition);
+  EXPECT_TRUE(first_ended);
+  EXPECT_EQ(too_strong, can::CmdResult::kRejectedRange);
+  EXPECT_TRUE(in_tune_throughout);
+  EXPECT_TRUE(back_in_stabilize);
+  EXPECT_EQ(r->counters.tune_runs, 2U);
+  EXPECT_EQ(r->counters.tune_aborts, 0U);
+  // The sweep's +-0.3 N m on top of the loop's torque (the loop fights back at low frequency).
+  EXPECT_GT(tau_e_max - tau_e_min, 0.5);
+  EXPECT_EQ(host.send_failures, 0);
+}
+
 }  // namespace
 }  // namespace gimbal::sim::lockstep

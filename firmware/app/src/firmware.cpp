@@ -49,9 +49,10 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   const std::uint64_t now_ns = dev_.clock.now_ns();
 
   receiver_ = can::GimbalReceiver(config_.can_rx);
-  // Hardware filters: the INS frames (0x100-0x103) and the commands (0x120-0x121).
+  // Hardware filters: the INS frames (0x100-0x103) and the commands (0x120-0x122; 0x123,
+  // which the mask also lets through, is no message and is counted as unknown).
   const std::array<hal::CanFilter, 2> filters = {hal::CanFilter{0x100, 0x7FC, false},
-                                                 hal::CanFilter{0x120, 0x7FE, false}};
+                                                 hal::CanFilter{0x120, 0x7FC, false}};
   if (!dev_.can.set_filters(filters)) {
     return std::unexpected(StartError::kCanFilters);
   }
@@ -86,6 +87,9 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   }
   ins_.reset(config_.health.ins_timeout_ns);
   modes_.reset(now_ns);
+  if (!tune_.configure(config_.tune, static_cast<double>(config_.rates.inner_hz))) {
+    return std::unexpected(StartError::kBadConfig);  // validate() checked the limits
+  }
 
   SchedulerConfig sc;
   sc.base_period_ns = inner_period_ns_;
@@ -183,8 +187,9 @@ void Firmware::handle_commands(std::uint64_t now_ns) {
   // Frames the CAN checks refused (CRC, counter, range): answered, never acted on.
   const can::RxCounters& cm = receiver_.counters_of<can::CmdMode>();
   const can::RxCounters& cc = receiver_.counters_of<can::CmdCage>();
-  const std::uint32_t range = cm.out_of_range + cc.out_of_range;
-  const std::uint32_t rejected = cm.rejected() + cc.rejected();
+  const can::RxCounters& ct = receiver_.counters_of<can::CmdTune>();
+  const std::uint32_t range = cm.out_of_range + cc.out_of_range + ct.out_of_range;
+  const std::uint32_t rejected = cm.rejected() + cc.rejected() + ct.rejected();
   if (rejected != cmd_can_rejects_seen_) {
     counters_.commands_rejected += rejected - cmd_can_rejects_seen_;
     last_cmd_result_ = range != cmd_can_range_seen_ ? can::CmdResult::kRejectedRange
@@ -203,6 +208,13 @@ void Firmware::handle_commands(std::uint64_t now_ns) {
     (last_cmd_result_ == can::CmdResult::kAccepted ? counters_.commands_accepted
                                                    : counters_.commands_rejected) += 1;
   }
+  const auto& tune_cmd = receiver_.latest<can::CmdTune>();
+  if (tune_cmd.updates != cmd_tune_updates_) {
+    cmd_tune_updates_ = tune_cmd.updates;
+    last_cmd_result_ = tune_command(tune_cmd.value, now_ns);
+    (last_cmd_result_ == can::CmdResult::kAccepted ? counters_.commands_accepted
+                                                   : counters_.commands_rejected) += 1;
+  }
   const auto& cage_cmd = receiver_.latest<can::CmdCage>();
   if (cage_cmd.updates != cmd_cage_updates_) {
     cmd_cage_updates_ = cage_cmd.updates;
@@ -210,6 +222,37 @@ void Firmware::handle_commands(std::uint64_t now_ns) {
     (last_cmd_result_ == can::CmdResult::kAccepted ? counters_.commands_accepted
                                                    : counters_.commands_rejected) += 1;
   }
+}
+
+can::CmdResult Firmware::tune_command(const can::CmdTune& cmd, std::uint64_t now_ns) {
+  if (!cmd.start) {
+    tune_.stop();
+    return modes_.tune_command(false, mode_conditions(), now_ns);
+  }
+  const ModeConditions c = mode_conditions();
+  // The mode first: a run is refused in the wrong mode whatever its values.
+  if (modes_.mode() == Mode::kTune ||
+      !(modes_.mode() == Mode::kStabilize || modes_.mode() == Mode::kCage) || c.fatal_fault) {
+    return can::CmdResult::kRejectedTransition;
+  }
+  const TuneRequest r{.axis = cmd.axis == 0 ? TuneAxis::kAzimuth : TuneAxis::kElevation,
+                      .kind = static_cast<ctl::ExcitationKind>(cmd.kind),
+                      .amplitude_N_m = cmd.amplitude_N_m,
+                      .f_start_hz = cmd.f_start_hz,
+                      .f_end_hz = cmd.f_end_hz,
+                      .duration_s = cmd.duration_s};
+  const double angle =
+      r.axis == TuneAxis::kAzimuth ? inner_.encoders.psi_m_rad : inner_.encoders.theta_m_rad;
+  if (tune_.start(r, angle) != TuneRefusal::kNone) {
+    return can::CmdResult::kRejectedRange;
+  }
+  const can::CmdResult m = modes_.tune_command(true, c, now_ns);
+  if (m != can::CmdResult::kAccepted) {
+    tune_.stop();
+    return m;
+  }
+  ++counters_.tune_runs;
+  return m;
 }
 
 void Firmware::read_dtg(const TickInfo& tick) {
@@ -315,13 +358,35 @@ void Firmware::run_loop(std::uint64_t now_ns, std::uint64_t periods) {
   if (o.torque.status != ctl::StabilizerStatus::kOk) {
     ++counters_.stabilizer_bad_input;  // zero torque, integrators held
   }
+  hal::TorqueCommand cmd{o.torque.tau_a_N_m, o.torque.tau_e_N_m};
+  apply_tuning(out, now_ns, cmd);
   if (!dev_.torque.enabled() && !dev_.torque.enable(true)) {
     ++counters_.torque_failures;
   }
-  if (!dev_.torque.command({o.torque.tau_a_N_m, o.torque.tau_e_N_m})) {
+  if (!dev_.torque.command(cmd)) {
     ++counters_.torque_failures;  // a failed write disables the amplifiers; re-armed next tick
   }
   inner_.torque = dev_.torque.commanded();
+}
+
+void Firmware::apply_tuning(const ModeOutputs& out, std::uint64_t now_ns, hal::TorqueCommand& cmd) {
+  if (!out.tune_active) {
+    tune_.stop();  // TUNE left by a fault or a mode request: the run ends with it
+    return;
+  }
+  const bool az = tune_.request().axis == TuneAxis::kAzimuth;
+  double& tau = az ? cmd.tau_a_N_m : cmd.tau_e_N_m;
+  const TuneTick t =
+      tune_.step(tau, az ? inner_.joint_rates.psi_m_rad_s : inner_.joint_rates.theta_m_rad_s,
+                 az ? inner_.encoders.psi_m_rad : inner_.encoders.theta_m_rad);
+  const double limit = az ? config_.controller.tau_max_a_N_m : config_.controller.tau_max_e_N_m;
+  tau = std::clamp(tau + t.excitation_N_m, -limit, limit);
+  if (t.abort != TuneAbort::kNone) {
+    ++counters_.tune_aborts;
+    modes_.tune_finished(true, now_ns);
+  } else if (t.done || !tune_.active()) {
+    modes_.tune_finished(false, now_ns);
+  }
 }
 
 ModeConditions Firmware::mode_conditions() const {

@@ -89,6 +89,9 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
       return problem("encoders", "encoder settings out of range (docs/drivers/encoder.md)");
     }
   }
+  if (!valid(config.tune)) {
+    return problem("tune", "a tuning limit is not finite and > 0 (taper: >= 0)");
+  }
   if (config.can_rx.max_delta_counter < 1 || config.can_rx.max_delta_counter > 14) {
     return problem("can_rx.max_delta_counter", "must be in 1..14");
   }

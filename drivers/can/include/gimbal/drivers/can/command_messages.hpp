@@ -55,4 +55,33 @@ struct CmdCage {
   auto fields() { return std::tie(az_rad, el_rad); }
 };
 
+/// A tuning run (docs/tuning.md), sent once: TuneStart 1 starts one on TuneAxis with the
+/// excitation TuneKind (0 sweep, 1 multisine, 2 PRBS) of TuneAmplitude over TuneFStart ..
+/// TuneFEnd for TuneDuration; TuneStart 0 stops a run. The firmware checks the values against
+/// its limits ([firmware.tune]) and the mode (STABILIZE or CAGE).
+struct CmdTune {
+  static constexpr std::uint16_t kId = 0x122;
+  static constexpr const char* kName = "GMB_CmdTune";
+  static constexpr std::uint32_t kPeriodMs = 0;  ///< event: sent when the host asks
+  static constexpr bool kHasTimeTag = false;
+  static constexpr std::array kSignals{
+      spec::integer("TuneAxis", 12, 1, 1.0),
+      spec::integer("TuneKind", 13, 2, 2.0),
+      spec::flag("TuneStart", 15),
+      spec::scaled("TuneAmplitude", 16, 16, false, 0.0005, 0.0, 32.7675, 1.0),
+      spec::scaled("TuneFStart", 32, 12, false, 0.05, 0.0, 204.75, 1.0),
+      spec::scaled("TuneFEnd", 44, 10, false, 1.0, 0.0, 1023.0, 1.0),
+      spec::scaled("TuneDuration", 54, 10, false, 1.0, 0.0, 1023.0, 1.0)};
+  std::uint32_t axis = 1;  ///< 0 azimuth, 1 elevation
+  std::uint32_t kind = 0;  ///< 0 sweep, 1 multisine, 2 PRBS
+  bool start = false;
+  double amplitude_N_m = 0.0;
+  double f_start_hz = 0.0;
+  double f_end_hz = 0.0;
+  double duration_s = 0.0;
+  auto fields() {
+    return std::tie(axis, kind, start, amplitude_N_m, f_start_hz, f_end_hz, duration_s);
+  }
+};
+
 }  // namespace gimbal::drivers::can

@@ -24,12 +24,12 @@ struct MessageList {
 
 /// What the gimbal receives, what the host (and a recorder) receives, and everything.
 using GimbalRxMessages =
-    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage>;
+    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune>;
 using HostRxMessages =
     MessageList<EstDtg, EstEncoders, EstTime, EstIns, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
                 TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
 using AllMessages =
-    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, EstDtg,
+    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune, EstDtg,
                 EstEncoders, EstTime, EstIns, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
                 TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
 

@@ -40,6 +40,7 @@
 #include "gimbal/firmware/modes/mode_machine.hpp"
 #include "gimbal/firmware/scheduler/scheduler.hpp"
 #include "gimbal/firmware/telemetry/telemetry_publisher.hpp"
+#include "gimbal/firmware/tune/tuning_run.hpp"
 #include "gimbal/hal/can_bus.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/hal/gpio_edges.hpp"
@@ -113,6 +114,8 @@ struct FirmwareCounters {
   std::uint64_t dtg_held_ticks = 0;      ///< DTG reads without a valid sample (rate held)
   std::uint64_t encoder_held_ticks = 0;  ///< encoder reads not valid (angles held)
   std::uint64_t stabilizer_bad_input = 0;
+  std::uint64_t tune_runs = 0;    ///< tuning runs started
+  std::uint64_t tune_aborts = 0;  ///< ended by a hard limit (TuningRun::last_abort() says which)
 };
 
 class Firmware {
@@ -141,6 +144,7 @@ class Firmware {
   [[nodiscard]] const HealthMonitor& health() const { return health_; }
   [[nodiscard]] const FusionEstimator& estimator() const { return estimator_.fusion(); }
   [[nodiscard]] const Guidance& guidance() const { return loop_.guidance(); }
+  [[nodiscard]] const TuningRun& tuning() const { return tune_; }
   [[nodiscard]] const InnerState& inner() const { return inner_; }
   [[nodiscard]] const FirmwareCounters& counters() const { return counters_; }
   [[nodiscard]] const drivers::can::GimbalReceiver& receiver() const { return receiver_; }
@@ -174,6 +178,11 @@ class Firmware {
 
   void read_can();
   void handle_commands(std::uint64_t now_ns);
+  [[nodiscard]] drivers::can::CmdResult tune_command(const drivers::can::CmdTune& cmd,
+                                                     std::uint64_t now_ns);
+  /// TUNE: the run's excitation added to its axis's torque (clamped to the amplifier's limit),
+  /// its limits watched, its end passed to the mode machine; outside TUNE: the run stopped.
+  void apply_tuning(const ModeOutputs& out, std::uint64_t now_ns, hal::TorqueCommand& cmd);
   void read_dtg(const TickInfo& tick);
   void read_encoders(std::uint64_t now_ns);
   void run_loop(std::uint64_t now_ns, std::uint64_t periods);
@@ -199,6 +208,7 @@ class Firmware {
   EstimatorStep estimator_;
   TelemetryPublisher telemetry_;
   ModeMachine modes_;
+  TuningRun tune_;
   HealthMonitor health_;
   Scheduler scheduler_;
   MemberTask<&Firmware::inner_task> inner_runner_{*this};
@@ -222,6 +232,7 @@ class Firmware {
   // Commands.
   std::uint32_t cmd_mode_updates_ = 0;
   std::uint32_t cmd_cage_updates_ = 0;
+  std::uint32_t cmd_tune_updates_ = 0;
   std::uint32_t cmd_can_rejects_seen_ = 0;
   std::uint32_t cmd_can_range_seen_ = 0;
   drivers::can::CmdResult last_cmd_result_ = drivers::can::CmdResult::kNone;

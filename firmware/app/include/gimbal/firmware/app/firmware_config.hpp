@@ -18,6 +18,7 @@
 #include "gimbal/firmware/guidance/guidance.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
 #include "gimbal/firmware/scheduler/scheduler.hpp"
+#include "gimbal/firmware/tune/tuning_run.hpp"
 #include "gimbal/hal/result.hpp"
 
 namespace gimbal::fw {
@@ -46,6 +47,7 @@ struct FirmwareConfig {
   FusionConfig fusion;               ///< step_period_ns is set from rates.estimator_hz
   GuidanceConfig guidance;
   HealthConfig health;
+  TuneLimits tune;  ///< a tuning run's limits (TUNE, GMB_CmdTune)
 
   drivers::dtg::DtgDriverConfig dtg;  ///< its ODR must divide the inner rate
   drivers::encoder::EncoderDriverConfig encoders;
