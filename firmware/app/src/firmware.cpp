@@ -230,9 +230,9 @@ can::CmdResult Firmware::tune_command(const can::CmdTune& cmd, std::uint64_t now
     return modes_.tune_command(false, mode_conditions(), now_ns);
   }
   const ModeConditions c = mode_conditions();
-  // The mode first: a run is refused in the wrong mode whatever its values.
-  if (modes_.mode() == Mode::kTune ||
-      !(modes_.mode() == Mode::kStabilize || modes_.mode() == Mode::kCage) || c.fatal_fault) {
+  // The mode first (the mode machine's rule): a run is refused in the wrong mode whatever its
+  // values.
+  if (!modes_.tune_start_legal(c)) {
     return can::CmdResult::kRejectedTransition;
   }
   const TuneRequest r{.axis = cmd.axis == 0 ? TuneAxis::kAzimuth : TuneAxis::kElevation,

@@ -276,14 +276,18 @@ CmdResult ModeMachine::tune_command(bool start, const ModeConditions& c, std::ui
     }
     return CmdResult::kAccepted;
   }
-  const bool from_stabilize = mode_ == Mode::kStabilize && c.estimator_aligned;
-  const bool from_cage = mode_ == Mode::kCage && c.encoders_healthy;
-  if (c.fatal_fault || !(from_stabilize || from_cage)) {
+  if (!tune_start_legal(c)) {
     return CmdResult::kRejectedTransition;
   }
   tune_base_ = mode_;
   enter(Mode::kTune, TransitionReason::kTuneStart, now_ns);
   return CmdResult::kAccepted;
+}
+
+bool ModeMachine::tune_start_legal(const ModeConditions& c) const {
+  const bool from_stabilize = mode_ == Mode::kStabilize && c.estimator_aligned;
+  const bool from_cage = mode_ == Mode::kCage && c.encoders_healthy;
+  return !c.fatal_fault && (from_stabilize || from_cage);
 }
 
 void ModeMachine::tune_finished(bool aborted, std::uint64_t now_ns) {

@@ -7,7 +7,6 @@
 #include <numbers>
 #include <optional>
 #include <span>
-#include <type_traits>
 
 #include "gimbal/config/toml_reader.hpp"
 #include "gimbal/estimator/units.hpp"
@@ -26,19 +25,6 @@ constexpr std::array<config::Choice<fw::OverrunPolicy>, 2> kOverrunPolicies = {
     config::Choice<fw::OverrunPolicy>{"skip", fw::OverrunPolicy::kSkip},
     config::Choice<fw::OverrunPolicy>{"catch_up", fw::OverrunPolicy::kCatchUp}};
 
-/// A value in a unit of its own on top of the field's (ms for ns, deg for rad): read into x in
-/// the key's unit, then stored back.
-template <class Field, class Read>
-void in_key_unit(Field& field, double key_unit, Read&& read) {
-  double x = static_cast<double>(field) / key_unit;
-  read(x);
-  if constexpr (std::is_integral_v<Field>) {
-    field = static_cast<Field>(std::llround(x * key_unit));
-  } else {
-    field = x * key_unit;
-  }
-}
-
 void read_firmware(TomlReader& r, FirmwareSettings& f) {
   r.integer("telemetry_hz", f.telemetry_hz, 1, 10000);
   r.integer("health_hz", f.health_hz, 1, 10000);
@@ -51,8 +37,9 @@ void read_firmware(TomlReader& r, FirmwareSettings& f) {
   r.number_in("ins_max_age_ms", f.ins_max_age_ms, 1.0, closed(1.0, 1000.0));
   r.section("health", [&] {
     fw::HealthConfig& h = f.health;
-    in_key_unit(h.ins_timeout_ns, 1e6,
-                [&](double& ms) { r.number_in("ins_timeout_ms", ms, 1.0, closed(1.0, 10'000.0)); });
+    double ins_timeout_ms = static_cast<double>(h.ins_timeout_ns) * 1e-6;
+    r.number_in("ins_timeout_ms", ins_timeout_ms, 1.0, closed(1.0, 10'000.0));
+    h.ins_timeout_ns = static_cast<std::uint64_t>(std::llround(ins_timeout_ms * 1e6));
     r.integer("dtg_fatal_consecutive", h.dtg_fatal_consecutive, 1, 100'000);
     r.integer("encoder_fatal_consecutive", h.encoder_fatal_consecutive, 1, 100'000);
     r.number_in("encoder_fatal_uncertainty_deg", h.encoder_fatal_uncertainty_rad, kDeg,

@@ -116,6 +116,8 @@ class ModeMachine {
   /// came from (kAccepted, and nothing to do, outside TUNE). The caller checks the run's
   /// parameters before it asks.
   [[nodiscard]] CmdResult tune_command(bool start, const ModeConditions& c, std::uint64_t now_ns);
+  /// Whether tune_command(true, c, ...) would start a run now.
+  [[nodiscard]] bool tune_start_legal(const ModeConditions& c) const;
   /// The run ended: its excitation is over (aborted false) or a hard limit was reached (true,
   /// counted in tune_aborts()). Back to the mode it came from; nothing outside TUNE.
   void tune_finished(bool aborted, std::uint64_t now_ns);
