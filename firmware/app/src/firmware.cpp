@@ -5,6 +5,7 @@
 
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/drivers/can/can_port.hpp"
+#include "gimbal/drivers/can/tune_messages.hpp"
 
 namespace gimbal::fw {
 
@@ -15,6 +16,12 @@ namespace enc = drivers::encoder;
 namespace {
 
 using est::units::kSPerNs;
+
+// A run within its limits never saturates its sample frames (TuneLimits' ceilings).
+static_assert(kTuneAmplitudeCeiling_N_m <= can::spec::tune_excitation().max);
+static_assert(kTuneTorqueCeiling_N_m <= can::spec::tune_torque().max);
+static_assert(kTuneJointRateCeiling_rad_s <= can::spec::tune_joint_rate().max * can::kRadPerDeg);
+static_assert(kTuneJointRateCeiling_rad_s <= can::spec::tune_gyro_rate().max * can::kRadPerDeg);
 
 GuidanceMode guidance_mode(Mode m, Mode tune_base, bool hold) {
   if (m == Mode::kTune) {
@@ -381,6 +388,12 @@ void Firmware::apply_tuning(const ModeOutputs& out, std::uint64_t now_ns, hal::T
                  az ? inner_.encoders.psi_m_rad : inner_.encoders.theta_m_rad);
   const double limit = az ? config_.controller.tau_max_a_N_m : config_.controller.tau_max_e_N_m;
   tau = std::clamp(tau + t.excitation_N_m, -limit, limit);
+  telemetry_.publish_tune_sample(
+      dev_.can, az,
+      {.excitation_N_m = t.excitation_N_m,
+       .torque_N_m = tau,
+       .gyro_rate_rad_s = az ? held_r_rad_s_ : held_q_rad_s_,
+       .joint_rate_rad_s = az ? inner_.joint_rates.psi_m_rad_s : inner_.joint_rates.theta_m_rad_s});
   if (t.abort != TuneAbort::kNone) {
     ++counters_.tune_aborts;
     modes_.tune_finished(true, now_ns);

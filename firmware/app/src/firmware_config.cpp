@@ -90,7 +90,9 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
     }
   }
   if (!valid(config.tune)) {
-    return problem("tune", "a tuning limit is not finite and > 0 (taper: >= 0)");
+    return problem("tune",
+                   "a tuning limit is not finite and > 0 (taper: >= 0), or above its ceiling "
+                   "(amplitude 2 N m, torque 16 N m, joint rate 1.1 rad/s)");
   }
   if (config.can_rx.max_delta_counter < 1 || config.can_rx.max_delta_counter > 14) {
     return problem("can_rx.max_delta_counter", "must be in 1..14");

@@ -55,6 +55,19 @@ void TelemetryPublisher::publish_estimator_inputs(hal::CanBus& bus, const Estima
                         .ins_rx_latency_s = latency_s});
 }
 
+void TelemetryPublisher::publish_tune_sample(hal::CanBus& bus, bool azimuth,
+                                             const can::TuneSample& s) {
+  if (azimuth) {
+    can::TuneSampleAz m;
+    static_cast<can::TuneSample&>(m) = s;
+    send(bus, m);
+  } else {
+    can::TuneSampleEl m;
+    static_cast<can::TuneSample&>(m) = s;
+    send(bus, m);
+  }
+}
+
 void TelemetryPublisher::publish(hal::CanBus& bus, const TelemetrySnapshot& s) {
   const est::AttitudeBiasEkf& ekf = *s.ekf;
   const est::Vec3 euler = est::euler_from_C_n_b(ekf.C_n_m());

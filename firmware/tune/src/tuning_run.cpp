@@ -11,9 +11,11 @@ bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
 bool valid(const TuneLimits& l) {
-  return positive(l.max_amplitude_N_m) && positive(l.max_duration_s) &&
-         positive(l.max_torque_N_m) && positive(l.max_joint_rate_rad_s) &&
-         positive(l.max_excursion_rad) && std::isfinite(l.taper_s) && l.taper_s >= 0.0;
+  return positive(l.max_amplitude_N_m) && l.max_amplitude_N_m <= kTuneAmplitudeCeiling_N_m &&
+         positive(l.max_duration_s) && positive(l.max_torque_N_m) &&
+         l.max_torque_N_m <= kTuneTorqueCeiling_N_m && positive(l.max_joint_rate_rad_s) &&
+         l.max_joint_rate_rad_s <= kTuneJointRateCeiling_rad_s && positive(l.max_excursion_rad) &&
+         std::isfinite(l.taper_s) && l.taper_s >= 0.0;
 }
 
 const char* to_string(TuneRefusal r) {

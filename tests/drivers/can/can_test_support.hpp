@@ -16,7 +16,8 @@ M make_at(double frac) {
   M m{};
   for_each_signal(m, [&](const SignalSpec& s, auto& field) {
     using T = std::remove_cvref_t<decltype(field)>;
-    const double phys = s.min + frac * (s.max - s.min);
+    // The edge itself at frac 1 (min + (max - min) can round one ulp past max).
+    const double phys = frac >= 1.0 ? s.max : s.min + frac * (s.max - s.min);
     if constexpr (std::is_same_v<T, bool>) {
       field = frac >= 0.5;
     } else if constexpr (std::is_same_v<T, double>) {

@@ -121,5 +121,24 @@ TEST(TuningRun, BadLimitsAreRefusedAndTheOldOnesKept) {
   EXPECT_EQ(run.limits().max_torque_N_m, 10.0);
 }
 
+TEST(TuningRun, LimitsAboveWhatTheSampleFramesCarryAreRefused) {
+  TuningRun run = configured();
+  TuneLimits l;
+  l.max_amplitude_N_m = kTuneAmplitudeCeiling_N_m;
+  l.max_torque_N_m = kTuneTorqueCeiling_N_m;
+  l.max_joint_rate_rad_s = kTuneJointRateCeiling_rad_s;
+  EXPECT_TRUE(run.configure(l, 2000.0));
+  TuneLimits over = l;
+  over.max_amplitude_N_m = 2.01;
+  EXPECT_FALSE(run.configure(over, 2000.0));
+  over = l;
+  over.max_torque_N_m = 16.5;
+  EXPECT_FALSE(run.configure(over, 2000.0));
+  over = l;
+  over.max_joint_rate_rad_s = 1.2;
+  EXPECT_FALSE(run.configure(over, 2000.0));
+  EXPECT_EQ(run.limits().max_torque_N_m, kTuneTorqueCeiling_N_m);
+}
+
 }  // namespace
 }  // namespace gimbal::fw

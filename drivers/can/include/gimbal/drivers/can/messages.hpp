@@ -14,6 +14,7 @@
 #include "gimbal/drivers/can/estimator_messages.hpp"
 #include "gimbal/drivers/can/ins_messages.hpp"
 #include "gimbal/drivers/can/telemetry_messages.hpp"
+#include "gimbal/drivers/can/tune_messages.hpp"
 
 namespace gimbal::drivers::can {
 
@@ -25,12 +26,12 @@ struct MessageList {
 /// What the gimbal receives, what the host (and a recorder) receives, and everything.
 using GimbalRxMessages =
     MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune>;
-using HostRxMessages =
-    MessageList<EstDtg, EstEncoders, EstTime, EstIns, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
-                TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
-using AllMessages =
-    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune, EstDtg,
-                EstEncoders, EstTime, EstIns, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
-                TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
+using HostRxMessages = MessageList<EstDtg, EstEncoders, EstTime, EstIns, TuneSampleAz, TuneSampleEl,
+                                   TlmAttitude, TlmBias, TlmBiasStd, TlmJoints, TlmJointRates,
+                                   TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
+using AllMessages = MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage,
+                                CmdTune, EstDtg, EstEncoders, EstTime, EstIns, TuneSampleAz,
+                                TuneSampleEl, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
+                                TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
 
 }  // namespace gimbal::drivers::can

@@ -5,6 +5,7 @@
 //                              Faults, Timing, TimingMean (the telemetry task, 50 Hz)
 //   publish_estimator_inputs() GMB_EstDtg, EstEncoders, EstTime, EstIns: what one estimator
 //                              step took, so that `gimbal-replay estimator` can replay it
+//   publish_tune_sample()      GMB_TuneSampleAz or El: one inner tick of a tuning run
 //
 // Counters of the frames sent and refused are kept here. Portable: no heap, no clock.
 #pragma once
@@ -13,6 +14,7 @@
 
 #include "gimbal/control/joint_rate_filter.hpp"
 #include "gimbal/drivers/can/codec.hpp"
+#include "gimbal/drivers/can/tune_messages.hpp"
 #include "gimbal/estimator/ekf.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
@@ -64,6 +66,7 @@ class TelemetryPublisher {
  public:
   void publish(hal::CanBus& bus, const TelemetrySnapshot& s);
   void publish_estimator_inputs(hal::CanBus& bus, const EstimatorInputs& in);
+  void publish_tune_sample(hal::CanBus& bus, bool azimuth, const drivers::can::TuneSample& s);
   [[nodiscard]] const TelemetryCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = TelemetryCounters{}; }
 

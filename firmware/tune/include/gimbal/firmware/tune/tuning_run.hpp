@@ -28,7 +28,14 @@ struct TuneLimits {
   std::uint32_t multisine_period_samples = 4096;
 };
 
-/// False for a limit that is not finite and > 0 (taper: >= 0).
+/// The largest limits valid() takes: what the GMB_TuneSample frames carry with room to spare
+/// (drivers/can/tune_messages.hpp; firmware.cpp asserts it), so that a run's samples do not
+/// saturate on the bus.
+inline constexpr double kTuneAmplitudeCeiling_N_m = 2.0;
+inline constexpr double kTuneTorqueCeiling_N_m = 16.0;
+inline constexpr double kTuneJointRateCeiling_rad_s = 1.1;
+
+/// False for a limit that is not finite and > 0 (taper: >= 0), or above its ceiling.
 [[nodiscard]] bool valid(const TuneLimits& l);
 
 enum class TuneAxis : std::uint8_t { kAzimuth = 0, kElevation = 1 };
