@@ -89,6 +89,11 @@ TEST(HostConfig, RefusesBadKeysNamingTheKeyAndTheLine) {
       {"[scenario]\nestimator_rate_hz = 300\n", "scenario.estimator_rate_hz"},
       {"[fusion]\nhistory_steps = 65\n", "fusion.history_steps (line 2): must be in [1, 64]"},
       {"firmware = 3\n", "firmware (line 1): expected a table, got an integer"},
+      {"[firmware.tune]\nmax_amplitude_N_m = 2.5\n", "firmware.tune.max_amplitude_N_m"},
+      {"[firmware.tune]\nmax_torque_N_m = nan\n", "firmware.tune.max_torque_N_m"},
+      {"[firmware.tune]\nmax_joint_rate_deg_s = 70\n", "firmware.tune.max_joint_rate_deg_s"},
+      {"[firmware.tune]\nmultisine_period_samples = 1000\n",
+       "firmware.tune.multisine_period_samples: 1000 is not a power of two"},
   };
   for (const Bad& b : cases) {
     auto c = load_host_config_string(b.toml, "test.toml");
@@ -102,11 +107,15 @@ TEST(HostConfig, PrintedSectionsLoadBackTheSame) {
   c.firmware.telemetry_hz = 25;
   c.realtime.fifo_priority = 42;
   c.board.spi_device = "/dev/spidev1.1";
+  c.firmware.tune.max_torque_N_m = 4.5;
+  c.firmware.tune.max_excursion_rad = 0.05;
   auto back = load_host_config_string(host_sections_to_toml(c), "printed");
   ASSERT_TRUE(back.has_value()) << back.error();
   EXPECT_EQ(back->firmware.telemetry_hz, 25U);
   EXPECT_EQ(back->realtime.fifo_priority, 42);
   EXPECT_EQ(back->board.spi_device, "/dev/spidev1.1");
+  EXPECT_EQ(back->firmware.tune.max_torque_N_m, 4.5);
+  EXPECT_EQ(firmware_config_for_board(*back).tune.max_torque_N_m, 4.5);
   EXPECT_EQ(host_sections_to_toml(*back), host_sections_to_toml(c));
 }
 

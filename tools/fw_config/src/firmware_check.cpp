@@ -1,6 +1,7 @@
 #include "gimbal/fw_config/firmware_check.hpp"
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <fmt/format.h>
 #include <utility>
@@ -117,6 +118,11 @@ std::expected<void, std::string> check_firmware(const HostConfig& c, std::string
     }};
     return std::unexpected(fmt::format("{}: {}: refused by the health monitor", source,
                                        blame(f.health, kKeys, "firmware.health", health_ok)));
+  }
+  if (!std::has_single_bit(f.tune.multisine_period_samples)) {
+    return std::unexpected(
+        fmt::format("{}: firmware.tune.multisine_period_samples: {} is not a power of two", source,
+                    f.tune.multisine_period_samples));
   }
   return {};
 }

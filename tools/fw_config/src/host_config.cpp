@@ -57,6 +57,19 @@ void read_firmware(TomlReader& r, FirmwareSettings& f) {
     r.number_in("hold_gain_1_s", g.hold_gain_1_s, 1.0, closed(1e-4, 10.0));
     r.number_in("hold_max_rate_deg_s", g.hold_max_rate_rad_s, kDeg, closed(1e-4, 10.0));
   });
+  r.section("tune", [&] {
+    fw::TuneLimits& t = f.tune;
+    // The ceilings are what the GMB_TuneSample frames carry (fw::kTune*Ceiling*).
+    r.number_in("max_amplitude_N_m", t.max_amplitude_N_m, 1.0,
+                closed(1e-3, fw::kTuneAmplitudeCeiling_N_m));
+    r.number_in("max_duration_s", t.max_duration_s, 1.0, closed(0.1, 1023.0));
+    r.number_in("max_torque_N_m", t.max_torque_N_m, 1.0, closed(1e-2, fw::kTuneTorqueCeiling_N_m));
+    r.number_in("max_joint_rate_deg_s", t.max_joint_rate_rad_s, kDeg,
+                closed(1e-2, fw::kTuneJointRateCeiling_rad_s / kDeg));
+    r.number_in("max_excursion_deg", t.max_excursion_rad, kDeg, closed(1e-2, 90.0));
+    r.number_in("taper_s", t.taper_s, 1.0, closed(0.0, 60.0));
+    r.integer("multisine_period_samples", t.multisine_period_samples, 64, 65536);
+  });
 }
 
 void read_realtime(TomlReader& s, platform::linux_os::RealtimeConfig& r) {
@@ -174,6 +187,7 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
   const double latitude = f.guidance.latitude_rad;
   f.guidance = s.guidance;
   f.guidance.latitude_rad = latitude;
+  f.tune = s.tune;
   fw::apply_derived(f);
 }
 
@@ -237,6 +251,14 @@ std::string host_sections_to_toml(const HostConfig& c) {
                    f.guidance.cage_max_rate_rad_s / kDeg);
   s += fmt::format("hold_gain_1_s = {}\nhold_max_rate_deg_s = {}\n", f.guidance.hold_gain_1_s,
                    f.guidance.hold_max_rate_rad_s / kDeg);
+  const fw::TuneLimits& t = f.tune;
+  s += "\n[firmware.tune]\n";
+  s += fmt::format("max_amplitude_N_m = {}\nmax_duration_s = {}\nmax_torque_N_m = {}\n",
+                   t.max_amplitude_N_m, t.max_duration_s, t.max_torque_N_m);
+  s += fmt::format("max_joint_rate_deg_s = {}\nmax_excursion_deg = {}\n",
+                   t.max_joint_rate_rad_s / kDeg, t.max_excursion_rad / kDeg);
+  s += fmt::format("taper_s = {}\nmultisine_period_samples = {}\n", t.taper_s,
+                   t.multisine_period_samples);
   const platform::linux_os::RealtimeConfig& r = c.realtime;
   s += "\n[realtime]\n";
   s += fmt::format("priority = {}\nlock_memory = {}\nprefault_stack_kib = {}\n", r.fifo_priority,

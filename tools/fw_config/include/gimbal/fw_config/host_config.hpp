@@ -47,6 +47,7 @@ struct FirmwareSettings {
   double ins_max_age_ms = 50.0;
   fw::HealthConfig health{};
   fw::GuidanceConfig guidance{};
+  fw::TuneLimits tune{};  ///< [firmware.tune]: a tuning run's limits (docs/tuning.md)
 };
 
 /// --platform linux devices (the reference board's map by default; docs/board.md).
