@@ -139,9 +139,11 @@ int run(int argc, char** argv) {
       bias_mode = "on";
     }
     config.scenario.bias_estimation = bias_mode == "on";
-    return gimbal::companion::record_lockstep(
-        config,
-        {.path = o.record_path, .iface = o.record_iface, .out_dir = out_dir, .quiet = quiet});
+    return gimbal::companion::record_lockstep(config, {.path = o.record_path,
+                                                       .iface = o.record_iface,
+                                                       .out_dir = out_dir,
+                                                       .quiet = quiet,
+                                                       .tune = o.tune});
   }
 
   std::error_code ec;

@@ -10,6 +10,7 @@
 #include "gimbal/capture/recorder.hpp"
 #include "gimbal/closed_loop/report.hpp"
 #include "gimbal/closed_loop/verdict.hpp"
+#include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 
@@ -52,10 +53,33 @@ int record_lockstep(const sim::SimConfig& config, const RecordOptions& options) 
   };
   sim::closed_loop::RunOptions run_options;
   run_options.record_series = !options.out_dir.empty();
-  auto run = sim::lockstep::run_closed_loop_through_firmware(config, run_options, {}, {}, rec);
+  drivers::can::HostTransmitter host_tx;
+  bool tune_sent = false;
+  bool tune_send_failed = false;
+  sim::lockstep::TickHook hook;
+  if (options.tune) {
+    hook = [&](double t, const fw::Firmware& /*firmware*/, sim::lockstep::SimBoard& board) {
+      if (!tune_sent && t >= options.tune->at_s) {
+        tune_sent = true;
+        tune_send_failed = !board.host_can().send(
+            drivers::can::to_hal(host_tx.encode_next(options.tune->command)));
+      }
+    };
+  }
+  auto run = sim::lockstep::run_closed_loop_through_firmware(config, run_options, {}, hook, rec);
   recorder.stop();
   if (!run) {
     std::cerr << "gimbal-sim: through the firmware: " << run.error() << "\n";
+    return 1;
+  }
+  if (options.tune && (!tune_sent || tune_send_failed)) {
+    std::cerr << "gimbal-sim: the GMB_CmdTune of --tune-at " << options.tune->at_s
+              << (tune_sent ? " s could not be sent\n" : " s is after the run's end\n");
+    return 1;
+  }
+  if (options.tune && run->counters.tune_runs == 0) {
+    std::cerr << "gimbal-sim: the firmware did not start the tuning run of --tune-at (it "
+                 "starts from STABILIZE or CAGE, within [firmware.tune]; docs/tuning.md)\n";
     return 1;
   }
   const capture::RecorderStats st = recorder.stats();

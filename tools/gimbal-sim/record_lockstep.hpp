@@ -6,17 +6,27 @@
 // made this way (tests/data/README.md). Host-only.
 #pragma once
 
+#include <optional>
 #include <string>
 
+#include "gimbal/drivers/can/command_messages.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::companion {
+
+/// A tuning run commanded as a host would (GMB_CmdTune on the host's side of the bus) at a
+/// scenario time: `--tune-at` (docs/tuning.md, "In simulation").
+struct TuneCommandAt {
+  double at_s = 0.0;
+  drivers::can::CmdTune command{};
+};
 
 struct RecordOptions {
   std::string path;
   std::string iface = "can0";
   std::string out_dir;  ///< summary.json and the series CSV ("" = none)
   bool quiet = false;
+  std::optional<TuneCommandAt> tune;
 };
 
 /// Returns the process exit status (0 done, 1 the run failed: an error, or its verdict, as

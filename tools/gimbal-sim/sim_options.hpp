@@ -19,6 +19,7 @@
 #include <variant>
 
 #include "can_companion.hpp"
+#include "record_lockstep.hpp"
 
 namespace gimbal::simcli {
 
@@ -36,6 +37,7 @@ struct SimOptions {
   companion::CompanionOptions can;  ///< can.interface empty: no --can
   std::string record_path;
   std::string record_iface = "can0";
+  std::optional<companion::TuneCommandAt> tune;  ///< --tune-at and its --tune-* values
 };
 
 /// The options, or the exit status to end with (0 after --help, 2 after a bad command line).

@@ -1,0 +1,177 @@
+#include "tune_capture.hpp"
+
+#include <algorithm>
+#include <array>
+#include <fmt/format.h>
+#include <fstream>
+#include <optional>
+
+#include "gimbal/capture/reader.hpp"
+#include "gimbal/drivers/can/codec.hpp"
+#include "gimbal/drivers/can/crc8.hpp"
+#include "gimbal/drivers/can/tune_messages.hpp"
+
+namespace gimbal::tunecli {
+
+namespace can = drivers::can;
+
+const char* to_string(TuneAxisName a) {
+  return a == TuneAxisName::kAzimuth ? "azimuth" : "elevation";
+}
+
+namespace {
+
+constexpr std::uint32_t kCounterModulo = 15;
+
+/// One axis's run being gathered.
+struct OpenRun {
+  TuneSeries series;
+  std::uint64_t last_us = 0;
+  std::uint8_t last_counter = 0;
+  std::uint64_t pending_lost = 0;  ///< bad frames since the last good one
+};
+
+void append(TuneSeries& s, const can::TuneSample& m) {
+  s.excitation_N_m.push_back(m.excitation_N_m);
+  s.torque_N_m.push_back(m.torque_N_m);
+  s.gyro_rate_rad_s.push_back(m.gyro_rate_rad_s);
+  s.joint_rate_rad_s.push_back(m.joint_rate_rad_s);
+}
+
+/// n samples between the last one of each series and m, on straight lines.
+void fill_between(TuneSeries& s, const can::TuneSample& m, std::uint64_t n) {
+  const double a[] = {s.excitation_N_m.back(), s.torque_N_m.back(), s.gyro_rate_rad_s.back(),
+                      s.joint_rate_rad_s.back()};
+  const double b[] = {m.excitation_N_m, m.torque_N_m, m.gyro_rate_rad_s, m.joint_rate_rad_s};
+  for (std::uint64_t k = 1; k <= n; ++k) {
+    const double w = static_cast<double>(k) / static_cast<double>(n + 1);
+    s.excitation_N_m.push_back(a[0] + w * (b[0] - a[0]));
+    s.torque_N_m.push_back(a[1] + w * (b[1] - a[1]));
+    s.gyro_rate_rad_s.push_back(a[2] + w * (b[2] - a[2]));
+    s.joint_rate_rad_s.push_back(a[3] + w * (b[3] - a[3]));
+  }
+  s.lost += n;
+}
+
+class Gatherer {
+ public:
+  explicit Gatherer(const TuneCaptureOptions& o) : options_(o) {}
+
+  void frame(TuneAxisName axis, std::uint64_t time_us, const can::Payload& p, bool good,
+             const can::TuneSample& m) {
+    std::optional<OpenRun>& open = open_[static_cast<std::size_t>(axis)];
+    const double gap_s = open ? static_cast<double>(time_us - open->last_us) * 1e-6 : 0.0;
+    if (open && gap_s > options_.max_gap_s) {
+      close(axis);
+    }
+    if (!good) {
+      if (open) {
+        ++open->series.bad_frames;
+        ++open->pending_lost;
+      }
+      return;
+    }
+    const std::uint8_t counter = can::e2e_p11_counter(p);
+    if (!open) {
+      open.emplace();
+      open->series.axis = axis;
+      open->series.start_s = static_cast<double>(time_us) * 1e-6;
+      append(open->series, m);
+    } else {
+      const std::uint32_t d = (counter + kCounterModulo - open->last_counter) % kCounterModulo;
+      if (d == 0) {
+        ++open->series.duplicates;
+        return;
+      }
+      // More lost in a row than the counter shows: the bad frames say how many at least.
+      std::uint64_t lost = d - 1U;
+      while (lost < open->pending_lost) {
+        lost += kCounterModulo;
+      }
+      if (lost > 0) {
+        fill_between(open->series, m, lost);
+      }
+      append(open->series, m);
+    }
+    open->last_us = time_us;
+    open->last_counter = counter;
+    open->pending_lost = 0;
+    open->series.end_s = static_cast<double>(time_us) * 1e-6;
+  }
+
+  void close(TuneAxisName axis) {
+    std::optional<OpenRun>& open = open_[static_cast<std::size_t>(axis)];
+    if (open && open->series.size() >= options_.min_samples) {
+      runs_.push_back(std::move(open->series));
+    }
+    open.reset();
+  }
+
+  std::vector<TuneSeries> finish() {
+    close(TuneAxisName::kAzimuth);
+    close(TuneAxisName::kElevation);
+    std::stable_sort(runs_.begin(), runs_.end(), [](const TuneSeries& a, const TuneSeries& b) {
+      return a.start_s < b.start_s;
+    });
+    return std::move(runs_);
+  }
+
+ private:
+  TuneCaptureOptions options_;
+  std::array<std::optional<OpenRun>, 2> open_{};
+  std::vector<TuneSeries> runs_;
+};
+
+}  // namespace
+
+std::expected<TuneCapture, std::string> read_tune_capture(std::istream& in,
+                                                          const TuneCaptureOptions& o) {
+  if (!(o.max_gap_s > 0.0) || o.min_samples < 2) {
+    return std::unexpected("tune capture: max_gap_s must be > 0 and min_samples >= 2");
+  }
+  capture::CaptureReader reader(in);
+  Gatherer g(o);
+  TuneCapture out;
+  while (auto line = reader.next_data_frame()) {
+    const capture::CaptureFrame& f = line->frame;
+    ++out.frames;
+    if (f.extended || f.fd || (f.id != can::TuneSampleAz::kId && f.id != can::TuneSampleEl::kId)) {
+      continue;
+    }
+    ++out.sample_frames;
+    const TuneAxisName axis =
+        f.id == can::TuneSampleAz::kId ? TuneAxisName::kAzimuth : TuneAxisName::kElevation;
+    can::Payload p{};
+    std::copy_n(f.data.begin(), p.size(), p.begin());
+    can::TuneSample m;
+    const bool good = f.dlc == can::kFrameDlc &&
+                      can::check_e2e_crc(static_cast<std::uint16_t>(f.id), p) &&
+                      can::unpack(p, m) == can::DecodeStatus::kOk;
+    g.frame(axis, f.time_us, p, good, m);
+  }
+  out.rejected_lines = reader.stats().rejected();
+  out.runs = g.finish();
+  if (out.runs.empty()) {
+    return std::unexpected(fmt::format(
+        "no tuning run in the capture: {} data frames, {} of them GMB_TuneSampleAz/El (0x190, "
+        "0x191), none in a run of {} samples or more. Record the bus while a run goes (start "
+        "one with GMB_CmdTune; docs/tuning.md)",
+        out.frames, out.sample_frames, o.min_samples));
+  }
+  return out;
+}
+
+std::expected<TuneCapture, std::string> read_tune_capture_file(const std::string& path,
+                                                               const TuneCaptureOptions& o) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::unexpected(fmt::format("{}: cannot be opened", path));
+  }
+  auto c = read_tune_capture(in, o);
+  if (!c) {
+    return std::unexpected(fmt::format("{}: {}", path, c.error()));
+  }
+  return c;
+}
+
+}  // namespace gimbal::tunecli

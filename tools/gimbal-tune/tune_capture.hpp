@@ -1,0 +1,57 @@
+// The tuning runs of a CAN capture (docs/tuning.md): the GMB_TuneSampleAz / El frames, one per
+// inner tick of a run, gathered into per-axis series for `gimbal-tune identify`.
+//
+// A run is a stretch of one axis's sample frames without a gap longer than max_gap_s in the
+// capture's time. Within it, the frames' E2E counters (0..14) order the samples: a duplicate
+// (the same counter again) is dropped; a jump of d > 1 is d - 1 lost samples, filled by linear
+// interpolation between their neighbours and counted (a Welch estimate needs a uniform
+// sampling). A frame whose CRC or range check fails is counted and treated as lost. A run
+// with more than max_lost_fraction of its samples lost is refused by identify, not here.
+//
+// Bad input is a value, never an exception: an unreadable file, a capture with no tuning
+// samples (the message says how many frames it held and how to record a run).
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace gimbal::tunecli {
+
+enum class TuneAxisName : std::uint8_t { kAzimuth, kElevation };
+[[nodiscard]] const char* to_string(TuneAxisName a);
+
+struct TuneSeries {
+  TuneAxisName axis = TuneAxisName::kElevation;
+  double start_s = 0.0;  ///< the first sample's capture time
+  double end_s = 0.0;    ///< the last one's
+  std::vector<double> excitation_N_m;
+  std::vector<double> torque_N_m;
+  std::vector<double> gyro_rate_rad_s;
+  std::vector<double> joint_rate_rad_s;
+  std::uint64_t lost = 0;        ///< samples filled by interpolation
+  std::uint64_t duplicates = 0;  ///< frames dropped as repeats
+  std::uint64_t bad_frames = 0;  ///< CRC or range failures (counted as lost)
+  [[nodiscard]] std::size_t size() const { return torque_N_m.size(); }
+};
+
+struct TuneCapture {
+  std::vector<TuneSeries> runs;  ///< in capture order
+  std::uint64_t frames = 0;      ///< data frames read
+  std::uint64_t sample_frames = 0;
+  std::uint64_t rejected_lines = 0;  ///< lines the capture reader rejected
+};
+
+struct TuneCaptureOptions {
+  double max_gap_s = 0.05;       ///< a longer silence on an axis ends its run
+  std::size_t min_samples = 64;  ///< shorter runs are dropped (counted in none)
+};
+
+[[nodiscard]] std::expected<TuneCapture, std::string> read_tune_capture(
+    std::istream& in, const TuneCaptureOptions& o = {});
+[[nodiscard]] std::expected<TuneCapture, std::string> read_tune_capture_file(
+    const std::string& path, const TuneCaptureOptions& o = {});
+
+}  // namespace gimbal::tunecli
