@@ -12,6 +12,8 @@ add_library(gimbal_tune
   src/levenberg_marquardt.cpp
   src/plant_fit.cpp
   src/margins.cpp
+  src/accuracy.cpp
+  src/accuracy_spec.cpp
 )
 add_library(gimbal::tune ALIAS gimbal_tune)
 target_include_directories(gimbal_tune PUBLIC include PRIVATE src)
