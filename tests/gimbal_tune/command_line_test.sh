@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# gimbal-tune identify as a process (README "gimbal-tune", docs/tuning.md): a run recorded with
+# gimbal-sim --tune-at is identified with its JSON and plots in an --out folder no shell sees;
+# every bad input exits 2 with its reason: a capture without tuning frames, a capture that is
+# not text, a missing file, bad numbers, a --tune-* option without --tune-at or --record.
+# Usage: command_line_test.sh <gimbal-tune> <gimbal-sim> [emulator and its arguments]
+set -uo pipefail
+tune=$1 sim=$2
+emu=()
+for a in "${@:3}"; do [[ -n $a ]] && emu+=("$a"); done
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+
+# expect STATUS WHAT PROGRAM ARGS...
+expect() {
+  local want=$1 what=$2 prog=$3
+  shift 3
+  "${emu[@]}" "$prog" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
+  local got=$?
+  if [[ $got != "$want" ]]; then
+    echo "FAIL: $(basename "$prog") $* exited $got, expected $want"
+    sed 's/^/  stderr: /' "$tmp/stderr" | head -5
+    fail=1
+  elif [[ -n $what ]] && ! cat "$tmp/stderr" "$tmp/stdout" | grep -qF -- "$what"; then
+    echo "FAIL: $(basename "$prog") $* exited $got without saying '$what'"
+    sed 's/^/  stderr: /' "$tmp/stderr" | head -5
+    fail=1
+  fi
+}
+
+printf '[scenario.motion]\npreset = "static"\n' >"$tmp/parked.toml"
+expect 0 "" "$sim" --config "$tmp/parked.toml" --record "$tmp/run.log" --duration 9 \
+  --bias-estimation on --quiet --tune-at 1 --tune-amplitude 0.5 --tune-f-start 2 \
+  --tune-f-end 300 --tune-duration 7
+out="$tmp/x'; touch $tmp/PWNED; echo '"
+expect 0 "elevation run, 7.0 s (14000 samples, 0 lost" "$tune" identify "$tmp/run.log" \
+  --segment 2048 --out "$out"
+[[ -f $out/identify.json ]] || { echo "FAIL: no identify.json in '$out'"; fail=1; }
+[[ ! -e $tmp/PWNED ]] || { echo "FAIL: the --out folder name ran as a shell command"; fail=1; }
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  [[ -f $out/bode_elevation_0.png && -f $out/coherence_elevation_0.png ]] ||
+    { echo "FAIL: no plots in '$out'"; fail=1; }
+fi
+
+# A capture of the same run without its tuning frames.
+grep -v ' 19[01]#' "$tmp/run.log" >"$tmp/no_tune.log"
+expect 2 "no tuning run in the capture" "$tune" identify "$tmp/no_tune.log" --no-plots --out "$tmp/o"
+head -c 4096 /dev/urandom >"$tmp/binary.log"
+expect 2 "no tuning run in the capture" "$tune" identify "$tmp/binary.log" --no-plots --out "$tmp/o"
+expect 2 "" "$tune" identify "$tmp/missing.log"
+expect 2 "" "$tune" identify "$tmp/run.log" --min-coherence nan
+expect 2 "" "$tune" identify "$tmp/run.log" --segment 0
+expect 2 "must be a power of two" "$tune" identify "$tmp/run.log" --segment 3000 --no-plots --out "$tmp/o"
+expect 2 "" "$tune"
+expect 2 "" "$sim" --tune-amplitude 0.5
+expect 2 "" "$sim" --tune-at 1 --duration 2
+expect 2 "" "$sim" --record "$tmp/r.log" --tune-at inf
+
+exit $fail
