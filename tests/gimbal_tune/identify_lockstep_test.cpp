@@ -113,5 +113,25 @@ TEST(IdentifyThroughFirmware, RecoversALighterAndAHeavierGimbal) {
   }
 }
 
+// The paper's loop shakes on this gimbal (tests/closed_loop/truth_plant_test.cpp), and so does
+// one at 30 Hz: the first run on a new gimbal is made at a bring-up bandwidth of 2 Hz
+// (docs/tuning.md), where the loop's gain at the mode's peak stays below 1.
+TEST(IdentifyThroughFirmware, FindsA150HzModeWithinThreePercentAtABringUpBandwidth) {
+  sim::SimConfig c = parked();
+  const double j_payload = true_elevation_inertia(c);
+  constexpr double kRotor = 0.02;
+  c.truth.drive.elevation = sim::plant::for_mode(150.0, 0.02, kRotor, j_payload);
+  c.controller.wn_hz = 2.0;
+  can::CmdTune sweep = elevation_sweep(0.2);
+  sweep.f_start_hz = 5.0;
+  const AxisIdentification id = identified(tuning_capture(c, sweep));
+  ASSERT_EQ(id.fit.resonances.size(), 1U);
+  EXPECT_NEAR(id.fit.resonances[0].frequency_hz / 150.0, 1.0, 0.03)
+      << id.fit.resonances[0].frequency_hz;
+  EXPECT_NEAR(id.fit.resonances[0].damping, 0.02, 0.01);
+  // Below the mode the rotor and the payload turn together: the rigid inertia is their sum.
+  EXPECT_NEAR(id.fit.inertia_kg_m2 / (j_payload + kRotor), 1.0, 0.05) << id.fit.inertia_kg_m2;
+}
+
 }  // namespace
 }  // namespace gimbal::tunecli
