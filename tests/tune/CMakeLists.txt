@@ -3,5 +3,5 @@
 gimbal_add_test(tune_tests
   SOURCES frequency_response_test.cpp closed_loop_test.cpp plant_fit_test.cpp
           two_mass_fit_test.cpp margins_test.cpp refusals_test.cpp
-          accuracy_test.cpp
-  LIBS gimbal::tune)
+          accuracy_test.cpp design_test.cpp
+  LIBS gimbal::tune gimbal::config)

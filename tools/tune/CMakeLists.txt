@@ -14,7 +14,13 @@ add_library(gimbal_tune
   src/margins.cpp
   src/accuracy.cpp
   src/accuracy_spec.cpp
+  src/design.cpp
+  src/design_loop.cpp
+  src/design_overlay.cpp
 )
 add_library(gimbal::tune ALIAS gimbal_tune)
 target_include_directories(gimbal_tune PUBLIC include PRIVATE src)
 target_link_libraries(gimbal_tune PRIVATE Eigen3::Eigen fmt::fmt gimbal::warnings)
+# The loop design (design.hpp) evaluates the stabilizer's own PI and notches and checks its
+# config overlay with the config's validator.
+target_link_libraries(gimbal_tune PUBLIC gimbal::control gimbal::config)
