@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/scenario/config.hpp"
@@ -117,6 +121,38 @@ TEST(HostConfig, PrintedSectionsLoadBackTheSame) {
   EXPECT_EQ(back->firmware.tune.max_torque_N_m, 4.5);
   EXPECT_EQ(firmware_config_for_board(*back).tune.max_torque_N_m, 4.5);
   EXPECT_EQ(host_sections_to_toml(*back), host_sections_to_toml(c));
+}
+
+/// A file under the test's temporary folder holding text.
+std::string config_file(const char* name, const char* text) {
+  const std::filesystem::path p = std::filesystem::path(testing::TempDir()) / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// `--config base.toml --config overlay.toml` (a gimbal-tune overlay): the later file's keys
+// replace the earlier one's, the rest stays; both readers; a bad later file names its key.
+TEST(HostConfig, LaterFilesOverlayEarlierOnes) {
+  const std::vector<std::string> files = {
+      config_file("base.toml", "[controller]\nwn_hz = 40.0\nxi = 0.7\n[firmware]\nhealth_hz = 5\n"),
+      config_file("overlay.toml", "[controller]\nwn_hz = 16.5\n")};
+  auto board = load_host_config_files(files);
+  ASSERT_TRUE(board.has_value()) << board.error();
+  EXPECT_EQ(board->gimbal.controller.wn_hz, 16.5);
+  EXPECT_EQ(board->gimbal.controller.xi, 0.7);
+  EXPECT_EQ(board->firmware.health_hz, 5U);
+  auto world = sim::load_config_files(files);
+  ASSERT_TRUE(world.has_value()) << world.error();
+  EXPECT_EQ(world->controller.wn_hz, 16.5);
+  EXPECT_EQ(world->controller.xi, 0.7);
+  EXPECT_EQ(load_host_config_files({})->gimbal.controller.wn_hz,
+            default_host_config().gimbal.controller.wn_hz);
+  const std::vector<std::string> bad = {files[0],
+                                        config_file("bad.toml", "[controller]\nxi = -1.0\n")};
+  auto refused = load_host_config_files(bad);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_NE(refused.error().find("controller.xi"), std::string::npos) << refused.error();
+  EXPECT_FALSE(sim::load_config_files(bad).has_value());
 }
 
 TEST(HostConfig, GimbalSimReadsTheSameFile) {

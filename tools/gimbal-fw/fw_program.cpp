@@ -255,9 +255,12 @@ int run_program(int argc, char** argv, Platform& p) {
   o.platform = p.name();
   CLI::App app{fmt::format("{}: the gimbal stabilization firmware as a Linux process ({} platform)",
                            p.program(), p.name())};
-  app.add_option("--config", o.config_path,
-                 "TOML config (the gimbal's sections, [firmware], [realtime], [board])")
-      ->check(CLI::ExistingFile);
+  app.add_option("--config", o.config_paths,
+                 "TOML config (the gimbal's sections, [firmware], [realtime], [board]); repeat "
+                 "it to overlay files in order (e.g. a gimbal-tune overlay)")
+      ->check(CLI::ExistingFile)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--platform", o.platform, "sim: simulated devices and plant; linux: the board")
       ->check(CLI::IsMember({"sim", "linux"}));
   app.add_option("--can", o.can,
@@ -318,8 +321,7 @@ int run_program(int argc, char** argv, Platform& p) {
   }
 
   std::expected<hostcfg::HostConfig, std::string> hc =
-      o.config_path.empty() ? hostcfg::default_host_config()
-                            : hostcfg::load_host_config_file(o.config_path);
+      hostcfg::load_host_config_files(o.config_paths);
   if (!hc) {
     std::fprintf(stderr, "gimbal-fw: %s\n", hc.error().c_str());
     return 2;

@@ -15,6 +15,7 @@
 #include <expected>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -28,7 +29,7 @@
 namespace gimbal::app {
 
 struct Options {
-  std::string config_path;
+  std::vector<std::string> config_paths;  ///< --config, in order: each overlays the last
   std::string platform;
   std::string can;
   double duration_s = 0.0;

@@ -181,9 +181,7 @@ class SimPlatform final : public Platform {
   /// The simulated world's sections of the same file (gimbal-sim's reader; it leaves the host
   /// sections to the host config's, as that one leaves these).
   [[nodiscard]] std::expected<void, std::string> load(const Options& o) override {
-    auto world = o.config_path.empty()
-                     ? std::expected<sim::SimConfig, std::string>(sim::default_config())
-                     : sim::load_config_file(o.config_path);
+    auto world = sim::load_config_files(o.config_paths);
     if (!world) {
       return std::unexpected(world.error());
     }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <iostream>
 #include <numeric>
@@ -90,16 +91,12 @@ int run(int argc, char** argv) {
     return *status;
   }
   gimbal::simcli::SimOptions& o = std::get<gimbal::simcli::SimOptions>(parsed);
-  const std::string& config_path = o.config_path;
   const std::string& out_dir = o.out_dir;
   const std::size_t runs = o.runs;
   const bool quiet = o.quiet;
   std::string bias_mode = o.bias_mode;
 
-  auto loaded =
-      config_path.empty()
-          ? std::expected<gimbal::sim::SimConfig, std::string>(gimbal::sim::default_config())
-          : gimbal::sim::load_config_file(config_path);
+  auto loaded = gimbal::sim::load_config_files(o.config_paths);
   if (!loaded) {
     std::cerr << "gimbal-sim: config refused:\n" << loaded.error() << "\n";
     return 2;
@@ -157,7 +154,9 @@ int run(int argc, char** argv) {
   std::iota(seeds.begin(), seeds.end(), config.scenario.seed);
 
   nlohmann::json summary;
-  summary["scenario"] = config_path.empty() ? "built-in paper scenario" : config_path;
+  summary["scenario"] = o.config_paths.empty()
+                            ? std::string("built-in paper scenario")
+                            : fmt::format("{}", fmt::join(o.config_paths, " + "));
   summary["duration_s"] = config.scenario.duration_s;
   summary["runs"] = runs;
   summary["first_seed"] = config.scenario.seed;

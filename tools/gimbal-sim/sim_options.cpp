@@ -44,8 +44,12 @@ std::variant<SimOptions, int> parse_sim_options(int argc, const char* const* arg
   o.threads = std::max(1U, std::thread::hardware_concurrency());
   double duration_s = 0.0;
   std::uint64_t seed = 0;
-  app.add_option("--config", o.config_path, "TOML config overlaid on the built-in paper scenario")
-      ->check(CLI::ExistingFile);
+  app.add_option("--config", o.config_paths,
+                 "TOML config overlaid on the built-in paper scenario (repeat it: each file "
+                 "overlays the ones before, e.g. a gimbal-tune overlay)")
+      ->check(CLI::ExistingFile)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   auto* duration =
       app.add_option("--duration", duration_s, "simulated time in seconds (overrides the config)")
           ->check(lx::finite_positive());

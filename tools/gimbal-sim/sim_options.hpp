@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "can_companion.hpp"
 #include "record_lockstep.hpp"
@@ -24,7 +25,7 @@
 namespace gimbal::simcli {
 
 struct SimOptions {
-  std::string config_path;
+  std::vector<std::string> config_paths;  ///< --config, in order: each overlays the last
   std::optional<double> duration_s;   ///< overrides scenario.duration_s
   std::optional<std::uint64_t> seed;  ///< overrides scenario.seed
   std::string bias_mode = "both";     ///< "on", "off" or "both"

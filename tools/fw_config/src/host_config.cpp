@@ -137,11 +137,17 @@ HostConfig default_host_config() {
 
 std::expected<HostConfig, std::string> load_host_config_string(std::string_view toml_text,
                                                                std::string_view source_name) {
+  return load_host_config_string(toml_text, source_name, default_host_config());
+}
+
+std::expected<HostConfig, std::string> load_host_config_string(std::string_view toml_text,
+                                                               std::string_view source_name,
+                                                               const HostConfig& base) {
   auto root = config::parse_document(toml_text, source_name);
   if (!root) {
     return std::unexpected(root.error());
   }
-  HostConfig c = default_host_config();
+  HostConfig c = base;
   TomlReader r(*root);
   config::read_gimbal(r, c.gimbal);
   r.section("firmware", [&] { read_firmware(r, c.firmware); });
@@ -171,6 +177,22 @@ std::expected<HostConfig, std::string> load_host_config_file(const std::filesyst
     return std::unexpected(text.error());
   }
   return load_host_config_string(*text, path.string());
+}
+
+std::expected<HostConfig, std::string> load_host_config_files(std::span<const std::string> paths) {
+  HostConfig c = default_host_config();
+  for (const std::string& path : paths) {
+    auto text = config::read_config_text(path);
+    if (!text) {
+      return std::unexpected(text.error());
+    }
+    auto next = load_host_config_string(*text, path, c);
+    if (!next) {
+      return std::unexpected(next.error());
+    }
+    c = std::move(*next);
+  }
+  return c;
 }
 
 void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {

@@ -59,11 +59,17 @@ class SimReader : public config::TomlReader {
 
 std::expected<SimConfig, std::string> load_config_string(std::string_view toml_text,
                                                          std::string_view source_name) {
+  return load_config_string(toml_text, source_name, default_config());
+}
+
+std::expected<SimConfig, std::string> load_config_string(std::string_view toml_text,
+                                                         std::string_view source_name,
+                                                         const SimConfig& base) {
   auto root = config::parse_document(toml_text, source_name);
   if (!root) {
     return std::unexpected(root.error());
   }
-  SimConfig config = default_config();
+  SimConfig config = base;
   SimReader reader(*root);
   detail::visit_config(reader, config);
   reader.finish();
@@ -84,6 +90,22 @@ std::expected<SimConfig, std::string> load_config_file(const std::filesystem::pa
     return std::unexpected(text.error());
   }
   return load_config_string(*text, path.string());
+}
+
+std::expected<SimConfig, std::string> load_config_files(std::span<const std::string> paths) {
+  SimConfig config = default_config();
+  for (const std::string& path : paths) {
+    auto text = config::read_config_text(path);
+    if (!text) {
+      return std::unexpected(text.error());
+    }
+    auto next = load_config_string(*text, path, config);
+    if (!next) {
+      return std::unexpected(next.error());
+    }
+    config = std::move(*next);
+  }
+  return config;
 }
 
 }  // namespace gimbal::sim

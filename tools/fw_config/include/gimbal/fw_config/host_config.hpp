@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <expected>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,8 +75,13 @@ struct HostConfig {
 [[nodiscard]] HostConfig default_host_config();
 [[nodiscard]] std::expected<HostConfig, std::string> load_host_config_string(
     std::string_view toml_text, std::string_view source_name = "<string>");
+[[nodiscard]] std::expected<HostConfig, std::string> load_host_config_string(
+    std::string_view toml_text, std::string_view source_name, const HostConfig& base);
 [[nodiscard]] std::expected<HostConfig, std::string> load_host_config_file(
     const std::filesystem::path& path);
+/// The files overlaid in order on default_host_config() (none: the defaults), each validated.
+[[nodiscard]] std::expected<HostConfig, std::string> load_host_config_files(
+    std::span<const std::string> paths);
 /// The three host sections as TOML (the gimbal's are config::gimbal_to_toml()).
 [[nodiscard]] std::string host_sections_to_toml(const HostConfig& c);
 

@@ -25,6 +25,7 @@
 #include <expected>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -116,12 +117,18 @@ inline constexpr std::uint64_t kMaxSeriesRecords = 1'000'000;
 /// The paper's values (derived fields applied).
 [[nodiscard]] SimConfig default_config();
 
-/// Overlay a TOML document on default_config(), then validate. source_name appears in syntax
-/// error messages.
+/// Overlay a TOML document on `base` (default_config() unless given), then validate.
+/// source_name appears in syntax error messages. [[faults.event]] tables add to the base's.
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
     std::string_view toml_text, std::string_view source_name = "<string>");
+[[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
+    std::string_view toml_text, std::string_view source_name, const SimConfig& base);
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_file(
     const std::filesystem::path& path);
+/// The files overlaid in order on default_config() (none: the defaults), each validated: a
+/// later file's keys replace an earlier one's (`--config base.toml --config overlay.toml`).
+[[nodiscard]] std::expected<SimConfig, std::string> load_config_files(
+    std::span<const std::string> paths);
 /// Copies scenario.estimator_rate_hz, scenario.latitude_rad and scenario.inner_rate_hz into
 /// estimator.rate_hz, estimator.latitude_rad and controller.rate_hz.
 void apply_derived(SimConfig& config);
