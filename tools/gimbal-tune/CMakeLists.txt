@@ -6,7 +6,7 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(gimbal_tune_app tune_capture.cpp identify.cpp identify_json.cpp)
+add_library(gimbal_tune_app tune_capture.cpp identify.cpp identify_json.cpp design_command.cpp)
 add_library(gimbal::tune_app ALIAS gimbal_tune_app)
 target_include_directories(gimbal_tune_app PUBLIC .)
 target_link_libraries(gimbal_tune_app

@@ -5,6 +5,28 @@
 
 namespace gimbal::tunecli {
 
+namespace {
+
+double measured_natural_frequency(const std::vector<double>& f,
+                                  const std::vector<std::complex<double>>& l) {
+  const auto past = [&](std::size_t i) { return 1.0 + l[i].real() >= 0.0 && l[i].imag() < 0.0; };
+  for (std::size_t i = 0; i + 1 + kNaturalFrequencyHold <= f.size(); ++i) {
+    bool held = !past(i);
+    for (std::size_t k = i + 1; held && k <= i + kNaturalFrequencyHold; ++k) {
+      held = past(k);
+    }
+    if (held && l[i].imag() < 0.0) {
+      const double a = 1.0 + l[i].real();
+      const double b = 1.0 + l[i + 1].real();
+      const double t = a / (a - b);
+      return std::exp(std::log(f[i]) + t * (std::log(f[i + 1]) - std::log(f[i])));
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace
+
 std::expected<AxisIdentification, std::string> identify_run(const TuneSeries& run,
                                                             const IdentifyOptions& o) {
   const char* axis = to_string(run.axis);
@@ -57,6 +79,7 @@ std::expected<AxisIdentification, std::string> identify_run(const TuneSeries& ru
         axis, run.start_s, out.loop.size(), o.min_coherence, o.min_input_coherence));
   }
   out.margins = tune::loop_margins(out.loop_frequency_hz, out.loop);
+  out.natural_frequency_hz = measured_natural_frequency(out.loop_frequency_hz, out.loop);
   tune::FrequencyResponse observable = out.response.plant;
   const double min_s = std::pow(10.0, o.min_sensitivity_db / 20.0);
   for (std::size_t k = 0; k < s.size(); ++k) {

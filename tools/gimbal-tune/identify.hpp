@@ -46,6 +46,8 @@ struct IdentifyOptions {
   double max_saturated_fraction = 0.001;
 };
 
+inline constexpr std::size_t kNaturalFrequencyHold = 3;
+
 struct AxisIdentification {
   TuneAxisName axis = TuneAxisName::kElevation;
   std::size_t samples = 0;
@@ -57,6 +59,11 @@ struct AxisIdentification {
   std::vector<double> loop_frequency_hz;                        ///< the coherent bins
   std::vector<std::complex<double>> loop;                       ///< measured L there
   tune::LoopMargins margins{};                                  ///< of the measured L
+  /// The measured closed loop's natural frequency: the lowest coherent bin where arg S falls
+  /// through +90 deg (Re(1 + L) = Re(1 / S) from < 0 to >= 0 with Im L < 0) and stays past it
+  /// over the next kNaturalFrequencyHold bins (a noisy bin does not make a crossing); 0: none.
+  /// The definition of tune::LoopResponse::natural_frequency_hz, on the measurement.
+  double natural_frequency_hz = 0.0;
   tune::PlantFit fit;
 };
 

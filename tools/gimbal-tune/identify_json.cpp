@@ -29,9 +29,9 @@ nlohmann::json phase_deg(const Complexes& h) {
   return a;
 }
 
-nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
-
 }  // namespace
+
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
 
 nlohmann::json margins_json(const tune::LoopMargins& m) {
   return {{"gain_margin_db", finite_or_null(m.gain_margin_db)},
@@ -83,6 +83,7 @@ nlohmann::json to_json(const AxisIdentification& id) {
             {"magnitude_db", magnitude_db(loop)},
             {"phase_deg", phase_deg(loop)}}},
           {"margins", margins_json(id.margins)},
+          {"natural_frequency_hz", id.natural_frequency_hz},
           {"fit", fit_json(id.fit)},
           {"model", {{"magnitude_db", magnitude_db(model)}, {"phase_deg", phase_deg(model)}}}};
 }

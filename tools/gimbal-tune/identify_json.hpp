@@ -12,6 +12,8 @@
 
 namespace gimbal::tunecli {
 
+/// x, or null when it is not finite (JSON has no NaN or infinity).
+[[nodiscard]] nlohmann::json finite_or_null(double x);
 [[nodiscard]] nlohmann::json to_json(const AxisIdentification& id);
 [[nodiscard]] nlohmann::json fit_json(const tune::PlantFit& f);
 [[nodiscard]] nlohmann::json margins_json(const tune::LoopMargins& m);

@@ -2,6 +2,8 @@
 //
 //   gimbal-tune identify CAPTURE [--config FILE] [--out DIR] [--no-plots] [--segment N]
 //                        [--min-coherence C] [--f-min HZ] [--f-max HZ]
+//   gimbal-tune design   CAPTURE [the same] [--wn-hz HZ] [--xi XI] [--min-gain-margin-db DB]
+//                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ] [--overlay FILE]
 //
 // Exit status: 0 done; 2 a bad command line, config or capture (no tuning run, too little
 // coherence, a saturated excitation, too many lost samples); 1 the outputs could not be written.
@@ -9,11 +11,15 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "design_command.hpp"
+#include "gimbal/config/gimbal_config.hpp"
 #include "gimbal/fw_config/host_config.hpp"
 #include "gimbal/platform/linux/command_line.hpp"
 #include "gimbal/platform/linux/number_checks.hpp"
@@ -32,7 +38,7 @@ constexpr int kExitBad = lx::kExitBadCommandLine;
 
 struct IdentifyArgs {
   std::string capture;
-  std::string config;
+  std::vector<std::string> configs;  ///< --config, in order
   std::string out_dir = "out/gimbal-tune";
   bool no_plots = false;
   std::size_t segment = 4096;
@@ -51,7 +57,8 @@ std::string describe(const tc::AxisIdentification& id) {
       "{} run, {:.1f} s ({} samples, {} lost, {} segments):\n"
       "  fit: J {:.5g} kg m^2, b {:.4g} N m s/rad, delay {:.3g} ms beyond the hold, "
       "resonances:{} (RMS log error {:.3f} over {} bins)\n"
-      "  measured loop: gain margin {} at {}, phase margin {} at {}, bandwidth {:.1f} Hz\n",
+      "  measured loop: gain margin {} at {}, phase margin {} at {}, bandwidth {:.1f} Hz, "
+      "natural frequency {:.1f} Hz\n",
       gimbal::tunecli::to_string(id.axis), id.duration_s, id.samples, id.lost,
       id.response.plant.segments, id.fit.inertia_kg_m2, id.fit.friction_N_m_s_rad,
       id.fit.delay_s * 1e3, res.empty() ? " none" : res, id.fit.rms_log_error, id.fit.bins_used,
@@ -59,28 +66,31 @@ std::string describe(const tc::AxisIdentification& id) {
       m.gain_margin_found ? fmt::format("{:.1f} Hz", m.phase_crossover_hz) : std::string("-"),
       m.phase_margin_found ? fmt::format("{:.1f} deg", m.phase_margin_deg) : std::string("none"),
       m.phase_margin_found ? fmt::format("{:.1f} Hz", m.gain_crossover_hz) : std::string("-"),
-      m.closed_loop_bandwidth_hz);
+      m.closed_loop_bandwidth_hz, id.natural_frequency_hz);
 }
 
-int run_identify(const IdentifyArgs& a) {
-  gimbal::hostcfg::HostConfig config = gimbal::hostcfg::default_host_config();
-  if (!a.config.empty()) {
-    auto c = gimbal::hostcfg::load_host_config_file(a.config);
-    if (!c) {
-      std::cerr << "gimbal-tune: " << c.error() << "\n";
-      return kExitBad;
-    }
-    config = std::move(*c);
+/// The config and the identification of every run of the capture; or the exit status.
+struct Identified {
+  gimbal::hostcfg::HostConfig config;
+  std::vector<tc::AxisIdentification> runs;
+};
+
+std::variant<Identified, int> identify_capture(const IdentifyArgs& a) {
+  Identified out{.config = gimbal::hostcfg::default_host_config(), .runs = {}};
+  auto c = gimbal::hostcfg::load_host_config_files(a.configs);
+  if (!c) {
+    std::cerr << "gimbal-tune: " << c.error() << "\n";
+    return kExitBad;
   }
+  out.config = std::move(*c);
   auto capture = tc::read_tune_capture_file(a.capture);
   if (!capture) {
     std::cerr << "gimbal-tune: " << capture.error() << "\n";
     return kExitBad;
   }
-  std::vector<tc::AxisIdentification> results;
   for (const tc::TuneSeries& run : capture->runs) {
-    const auto& ctl = config.gimbal.controller;
-    const tc::IdentifyOptions o{.sample_rate_hz = config.gimbal.inner_rate_hz,
+    const auto& ctl = out.config.gimbal.controller;
+    const tc::IdentifyOptions o{.sample_rate_hz = out.config.gimbal.inner_rate_hz,
                                 .segment = a.segment,
                                 .min_coherence = a.min_coherence,
                                 .f_min_hz = a.f_min_hz,
@@ -94,19 +104,38 @@ int run_identify(const IdentifyArgs& a) {
       return kExitBad;
     }
     std::cout << describe(*id);
-    results.push_back(std::move(*id));
+    out.runs.push_back(std::move(*id));
   }
+  return out;
+}
+
+/// Writes text to path (creating its folder); false with a message when it cannot.
+bool write_file(const fs::path& path, const std::string& text) {
   std::error_code ec;
-  fs::create_directories(a.out_dir, ec);
+  if (path.has_parent_path()) {
+    fs::create_directories(path.parent_path(), ec);
+  }
+  std::ofstream f(path);
+  f << text;
+  f.close();
+  if (ec || !f) {
+    std::cerr << "gimbal-tune: cannot write " << path.string() << "\n";
+    return false;
+  }
+  std::cout << "  written: " << path.string() << "\n";
+  return true;
+}
+
+int run_identify(const IdentifyArgs& a) {
+  auto id = identify_capture(a);
+  if (const int* status = std::get_if<int>(&id)) {
+    return *status;
+  }
+  const std::vector<tc::AxisIdentification>& results = std::get<Identified>(id).runs;
   const fs::path json_path = fs::path(a.out_dir) / "identify.json";
-  std::ofstream json(json_path);
-  json << tc::identify_document(a.capture, results).dump(1) << "\n";
-  if (ec || !json) {
-    std::cerr << "gimbal-tune: cannot write " << json_path.string() << "\n";
+  if (!write_file(json_path, tc::identify_document(a.capture, results).dump(1) + "\n")) {
     return 1;
   }
-  json.close();
-  std::cout << "  written: " << json_path.string() << "\n";
   if (!a.no_plots) {
     const std::vector<std::string> plot{"/usr/bin/python3", GIMBAL_TUNE_PLOT_SCRIPT, "identify",
                                         json_path.string(), a.out_dir};
@@ -121,6 +150,63 @@ int run_identify(const IdentifyArgs& a) {
   return 0;
 }
 
+struct DesignArgs {
+  gimbal::tune::DesignOptions options;
+  std::string overlay;  ///< "": <out>/overlay.toml
+};
+
+int run_design(const IdentifyArgs& a, const DesignArgs& d) {
+  auto id = identify_capture(a);
+  if (const int* status = std::get_if<int>(&id)) {
+    return *status;
+  }
+  const Identified& ident = std::get<Identified>(id);
+  // The last run of each axis: a user repeats a run to improve it.
+  std::optional<gimbal::tune::PlantFit> az;
+  std::optional<gimbal::tune::PlantFit> el;
+  for (const tc::AxisIdentification& r : ident.runs) {
+    (r.axis == tc::TuneAxisName::kAzimuth ? az : el) = r.fit;
+  }
+  auto design = gimbal::tune::design_loop(az, el, d.options);
+  if (!design) {
+    std::cerr << "gimbal-tune: design: " << design.error() << "\n";
+    return kExitBad;
+  }
+  std::cout << tc::describe(*design);
+  auto overlay = gimbal::tune::overlay_toml(*design, ident.config.gimbal);
+  if (!overlay) {
+    std::cerr << "gimbal-tune: design: the overlay is refused: " << overlay.error() << "\n";
+    return kExitBad;
+  }
+  const fs::path overlay_path =
+      d.overlay.empty() ? fs::path(a.out_dir) / "overlay.toml" : fs::path(d.overlay);
+  const bool ok =
+      write_file(fs::path(a.out_dir) / "design.json", tc::to_json(*design).dump(1) + "\n") &&
+      write_file(overlay_path, *overlay);
+  return ok ? 0 : 1;
+}
+
+/// identify's options, which design takes too.
+void add_identify_options(CLI::App* c, IdentifyArgs& id) {
+  c->add_option("CAPTURE", id.capture, "candump log with GMB_TuneSample frames")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("--config", id.configs,
+                "the gimbal's TOML config (the rate, the limits, the base); repeat it to overlay")
+      ->check(CLI::ExistingFile)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--out", id.out_dir, "output folder");
+  c->add_option("--segment", id.segment, "Welch segment in samples (a power of two)")
+      ->check(lx::decimal_in(16, 1U << 22));
+  c->add_option("--min-coherence", id.min_coherence, "bins below it are not used")
+      ->check(lx::finite_in(0.05, 0.999));
+  c->add_option("--f-min", id.f_min_hz, "the fit's lowest frequency, Hz")
+      ->check(lx::finite_in(0.01, 1e5));
+  c->add_option("--f-max", id.f_max_hz, "the fit's highest frequency, Hz (0: 0.45 fs)")
+      ->check(lx::finite_in(0.0, 1e5));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,28 +215,38 @@ int main(int argc, char** argv) {
       "stabilization accuracy (docs/tuning.md)"};
   app.require_subcommand(1);
   IdentifyArgs id;
-  CLI::App* identify =
-      app.add_subcommand("identify", "plant, loop and margins from a capture's tuning runs");
-  identify->add_option("CAPTURE", id.capture, "candump log with GMB_TuneSample frames")
-      ->required()
-      ->check(CLI::ExistingFile);
-  identify->add_option("--config", id.config, "the gimbal's TOML config (the rate, the limits)")
-      ->check(CLI::ExistingFile);
-  identify->add_option("--out", id.out_dir, "output folder (identify.json, PNG plots)");
+  CLI::App* identify = app.add_subcommand(
+      "identify", "plant, loop and margins from a capture's tuning runs (identify.json, PNG)");
+  add_identify_options(identify, id);
   identify->add_flag("--no-plots", id.no_plots, "do not run the plot script");
-  identify->add_option("--segment", id.segment, "Welch segment in samples (a power of two)")
-      ->check(lx::decimal_in(16, 1U << 22));
-  identify->add_option("--min-coherence", id.min_coherence, "bins below it are not used")
-      ->check(lx::finite_in(0.05, 0.999));
-  identify->add_option("--f-min", id.f_min_hz, "the fit's lowest frequency, Hz")
-      ->check(lx::finite_in(0.01, 1e5));
-  identify->add_option("--f-max", id.f_max_hz, "the fit's highest frequency, Hz (0: 0.45 fs)")
-      ->check(lx::finite_in(0.0, 1e5));
+  IdentifyArgs design_id;
+  DesignArgs design_args;
+  gimbal::tune::DesignOptions& dopt = design_args.options;
+  CLI::App* design = app.add_subcommand(
+      "design", "PI gains, inertia and notches from a capture's tuning runs (a config overlay)");
+  add_identify_options(design, design_id);
+  design->add_option("--wn-hz", dopt.wn_hz, "target natural frequency, Hz (default 100)")
+      ->check(lx::finite_positive(1e4));
+  design->add_option("--xi", dopt.xi, "target damping (default 0.8)")
+      ->check(lx::finite_positive(100.0));
+  design->add_option("--min-gain-margin-db", dopt.min_gain_margin_db, "default 6")
+      ->check(lx::finite_in(0.0, 60.0));
+  design->add_option("--min-phase-margin-deg", dopt.min_phase_margin_deg, "default 45")
+      ->check(lx::finite_in(0.0, 179.0));
+  design
+      ->add_option("--wn-floor-hz", dopt.wn_floor_hz,
+                   "the lowest target tried before the design is refused (default 5)")
+      ->check(lx::finite_positive(1e4));
+  design->add_option("--overlay", design_args.overlay,
+                     "where the overlay goes (default <out>/overlay.toml)");
   if (auto status = lx::parse_command_line(app, argc, argv)) {
     return *status;
   }
   if (identify->parsed()) {
     return run_identify(id);
+  }
+  if (design->parsed()) {
+    return run_design(design_id, design_args);
   }
   return kExitBad;
 }
