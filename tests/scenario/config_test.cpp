@@ -261,3 +261,33 @@ TEST(Config, ValidationRefusesDerivedFieldsLeftStale) {
 
 }  // namespace
 }  // namespace gimbal::sim
+
+namespace gimbal::sim {
+namespace {
+
+// [truth] own_plant: the simulated gimbal is [truth.plant] (scaled as [truth] says), so a
+// change of [plant] (a gimbal-tune overlay's inertia) moves the firmware's model only.
+TEST(Config, TruthOwnPlantKeepsTheSimulatedGimbalWhenThePlantChanges) {
+  const char* base = "[truth]\nown_plant = true\ninertia_scale = 0.6\n";
+  auto c = load_config_string(base);
+  ASSERT_TRUE(c.has_value()) << c.error();
+  auto tuned = load_config_string(
+      "[plant]\nJ_Gm_m_kg_m2 = [[0.12, 0.004, 0.0], [0.004, 0.108, 0.002], [0.0, 0.002, 0.16]]\n",
+      "overlay", *c);
+  ASSERT_TRUE(tuned.has_value()) << tuned.error();
+  EXPECT_EQ(tuned->plant.J_Gm_m_kg_m2(1, 1), 0.108);
+  EXPECT_EQ(true_plant(*tuned).J_Gm_m_kg_m2, true_plant(*c).J_Gm_m_kg_m2);
+  EXPECT_DOUBLE_EQ(true_plant(*c).J_Gm_m_kg_m2(1, 1), 0.6 * 0.18);
+  // Without own_plant the truth follows [plant] (the relative [truth] of before).
+  auto relative = load_config_string("[truth]\ninertia_scale = 0.6\n[plant]\nm_m_kg = 10.0\n");
+  ASSERT_TRUE(relative.has_value()) << relative.error();
+  EXPECT_DOUBLE_EQ(true_plant(*relative).m_m_kg, 6.0);
+  auto bad = load_config_string(
+      "[truth]\nown_plant = true\n[truth.plant]\n"
+      "J_Gm_m_kg_m2 = [[0.12, 0.5, 0.0], [0.5, 0.18, 0.0], [0.0, 0.0, 0.16]]\n");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_NE(bad.error().find("truth.plant.J_Gm_m_kg_m2"), std::string::npos) << bad.error();
+}
+
+}  // namespace
+}  // namespace gimbal::sim

@@ -27,7 +27,7 @@ config::GimbalConfig gimbal_part(const SimConfig& config) {
 }
 
 ctl::GimbalParams true_plant(const SimConfig& config) {
-  ctl::GimbalParams p = config.plant;
+  ctl::GimbalParams p = config.truth.own_plant ? config.truth.plant : config.plant;
   const double k = config.truth.inertia_scale;
   p.m_a_kg *= k;
   p.m_m_kg *= k;

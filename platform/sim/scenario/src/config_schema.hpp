@@ -205,6 +205,8 @@ void visit_config(V& v, Cfg& c) {
     v.boolean("fail_on_gimbal_lock", c.verdict.fail_on_gimbal_lock);
   });
   v.section("truth", [&] {
+    v.boolean("own_plant", c.truth.own_plant);
+    v.section("plant", [&] { config::visit_plant(v, c.truth.plant); });
     v.number("inertia_scale", c.truth.inertia_scale, kOne, sane(kPositive, 0.1, 10.0));
     v.number("friction_add_a_N_m_s_rad", c.truth.friction_add_a_N_m_s_rad, kOne,
              at_most(kNonNegative, config::kMaxDamping_N_m_s_rad));

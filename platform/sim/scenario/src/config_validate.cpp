@@ -1,5 +1,6 @@
 // Range and consistency checks of a SimConfig. Per-key ranges come from config_schema.hpp;
 // the cross-field rules are below. Every message names the TOML key path.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -96,6 +97,23 @@ void check_drive_train(Validator& v, const SimConfig& c) {
   }
 }
 
+/// [truth.plant]'s inertias, as [plant]'s are checked (symmetric, positive definite), when used.
+void check_truth_plant(Validator& v, const SimConfig& c) {
+  if (!c.truth.own_plant) {
+    return;
+  }
+  const std::array<std::pair<const Eigen::Matrix3d*, const char*>, 2> inertias = {
+      {{&c.truth.plant.J_Ga_a_kg_m2, "truth.plant.J_Ga_a_kg_m2"},
+       {&c.truth.plant.J_Gm_m_kg_m2, "truth.plant.J_Gm_m_kg_m2"}}};
+  for (const auto& [j, key] : inertias) {
+    const bool symmetric =
+        (*j - j->transpose()).cwiseAbs().maxCoeff() <= 1e-12 * j->cwiseAbs().maxCoeff();
+    if (!symmetric || j->llt().info() != Eigen::Success) {
+      v.add(key, "must be symmetric and positive definite");
+    }
+  }
+}
+
 void check_cross_field(Validator& v, const SimConfig& c) {
   const ScenarioConfig& s = c.scenario;
   if (c.sensors.ins.rate_hz > s.inner_rate_hz) {
@@ -128,6 +146,7 @@ void check_cross_field(Validator& v, const SimConfig& c) {
   check_duration(v, s);
   check_resolutions(v, c);
   check_drive_train(v, c);
+  check_truth_plant(v, c);
 }
 
 }  // namespace

@@ -88,6 +88,11 @@ struct VerdictLimits {
 /// plant is [plant] otherwise): its masses and inertias scaled, friction added, a torsional
 /// mode in each axis's drive train.
 struct TruthConfig {
+  /// The simulated gimbal's own rigid-body parameters ([truth.plant], every [plant] key), used
+  /// instead of [plant] when own_plant is set: then a change of [plant] (a gimbal-tune design
+  /// overlay's inertia) changes the firmware's model and not the simulated gimbal.
+  bool own_plant = false;
+  ctl::GimbalParams plant{};
   double inertia_scale = 1.0;             ///< both gimbals' masses and inertia tensors times this
   double friction_add_a_N_m_s_rad = 0.0;  ///< added to [plant] b_a
   double friction_add_e_N_m_s_rad = 0.0;  ///< added to [plant] b_e
