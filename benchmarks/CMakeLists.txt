@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
+find_package(fmt REQUIRED)
 # benchmark targets are added by each component
 
 add_executable(bench_estimator estimator_bench.cpp)
@@ -31,4 +32,5 @@ target_link_libraries(bench_replay PRIVATE gimbal::replay gimbal::lockstep gimba
   gimbal::fw_config benchmark::benchmark gimbal::warnings)
 # tools/tune: identification and fit of a 60-s tuning record (under 1 s)
 add_executable(bench_tune tune_bench.cpp)
-target_link_libraries(bench_tune PRIVATE gimbal::tune Eigen3::Eigen benchmark::benchmark gimbal::warnings)
+target_link_libraries(bench_tune PRIVATE gimbal::tune gimbal::tune_app gimbal::driver_can fmt::fmt Eigen3::Eigen
+  benchmark::benchmark gimbal::warnings)
