@@ -10,14 +10,13 @@
 #include <sstream>
 #include <string>
 
+#include "../tests/tune/tune_simulation.hpp"
 #include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/drivers/can/tune_messages.hpp"
-#include "identify.hpp"
-#include "tune_capture.hpp"
-
-#include "../tests/tune/tune_simulation.hpp"
 #include "gimbal/tune/frequency_response.hpp"
 #include "gimbal/tune/plant_fit.hpp"
+#include "identify.hpp"
+#include "tune_capture.hpp"
 
 namespace {
 

@@ -26,9 +26,9 @@ namespace gimbal::simcli {
 
 struct SimOptions {
   std::vector<std::string> config_paths;  ///< --config, in order: each overlays the last
-  std::optional<double> duration_s;   ///< overrides scenario.duration_s
-  std::optional<std::uint64_t> seed;  ///< overrides scenario.seed
-  std::string bias_mode = "both";     ///< "on", "off" or "both"
+  std::optional<double> duration_s;       ///< overrides scenario.duration_s
+  std::optional<std::uint64_t> seed;      ///< overrides scenario.seed
+  std::string bias_mode = "both";         ///< "on", "off" or "both"
   std::size_t runs = 1;
   unsigned threads = 1;
   std::string out_dir = "out/gimbal-sim";

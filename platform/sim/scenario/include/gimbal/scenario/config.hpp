@@ -126,8 +126,9 @@ inline constexpr std::uint64_t kMaxSeriesRecords = 1'000'000;
 /// source_name appears in syntax error messages. [[faults.event]] tables add to the base's.
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
     std::string_view toml_text, std::string_view source_name = "<string>");
-[[nodiscard]] std::expected<SimConfig, std::string> load_config_string(
-    std::string_view toml_text, std::string_view source_name, const SimConfig& base);
+[[nodiscard]] std::expected<SimConfig, std::string> load_config_string(std::string_view toml_text,
+                                                                       std::string_view source_name,
+                                                                       const SimConfig& base);
 [[nodiscard]] std::expected<SimConfig, std::string> load_config_file(
     const std::filesystem::path& path);
 /// The files overlaid in order on default_config() (none: the defaults), each validated: a
