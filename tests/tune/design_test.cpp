@@ -1,8 +1,10 @@
 // design_loop, evaluate_loop and the overlay (design.hpp) at 2 kHz:
-//   - a rigid axis (J 0.3 kg m^2, no delay) gets the paper's 100 Hz / 0.8 unchanged;
+//   - a rigid axis (J 0.3 kg m^2, no delay) gets the paper's 100 Hz / 0.8 unchanged as the
+//     closed loop's natural frequency (rule 2: the PI's wn_hz is the one that gives it, 101.07 Hz);
 //   - a 150-Hz mode of damping 0.02 on a two-mass axis (rotor 0.02, payload 0.18 kg m^2, as
 //     tune_simulation.hpp's TwoMass) in the form the fit has (J 0.2 with one resonance): the
-//     paper loop fails, the design notches the mode and lowers wn until the margins are met, and
+//     paper loop fails, the design notches the mode and lowers the target natural frequency
+//     until the margins are met, and
 //     the same design is checked against the exact hold-and-sample response of both physical
 //     forms: the payload's rate (non-collocated, what the fit's model is) and the rotor's
 //     (collocated: an antiresonance before the mode, which the fit's model cannot represent;
@@ -169,6 +171,42 @@ void design_print(const char* what, const LoopResponse& l) {
       l.natural_frequency_hz);
 }
 
+/// Candidate k of rule 2, as design_loop() makes it: wn_hz (1 - wn_step_fraction)^k, one
+/// multiplication a step (above the floor).
+double design_candidate(int k, const DesignOptions& o = {}) {
+  double c = o.wn_hz;
+  for (int i = 0; i < k; ++i) {
+    c = c * (1.0 - o.wn_step_fraction);
+  }
+  return c;
+}
+
+/// The natural frequency the iteration of rule 2 reaches is the target within this (relative;
+/// measured: 1.6e-7 rigid, 7.2e-7 with the notched mode, 8.6e-6 with the 2-ms delay).
+constexpr double kDesignNaturalFrequencyTolerance = 1e-4;
+
+/// The design's gains are the stabilizer's own at the design's wn_hz (the PI's setting, not the
+/// target natural frequency).
+void design_expect_stabilizer_gains(const LoopDesign& d) {
+  ctl::StabilizerConfig sc;
+  sc.rate_hz = d.sample_rate_hz;
+  sc.wn_hz = d.wn_hz;
+  sc.xi = d.xi;
+  ctl::Stabilizer stabilizer;
+  ASSERT_EQ(stabilizer.configure(sc, ctl::linearize_at_paper_point(ctl::GimbalParams{})),
+            ctl::StabilizerStatus::kOk);
+  EXPECT_EQ(d.kp_discrete_1_s, stabilizer.kp_discrete());
+  EXPECT_EQ(d.ki_discrete_1_s2, stabilizer.ki_discrete());
+}
+
+void design_print_design(const char* what, const LoopDesign& d, const LoopResponse& l) {
+  std::printf(
+      "[ figures  ] %s: target natural frequency %.6g Hz, wn_hz %.4f Hz, reached %.6f Hz "
+      "(relative %.2e)\n",
+      what, d.natural_frequency_hz, d.wn_hz, l.natural_frequency_hz,
+      l.natural_frequency_hz / d.natural_frequency_hz - 1.0);
+}
+
 template <class T>
 std::string design_refusal(const std::expected<T, std::string>& e) {
   return e.has_value() ? std::string("(accepted)") : e.error();
@@ -185,25 +223,24 @@ TEST(Design, RigidAxisMeetsThePaperTargetAt2kHz) {
   EXPECT_FALSE(d->azimuth.has_value());
   EXPECT_FALSE(d->lowered);
   EXPECT_TRUE(d->lowered_reason.empty());
-  EXPECT_EQ(d->wn_hz, 100.0);
+  EXPECT_EQ(d->natural_frequency_hz, 100.0);
   EXPECT_EQ(d->xi, 0.8);
   const AxisDesign& e = *d->elevation;
   EXPECT_EQ(e.own_wn_hz, 100.0);
   EXPECT_TRUE(e.notches.empty());
   design_print("rigid J 0.3, paper loop", e.loop);
+  design_print_design("rigid J 0.3", *d, e.loop);
   design_expect_met(e.loop, "rigid");
+  // The closed loop has the target natural frequency; the PI's wn that gives it is measured,
+  // then pinned (at wn 100 Hz the loop closed at 98.96 Hz).
+  EXPECT_NEAR(e.loop.natural_frequency_hz, d->natural_frequency_hz,
+              kDesignNaturalFrequencyTolerance * d->natural_frequency_hz);
+  EXPECT_NEAR(d->wn_hz, 101.07, 0.01);
   // Measured, then pinned: the phase crossover is the Nyquist frequency.
-  EXPECT_NEAR(e.loop.margins.gain_margin_db, 13.28, 0.05);
-  EXPECT_NEAR(e.loop.margins.phase_margin_deg, 56.16, 0.05);
-  EXPECT_NEAR(e.loop.natural_frequency_hz, 100.0, 0.02 * 100.0);  // 98.96
-  // The gains are the stabilizer's own.
-  ctl::StabilizerConfig sc;
-  sc.rate_hz = kDesignFs;
-  ctl::Stabilizer stabilizer;
-  ASSERT_EQ(stabilizer.configure(sc, ctl::linearize_at_paper_point(ctl::GimbalParams{})),
-            ctl::StabilizerStatus::kOk);
-  EXPECT_EQ(d->kp_discrete_1_s, stabilizer.kp_discrete());
-  EXPECT_EQ(d->ki_discrete_1_s2, stabilizer.ki_discrete());
+  EXPECT_NEAR(e.loop.margins.gain_margin_db, 13.20, 0.05);
+  EXPECT_NEAR(e.loop.margins.phase_margin_deg, 56.04, 0.05);
+  // The gains are the stabilizer's own at wn_hz.
+  design_expect_stabilizer_gains(*d);
 }
 
 TEST(Design, LoopIsThePolematchedPiTheInertiaTheNotchesAndTheSampledPlant) {
@@ -261,13 +298,19 @@ TEST(Design, NonCollocatedModeFailsWithoutTheDesignedNotchAndMeetsTheMarginsWith
                   std::atan(0.2 * std::sin(2.0 * std::numbers::pi * kDesignModeHz / kDesignFs)),
               1e-9);
   EXPECT_TRUE(d->lowered);
-  EXPECT_NEAR(d->wn_hz, 100.0 * std::pow(0.95, 35), 1e-9);  // 16.61 Hz
+  EXPECT_EQ(d->natural_frequency_hz, design_candidate(34));  // 17.48 Hz
   design_print("mode, designed loop", e.loop);
+  design_print_design("mode", *d, e.loop);
   design_expect_met(e.loop, "designed loop on the fit");
-  // Measured, then pinned: the gain margin sets it, at the phase crossover below the notch.
-  EXPECT_NEAR(e.loop.worst_gain_margin_db, 6.43, 0.05);
-  EXPECT_NEAR(e.loop.worst_phase_margin_deg, 63.77, 0.05);
-  EXPECT_NEAR(e.loop.natural_frequency_hz, 17.13, 0.05);
+  EXPECT_NEAR(e.loop.natural_frequency_hz, d->natural_frequency_hz,
+              kDesignNaturalFrequencyTolerance * d->natural_frequency_hz);
+  design_expect_stabilizer_gains(*d);
+  // Measured, then pinned: the gain margin sets it, at the phase crossover below the notch; the
+  // notch's lag puts the natural frequency 3 % above the PI's wn.
+  EXPECT_NEAR(e.loop.worst_gain_margin_db, 6.26, 0.05);
+  EXPECT_NEAR(e.loop.worst_phase_margin_deg, 63.63, 0.05);
+  EXPECT_NEAR(e.loop.natural_frequency_hz, 17.48, 0.05);
+  EXPECT_NEAR(d->wn_hz, 16.93, 0.05);
   EXPECT_NEAR(e.loop.natural_frequency_hz, d->wn_hz, 0.1 * d->wn_hz);
 
   LoopSettings without = design_settings_of(*d, e);
@@ -284,7 +327,8 @@ TEST(Design, NonCollocatedModeFailsWithoutTheDesignedNotchAndMeetsTheMarginsWith
   ASSERT_TRUE(on_truth.has_value()) << on_truth.error();
   design_print("mode, designed loop on the non-collocated truth", *on_truth);
   design_expect_met(*on_truth, "designed loop on the non-collocated truth");
-  EXPECT_NEAR(on_truth->natural_frequency_hz, d->wn_hz, 0.1 * d->wn_hz);
+  EXPECT_NEAR(on_truth->natural_frequency_hz, d->natural_frequency_hz,
+              0.1 * d->natural_frequency_hz);
   const auto bare_truth =
       evaluate_loop_on(e.loop.frequency_hz, truth.on(e.loop.frequency_hz), without);
   ASSERT_TRUE(bare_truth.has_value()) << bare_truth.error();
@@ -355,22 +399,35 @@ TEST(Design, BigDelayLowersTheTargetAndSaysWhy) {
   design_print("2 ms delay, designed loop", e.loop);
   EXPECT_TRUE(d->lowered);
   EXPECT_EQ(d->requested_wn_hz, 100.0);
-  EXPECT_NEAR(d->wn_hz, 100.0 * std::pow(0.95, 33), 1e-9);  // 18.40 Hz
-  EXPECT_EQ(e.own_wn_hz, d->wn_hz);
+  EXPECT_EQ(d->natural_frequency_hz, design_candidate(29));  // 22.59 Hz
+  EXPECT_EQ(e.own_wn_hz, d->natural_frequency_hz);
   EXPECT_FALSE(margins_met(e.requested_loop, {}));
+  design_print_design("2 ms delay", *d, e.loop);
   design_expect_met(e.loop, "2 ms");
+  EXPECT_NEAR(e.loop.natural_frequency_hz, d->natural_frequency_hz,
+              kDesignNaturalFrequencyTolerance * d->natural_frequency_hz);
+  design_expect_stabilizer_gains(*d);
   // Measured, then pinned: the phase margin sets it; the delay puts the closed loop's natural
   // frequency 22 % above wn_hz.
-  EXPECT_NEAR(e.loop.worst_phase_margin_deg, 45.28, 0.05);
-  EXPECT_NEAR(e.loop.worst_gain_margin_db, 11.08, 0.05);
-  EXPECT_NEAR(e.loop.natural_frequency_hz, 22.46, 0.05);
-  // The next candidate up fails on the phase margin.
+  EXPECT_NEAR(e.loop.worst_phase_margin_deg, 45.16, 0.05);
+  EXPECT_NEAR(e.loop.worst_gain_margin_db, 11.04, 0.05);
+  EXPECT_NEAR(e.loop.natural_frequency_hz, 22.59, 0.05);
+  EXPECT_NEAR(d->wn_hz, 18.49, 0.05);
+  // The next candidate up fails on the phase margin: requested as the target, its loop (at the
+  // wn that gives that natural frequency) fails, and the design lowers it to this one.
   const auto above =
-      evaluate_loop(design_fit(0.3, 0.3, 0.002), {kDesignFs, 0.3, d->wn_hz / 0.95, 0.8, {}});
+      design_loop(std::nullopt, design_fit(0.3, 0.3, 0.002), {.wn_hz = design_candidate(28)});
   ASSERT_TRUE(above.has_value()) << above.error();
-  EXPECT_LT(above->worst_phase_margin_deg, 45.0);
-  EXPECT_GE(above->worst_gain_margin_db, 6.0);
-  EXPECT_TRUE(design_contains(d->lowered_reason, "lowered wn_hz from 100 to 18.4026 Hz"))
+  const LoopResponse& above_loop = above->elevation->requested_loop;
+  design_print("2 ms delay, next candidate up", above_loop);
+  EXPECT_NEAR(above_loop.natural_frequency_hz, design_candidate(28),
+              kDesignNaturalFrequencyTolerance * design_candidate(28));
+  EXPECT_LT(above_loop.worst_phase_margin_deg, 45.0);
+  EXPECT_GE(above_loop.worst_gain_margin_db, 6.0);
+  EXPECT_TRUE(above->lowered);
+  EXPECT_EQ(above->natural_frequency_hz, d->natural_frequency_hz);
+  EXPECT_TRUE(
+      design_contains(d->lowered_reason, "lowered the natural frequency from 100 to 22.5936 Hz"))
       << d->lowered_reason;
   EXPECT_TRUE(design_contains(d->lowered_reason,
                               "at 100 Hz the elevation loop's gain margin is "
@@ -488,9 +545,25 @@ TEST(Design, Refusals) {
   EXPECT_EQ(
       el(design_fit(0.3, 0.3, -0.001)),
       "elevation fit: delay must be finite and at least -1 sample (-0.0005 s) (got -0.001 s)");
-  EXPECT_EQ(el(design_fit(0.3, -0.3, 0.0)),
-            "elevation fit: friction -0.3 N m s/rad puts an unstable pole at 0.1592 Hz, not below "
-            "the grid's 0.1 Hz: the margins cannot judge that loop");
+  // A negative friction is refused by check_plant_fit() and evaluate_loop() when its unstable
+  // pole is on the grid, but design_loop() designs for it as 0 (a joint's friction is passive).
+  EXPECT_EQ(design_refusal(check_plant_fit(design_fit(0.3, -0.3, 0.0))),
+            "friction -0.3 N m s/rad puts an unstable pole at 0.1592 Hz, not below the grid's "
+            "0.1 Hz: the margins cannot judge that loop");
+  EXPECT_EQ(
+      design_refusal(evaluate_loop(design_fit(0.3, -0.3, 0.0), {kDesignFs, 0.3, 50.0, 0.8, {}})),
+      "plant: friction -0.3 N m s/rad puts an unstable pole at 0.1592 Hz, not below the "
+      "grid's 0.1 Hz: the margins cannot judge that loop");
+  {
+    const auto negative = design_loop(std::nullopt, design_fit(0.3, -0.3, 0.0));
+    const auto zero = design_loop(std::nullopt, design_fit(0.3, 0.0, 0.0));
+    ASSERT_TRUE(negative.has_value()) << negative.error();
+    ASSERT_TRUE(zero.has_value()) << zero.error();
+    EXPECT_EQ(negative->wn_hz, zero->wn_hz);
+    EXPECT_EQ(negative->kp_discrete_1_s, zero->kp_discrete_1_s);
+    EXPECT_EQ(negative->ki_discrete_1_s2, zero->ki_discrete_1_s2);
+    EXPECT_EQ(negative->elevation->loop.open_loop, zero->elevation->loop.open_loop);
+  }
   EXPECT_EQ(el(design_fit(0.3, 0.3, 0.0, {{kDesignNaN, 0.02}})),
             "elevation fit: resonance 0: frequency must be finite and > 0 (got nan Hz)");
   EXPECT_EQ(el(design_fit(0.3, 0.3, 0.0, {{150.0, -0.01}})),
@@ -526,11 +599,12 @@ TEST(Design, Refusals) {
             "min_phase_margin_deg must be in [0, 180) (got inf deg)");
   EXPECT_EQ(el(good, {.wn_floor_hz = 0.0}),
             "wn_floor_hz must be finite, > 0 and at most wn_hz = 100 Hz (got 0 Hz)");
-  // A plant that no target down to the floor holds.
+  // A plant that no target down to the floor holds (its figures: the loop whose natural
+  // frequency is the 5-Hz floor).
   EXPECT_EQ(el(design_fit(0.3, 0.3, 0.02)),
             "no wn_hz from 100 Hz down to the floor 5 Hz meets a gain margin of 6 dB and a phase "
-            "margin of 45 deg with xi = 0.8: at 5 Hz the elevation loop's gain margin is 1.72 dB "
-            "(< 6 dB) and phase margin is 9.24 deg (< 45 deg)");
+            "margin of 45 deg with xi = 0.8: at 5 Hz the elevation loop's gain margin is 5.92 dB "
+            "(< 6 dB) and phase margin is 29.2 deg (< 45 deg)");
   // The loop's own.
   EXPECT_EQ(design_refusal(evaluate_loop(good, {kDesignFs, 0.3, 50.0, 0.8, {{990.0, 50.0, 20.0}}})),
             "notch 0 (center 990 Hz, bandwidth 50 Hz, depth 20 dB): the center must be > 0 and "

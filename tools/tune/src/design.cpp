@@ -13,6 +13,10 @@ namespace gimbal::tune {
 
 namespace {
 
+/// Fixed-point steps of the PI's wn onto a target natural frequency: each step's error is about
+/// -0.2 of the last (2 ms of delay: -0.23), so 8 leave under 1e-5 of the target.
+constexpr int kDesignNaturalFrequencyIterations = 8;
+
 constexpr double kDesignMaxNotchPoleDamping = 0.99;  // design_notch needs zeta_p <= 1
 constexpr double kDesignMaxNotchDepth_db = 80.0;     // the config's and design_notch's limit
 constexpr double kDesignNotchCenterFraction = 0.45;  // of fs: design_notch's limit
@@ -230,9 +234,20 @@ AxisDesign design_axis_result(const DesignAxisPlant& a, double own_wn_hz, Design
 
 }  // namespace
 
-std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth,
-                                                   const std::optional<PlantFit>& elevation,
+std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth_fit,
+                                                   const std::optional<PlantFit>& elevation_fit,
                                                    const DesignOptions& o) {
+  // A joint's viscous friction is passive: a fit's slightly negative b (noise: the loop hides
+  // friction, which acts where |S| is tiny) is designed for as 0. Kept, its open-loop pole in
+  // the right half-plane would need the Nyquist criterion's encirclement count, which the
+  // margins below do not make, and failed every candidate on a 0.6x gimbal (b = -0.012).
+  std::optional<PlantFit> azimuth = azimuth_fit;
+  std::optional<PlantFit> elevation = elevation_fit;
+  for (std::optional<PlantFit>* f : {&azimuth, &elevation}) {
+    if (*f && (*f)->friction_N_m_s_rad < 0.0) {
+      (*f)->friction_N_m_s_rad = 0.0;
+    }
+  }
   if (!azimuth && !elevation) {
     return std::unexpected(
         std::string("no axis to design: give the azimuth fit, the elevation "
@@ -284,19 +299,37 @@ std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>
   std::vector<double> own_wn(axes.size(), 0.0);
   std::vector<DesignTrial> last;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    const double wn = candidates[k];
+    const double target = candidates[k];
+    // The candidate is the closed loop's natural frequency: the PI's wn is moved until the
+    // fastest axis's natural frequency is the target (the delay and the notches' lag move it
+    // off wn: +11 % for a rigid axis with 0.3 ms of delay at 70 Hz).
+    double wn = target;
     std::vector<DesignTrial> trials;
+    for (int iteration = 0; iteration < kDesignNaturalFrequencyIterations; ++iteration) {
+      trials.clear();
+      double fastest_hz = 0.0;
+      for (std::size_t i = 0; i < axes.size(); ++i) {
+        auto t = design_trial(axes[i], wn, o, fs);
+        if (!t) {
+          return std::unexpected(t.error());
+        }
+        fastest_hz = std::max(fastest_hz, t->loop.natural_frequency_hz);
+        trials.push_back(std::move(*t));
+      }
+      const double next = fastest_hz > 0.0 ? wn * target / fastest_hz : wn;
+      // The last pass keeps the wn it evaluated: trials, gains and the overlay agree.
+      if (!(std::abs(next - wn) > 1e-6 * wn) || !(2.0 * std::numbers::pi * next / fs < 1.0) ||
+          iteration + 1 == kDesignNaturalFrequencyIterations) {
+        break;
+      }
+      wn = next;
+    }
     bool all_met = true;
     for (std::size_t i = 0; i < axes.size(); ++i) {
-      auto t = design_trial(axes[i], wn, o, fs);
-      if (!t) {
-        return std::unexpected(t.error());
+      if (trials[i].met && own_wn[i] == 0.0) {
+        own_wn[i] = target;
       }
-      if (t->met && own_wn[i] == 0.0) {
-        own_wn[i] = wn;
-      }
-      all_met = all_met && t->met;
-      trials.push_back(std::move(*t));
+      all_met = all_met && trials[i].met;
     }
     if (k == 0) {
       requested = trials;
@@ -310,12 +343,13 @@ std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>
     d.requested_wn_hz = o.wn_hz;
     d.xi = o.xi;
     d.wn_hz = wn;
+    d.natural_frequency_hz = target;
     d.lowered = k > 0;
     if (d.lowered) {
       d.lowered_reason = fmt::format(
-          "lowered wn_hz from {:.6g} to {:.6g} Hz ({:.3g} % steps, the first that every axis "
-          "meets): at {:.6g} Hz {}",
-          o.wn_hz, wn, 100.0 * o.wn_step_fraction, o.wn_hz,
+          "lowered the natural frequency from {:.6g} to {:.6g} Hz ({:.3g} % steps, the first "
+          "that every axis meets): at {:.6g} Hz {}",
+          o.wn_hz, target, 100.0 * o.wn_step_fraction, o.wn_hz,
           design_axes_failures(axes, requested, o));
     }
     d.kp_discrete_1_s = trials.front().loop.kp_discrete_1_s;

@@ -75,7 +75,12 @@
 //      azimuth joint's inertia: the elevation gimbal's J_Gm_zz and the mass offsets). Both
 //      matrices are written whole (a matrix key has 3 rows of 3). The two elements are
 //      independent: J_Gm_yy is not in M0(0, 0) and J_Ga_zz is not in M0(1, 1).
-//   2. PI target. [controller] wn_hz and xi are one pair for both axes (StabilizerConfig has no
+//   2. PI target. Each candidate below is a target for the closed loop's natural frequency
+//      (LoopResponse::natural_frequency_hz): the PI's wn is moved by fixed-point steps until the
+//      fastest designed axis has that natural frequency (the fit's delay and the notches' lag
+//      move it off wn: a rigid axis with 0.3 ms of delay, at wn 70 Hz, closes at 77 Hz), and the
+//      margins are judged there. LoopDesign::wn_hz is that wn, natural_frequency_hz the target.
+//      [controller] wn_hz and xi are one pair for both axes (StabilizerConfig has no
 //      per-axis gains), so each axis is searched on the same sequence of candidates and the
 //      design is the first candidate both axes meet (the lower of the two axes' own figures,
 //      own_wn_hz, when each meets every candidate below its own). Candidates: wn_k = wn_hz
@@ -100,20 +105,24 @@
 //      cancel its poles, leaving a pair of damping zeta_p. With the default 0.2, a 150-Hz mode
 //      of damping 0.02 at 2 kHz gets 57.7 Hz and 20 dB (docs/tuning.md's 60 Hz / 20 dB).
 //      Why 0.2: on that mode (J 0.2 kg m^2) the best wn that meets 6 dB / 45 deg is 17.4 Hz with
-//      zeta_p 0.2, 24.5 Hz with 0.3 and 30.2 Hz with 0.5, but the wider notch's phase lag below
-//      its band moves the closed loop's natural frequency 3 %, 10 % and 22 % above wn_hz: 0.2
-//      keeps the figure the config states. (docs/tuning.md's wn 30 Hz with 150 / 60 / 20 has a
-//      gain margin of 1.7 dB in this model: it held in simulation, but with little to spare.)
+//      zeta_p 0.2, 24.6 Hz with 0.3 and 30.3 Hz with 0.5, and the wider notch's phase lag below
+//      its band moves the closed loop's natural frequency 3 %, 10 % and 22 % above wn (rule 2's
+//      best targets, in 0.1 % steps: 18.1, 27.0 and 37.0 Hz). 0.2 was chosen when rule 2 made
+//      wn_hz the target itself, to keep the natural frequency at the figure the config stated;
+//      now that rule 2 designs the natural frequency, the wider notches reach the higher
+//      targets. (docs/tuning.md's wn 30 Hz with 150 / 60 / 20 has a gain margin of 1.7 dB in
+//      this model: it held in simulation, but with little to spare.)
 //      The fit's model has the non-collocated form of a two-mass mode (the payload's rate: the
 //      gyro is on the payload); the design made from it also holds the collocated form (the
 //      rotor's rate, an antiresonance before the mode), whose crossovers stay far from -180 deg
 //      (tests/tune/design_test.cpp).
 //
 // Refusals are values (never exceptions): no axis; a fit (check_plant_fit(), "elevation fit:
-// ...") with J not finite or <= 0, a sample rate not finite or <= 0, b not finite or so negative
-// that its unstable pole -b / J is at or above the grid's lowest frequency (a slightly negative b
-// from a noisy fit is taken as it is), a delay not finite or below -1 sample (a fit can return a
-// small negative delay: a two-mass mode's damping zero is a little phase lead), a resonance with
+// ...") with J not finite or <= 0, a sample rate not finite or <= 0, b not finite (a negative b
+// is designed for as 0; check_plant_fit() and evaluate_loop() refuse one so negative that its
+// unstable pole -b / J is at or above the grid's lowest frequency), a delay not finite or below
+// -1 sample (a fit can return a small negative delay: a two-mass mode's damping zero is a little
+// phase lead), a resonance with
 // a frequency not finite or <= 0 or a damping not finite or < 0; a fit whose rms_log_error is
 // above max_fit_rms_log_error (its model does not describe the data: fit_plant on a collocated
 // axis, whose antiresonance the model has no zero for, misses by 1.6); the two fits at different
@@ -201,7 +210,7 @@ struct LoopResponse {
     const LoopSettings& s);
 
 /// The loop of `s` with the fitted plant (evaluate_sampled()) on frequency_grid(s.sample_rate_hz,
-/// plant.resonances, grid). The plant is refused as design_loop() refuses a fit; its
+/// plant.resonances, grid). The plant is refused as check_plant_fit() refuses it; its
 /// sample_rate_hz must be s.sample_rate_hz.
 [[nodiscard]] std::expected<LoopResponse, std::string> evaluate_loop(
     const PlantFit& plant, const LoopSettings& s, const DesignOptions& grid = {});
@@ -210,7 +219,8 @@ struct LoopResponse {
 [[nodiscard]] bool margins_met(const LoopResponse& r, const DesignOptions& o);
 
 /// A fit as design_loop() accepts it (the refusals below, except rms_log_error, which only
-/// design_loop() checks), or why not (without the axis's name). o.grid_min_hz bounds b < 0.
+/// design_loop() checks, and with b < 0, which design_loop() takes as 0), or why not (without
+/// the axis's name). o.grid_min_hz bounds b < 0.
 [[nodiscard]] std::expected<void, std::string> check_plant_fit(const PlantFit& f,
                                                                const DesignOptions& o = {});
 
@@ -234,12 +244,14 @@ struct ResonanceNotch {
 struct AxisDesign {
   Axis axis = Axis::kElevation;
   double inertia_kg_m2 = 0.0;  ///< J_model: the fit's J (M0(i, i) at elevation 0)
-  /// The first candidate this axis meets on its own (>= the design's wn_hz).
+  /// The first candidate (target natural frequency) this axis meets on its own (>= the
+  /// design's natural_frequency_hz).
   double own_wn_hz = 0.0;
   std::vector<ctl::NotchConfig> notches;   ///< at the design's wn_hz, by center frequency
   std::vector<ResonanceNotch> resonances;  ///< one per fitted resonance, in the fit's order
   LoopResponse loop;                       ///< the designed loop (wn_hz, xi, the notches)
-  /// The loop at the requested wn_hz (with the notches rule 3 gives there): why it was lowered.
+  /// The loop at the requested target (the PI's wn that gives it, with the notches rule 3 gives
+  /// there): why it was lowered.
   LoopResponse requested_loop;
 };
 
@@ -247,12 +259,15 @@ struct LoopDesign {
   double sample_rate_hz = 0.0;
   double requested_wn_hz = 0.0;
   double xi = 0.0;
-  double wn_hz = 0.0;  ///< what [controller] wn_hz gets: met by every designed axis
+  /// The closed loop's natural frequency designed for (LoopResponse::natural_frequency_hz of
+  /// the fastest axis): the requested wn_hz, or the lowered one.
+  double natural_frequency_hz = 0.0;
+  double wn_hz = 0.0;  ///< what [controller] wn_hz gets: the PI's wn that gives it
   bool lowered = false;
   /// Empty when not lowered; else from what to what, and which margin of which axis failed at
-  /// the requested target, e.g. "lowered wn_hz from 100 to 16.6083 Hz (5 % steps, the first that
-  /// every axis meets): at 100 Hz the elevation loop's gain margin is -8.79 dB (< 6 dB) and phase
-  /// margin is -83.3 deg (< 45 deg)".
+  /// the requested target, e.g. "lowered the natural frequency from 100 to 17.4825 Hz (5 %
+  /// steps, the first that every axis meets): at 100 Hz the elevation loop's gain margin is
+  /// -8.79 dB (< 6 dB) and phase margin is -83.3 deg (< 45 deg)".
   std::string lowered_reason;
   double kp_discrete_1_s = 0.0;  ///< at wn_hz, xi, fs (both axes)
   double ki_discrete_1_s2 = 0.0;
@@ -261,7 +276,8 @@ struct LoopDesign {
 };
 
 /// The design of the axes given (at least one; an axis left out keeps its config). Every fit
-/// must have the same sample_rate_hz.
+/// must have the same sample_rate_hz. A fit's negative friction is designed for as 0 (a joint's
+/// friction is passive; the fit's b is noise there).
 [[nodiscard]] std::expected<LoopDesign, std::string> design_loop(
     const std::optional<PlantFit>& azimuth, const std::optional<PlantFit>& elevation,
     const DesignOptions& o = {});
