@@ -55,6 +55,12 @@ nlohmann::json axis_json(const tune::AxisDesign& a) {
 
 }  // namespace
 
+tune::DesignOptions with_allowances(tune::DesignOptions requirement) {
+  requirement.min_gain_margin_db += kGainMarginAllowanceDb;
+  requirement.min_phase_margin_deg += kPhaseMarginAllowanceDeg;
+  return requirement;
+}
+
 std::string describe(const tune::LoopDesign& d) {
   std::string s = fmt::format("design: wn {:.2f} Hz, xi {:.3g} at {:.0f} Hz{}\n", d.wn_hz, d.xi,
                               d.sample_rate_hz, d.lowered ? "" : " (the target)");

@@ -167,7 +167,13 @@ int run_design(const IdentifyArgs& a, const DesignArgs& d) {
   for (const tc::AxisIdentification& r : ident.runs) {
     (r.axis == tc::TuneAxisName::kAzimuth ? az : el) = r.fit;
   }
-  auto design = gimbal::tune::design_loop(az, el, d.options);
+  const gimbal::tune::DesignOptions asked = tc::with_allowances(d.options);
+  std::cout << fmt::format(
+      "design: margins of at least {} dB and {} deg, designed for {} dB and {} deg on the fit "
+      "(the allowance for the identification's uncertainty)\n",
+      d.options.min_gain_margin_db, d.options.min_phase_margin_deg, asked.min_gain_margin_db,
+      asked.min_phase_margin_deg);
+  auto design = gimbal::tune::design_loop(az, el, asked);
   if (!design) {
     std::cerr << "gimbal-tune: design: " << design.error() << "\n";
     return kExitBad;
