@@ -62,8 +62,9 @@ tune::DesignOptions with_allowances(tune::DesignOptions requirement) {
 }
 
 std::string describe(const tune::LoopDesign& d) {
-  std::string s = fmt::format("design: wn {:.2f} Hz, xi {:.3g} at {:.0f} Hz{}\n", d.wn_hz, d.xi,
-                              d.sample_rate_hz, d.lowered ? "" : " (the target)");
+  std::string s = fmt::format(
+      "design: natural frequency {:.2f} Hz{} (PI wn {:.2f} Hz), xi {:.3g} at {:.0f} Hz\n",
+      d.natural_frequency_hz, d.lowered ? "" : " (the target)", d.wn_hz, d.xi, d.sample_rate_hz);
   if (d.lowered) {
     s += "  " + d.lowered_reason + "\n";
   }
@@ -78,6 +79,7 @@ std::string describe(const tune::LoopDesign& d) {
 nlohmann::json to_json(const tune::LoopDesign& d) {
   nlohmann::json j = {{"sample_rate_hz", d.sample_rate_hz},
                       {"requested_wn_hz", d.requested_wn_hz},
+                      {"natural_frequency_hz", d.natural_frequency_hz},
                       {"wn_hz", d.wn_hz},
                       {"xi", d.xi},
                       {"lowered", d.lowered},
