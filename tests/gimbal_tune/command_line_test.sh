@@ -57,4 +57,25 @@ expect 2 "" "$sim" --tune-amplitude 0.5
 expect 2 "" "$sim" --tune-at 1 --duration 2
 expect 2 "" "$sim" --record "$tmp/r.log" --tune-at inf
 
+# report: the paper scenario's capture against a specification it meets (exit 0), one it does
+# not (exit 1), a malformed one (exit 2, the key named), a capture without GMB_EstDtg (exit 2).
+expect 0 "" "$sim" --record "$tmp/paper.log" --duration 12 --bias-estimation on --quiet
+cat >"$tmp/spec.toml" <<'TOML'
+[accuracy]
+jitter = [{ f_lo_hz = 1.0, f_hi_hz = 10.0, max_rms_urad = 50.0 }]
+rejection = [{ frequency_hz = 0.5, min_rejection_db = 20.0 }]
+TOML
+expect 0 "verdict: pass" "$tune" report "$tmp/paper.log" --config "$tmp/spec.toml" --out "$tmp/rep"
+[[ -f $tmp/rep/report.json ]] || { echo "FAIL: no report.json"; fail=1; }
+printf '[accuracy]\njitter = [{ f_lo_hz = 1.0, f_hi_hz = 10.0, max_rms_urad = 0.001 }]\n' >"$tmp/strict.toml"
+expect 1 "verdict: fail" "$tune" report "$tmp/paper.log" --config "$tmp/strict.toml" --out "$tmp/rep"
+printf '[accuracy]\njitter = [{ f_lo_hz = 1.0, f_hi_hz = 10.0, max_rms_urad = nan }]\n' >"$tmp/bad.toml"
+expect 2 "accuracy.jitter[0].max_rms_urad" "$tune" report "$tmp/paper.log" --config "$tmp/bad.toml"
+printf '[accuracy]\njitter = [{ f_lo_hz = 10.0, f_hi_hz = 1.0, max_rms_urad = 5 }]\n' >"$tmp/bad.toml"
+expect 2 "jitter[0]" "$tune" report "$tmp/paper.log" --config "$tmp/bad.toml"
+grep -v ' 180#' "$tmp/paper.log" >"$tmp/no_est.log"
+expect 2 "no GMB_EstDtg frame" "$tune" report "$tmp/no_est.log" --out "$tmp/rep"
+# The board's and the simulator's readers leave [accuracy] to gimbal-tune.
+expect 0 "" "$sim" --config "$tmp/spec.toml" --duration 0.5 --bias-estimation on --no-plots --quiet --out "$tmp/s"
+
 exit $fail

@@ -6,12 +6,13 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(gimbal_tune_app tune_capture.cpp identify.cpp identify_json.cpp design_command.cpp)
+add_library(gimbal_tune_app tune_capture.cpp identify.cpp identify_json.cpp design_command.cpp
+  report_command.cpp)
 add_library(gimbal::tune_app ALIAS gimbal_tune_app)
 target_include_directories(gimbal_tune_app PUBLIC .)
 target_link_libraries(gimbal_tune_app
   PUBLIC gimbal::tune nlohmann_json::nlohmann_json
-  PRIVATE gimbal::capture gimbal::driver_can fmt::fmt gimbal::warnings)
+  PRIVATE gimbal::capture gimbal::driver_can gimbal::config fmt::fmt gimbal::warnings)
 add_executable(gimbal-tune main.cpp)
 target_link_libraries(gimbal-tune PRIVATE gimbal::tune_app gimbal::fw_config gimbal::platform_cli
   gimbal::platform_process CLI11::CLI11 fmt::fmt gimbal::warnings)

@@ -4,9 +4,12 @@
 //                        [--min-coherence C] [--f-min HZ] [--f-max HZ]
 //   gimbal-tune design   CAPTURE [the same] [--wn-hz HZ] [--xi XI] [--min-gain-margin-db DB]
 //                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ] [--overlay FILE]
+//   gimbal-tune report   CAPTURE [--config FILE]... [--out DIR]
 //
-// Exit status: 0 done; 2 a bad command line, config or capture (no tuning run, too little
-// coherence, a saturated excitation, too many lost samples); 1 the outputs could not be written.
+// Exit status: 0 done (report: the specification met, or none given); 1 an output could not be
+// written, or report's specification failed; 2 a bad command line, config or capture (no tuning
+// run, too little coherence, a saturated excitation, too many lost samples); 1 the outputs could
+// not be written.
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -26,6 +29,7 @@
 #include "gimbal/platform/linux/run_program.hpp"
 #include "identify.hpp"
 #include "identify_json.hpp"
+#include "report_command.hpp"
 #include "tune_capture.hpp"
 
 namespace {
@@ -192,6 +196,53 @@ int run_design(const IdentifyArgs& a, const DesignArgs& d) {
   return ok ? 0 : 1;
 }
 
+struct ReportArgs {
+  std::string capture;
+  std::vector<std::string> configs;
+  std::string out_dir = "out/gimbal-tune";
+};
+
+int run_report(const ReportArgs& a) {
+  auto config = gimbal::hostcfg::load_host_config_files(a.configs);
+  if (!config) {
+    std::cerr << "gimbal-tune: " << config.error() << "\n";
+    return kExitBad;
+  }
+  auto spec = tc::read_accuracy_spec(a.configs);
+  if (!spec) {
+    std::cerr << "gimbal-tune: " << spec.error() << "\n";
+    return kExitBad;
+  }
+  std::ifstream in(a.capture, std::ios::binary);
+  auto series = tc::read_report_series(in, config->gimbal.estimator_rate_hz);
+  if (!series) {
+    std::cerr << "gimbal-tune: " << a.capture << ": " << series.error() << "\n";
+    return kExitBad;
+  }
+  auto report = tc::report_accuracy(*series, *spec);
+  if (!report) {
+    std::cerr << "gimbal-tune: " << a.capture << ": " << report.error() << "\n";
+    return kExitBad;
+  }
+  std::cout << tc::describe(*report);
+  if (!series->have_base) {
+    std::cout << "  (no INS rates in the capture: no base-motion rejection)\n";
+  }
+  if (!*spec) {
+    std::cout << "  no [accuracy] specification in the config: figures only\n";
+  }
+  nlohmann::json j = {
+      {"capture", a.capture}, {"lost_steps", series->lost_steps}, {"axes", tc::to_json(*report)}};
+  if (!write_file(fs::path(a.out_dir) / "report.json", j.dump(1) + "\n")) {
+    return 1;
+  }
+  bool pass = true;
+  for (const tc::AxisAccuracy& axis : *report) {
+    pass = pass && (!axis.evaluation || axis.evaluation->pass);
+  }
+  return pass ? 0 : 1;
+}
+
 /// identify's options, which design takes too.
 void add_identify_options(CLI::App* c, IdentifyArgs& id) {
   c->add_option("CAPTURE", id.capture, "candump log with GMB_TuneSample frames")
@@ -245,6 +296,19 @@ int main(int argc, char** argv) {
       ->check(lx::finite_positive(1e4));
   design->add_option("--overlay", design_args.overlay,
                      "where the overlay goes (default <out>/overlay.toml)");
+  ReportArgs report_args;
+  CLI::App* report = app.add_subcommand(
+      "report", "the sight line's jitter per band and base-motion rejection, against [accuracy]");
+  report->add_option("CAPTURE", report_args.capture, "candump log with GMB_EstDtg and INS frames")
+      ->required()
+      ->check(CLI::ExistingFile);
+  report
+      ->add_option("--config", report_args.configs,
+                   "the gimbal's TOML config with its [accuracy] specification; repeat it")
+      ->check(CLI::ExistingFile)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  report->add_option("--out", report_args.out_dir, "output folder (report.json)");
   if (auto status = lx::parse_command_line(app, argc, argv)) {
     return *status;
   }
@@ -253,6 +317,9 @@ int main(int argc, char** argv) {
   }
   if (design->parsed()) {
     return run_design(design_id, design_args);
+  }
+  if (report->parsed()) {
+    return run_report(report_args);
   }
   return kExitBad;
 }

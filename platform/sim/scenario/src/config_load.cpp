@@ -24,6 +24,7 @@ class SimReader : public config::TomlReader {
   /// [faults] is fault_schedule_toml.cpp's.
   void finish() {
     leave(config::kHostSections);
+    leave(config::kToolSections);
     constexpr std::array<std::string_view, 1> kFaults = {"faults"};
     leave(kFaults);
     TomlReader::finish();

@@ -59,6 +59,9 @@ inline constexpr std::array<std::string_view, 4> kWorldSections = {"sensors", "v
 /// The top-level sections of the gimbal-fw process (tools/fw_config), which gimbal-sim's reader
 /// leaves alone, so that one file configures both programs.
 inline constexpr std::array<std::string_view, 3> kHostSections = {"firmware", "realtime", "board"};
+/// The top-level sections of the host tools, which gimbal-sim's and gimbal-fw's readers leave:
+/// [accuracy] is gimbal-tune report's specification.
+inline constexpr std::array<std::string_view, 1> kToolSections = {"accuracy"};
 
 /// The loop's rates and the site's latitude, in [scenario].
 template <class V, class D>
@@ -151,6 +154,7 @@ void visit_gimbal(V& v, G& g) {
   visit_gimbal_sections(v, g.plant, g.estimator, g.fusion, g.controller);
   v.leave(kWorldSections);
   v.leave(kHostSections);
+  v.leave(kToolSections);
 }
 
 }  // namespace gimbal::config
