@@ -43,6 +43,22 @@ if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
     { echo "FAIL: no plots in '$out'"; fail=1; }
 fi
 
+# design: the overlay it writes loads over the config it was made for.
+expect 0 "design: natural frequency" "$tune" design "$tmp/run.log" --config "$tmp/parked.toml" \
+  --segment 2048 --out "$tmp/design"
+[[ -f $tmp/design/overlay.toml && -f $tmp/design/design.json ]] || { echo "FAIL: no overlay"; fail=1; }
+expect 0 "" "$sim" --config "$tmp/parked.toml" --config "$tmp/design/overlay.toml" --print-config
+# The effective config's [controller] wn_hz is the design's (not the paper's 100).
+/usr/bin/python3 - "$tmp/design/design.json" "$tmp/stdout" <<'PY' || fail=1
+import json, re, sys
+want = json.load(open(sys.argv[1]))["wn_hz"]
+got = [float(m.group(1)) for m in re.finditer(r"^wn_hz = (\S+)$", open(sys.argv[2]).read(), re.M)]
+if got != [want] or want == 100.0:
+    sys.exit(f"FAIL: the effective wn_hz {got} is not the design's {want}")
+PY
+expect 2 "" "$tune" design "$tmp/run.log" --notch-pole-damping 2
+expect 2 "" "$tune" design "$tmp/run.log" --wn-hz 0
+
 # A capture of the same run without its tuning frames.
 grep -v ' 19[01]#' "$tmp/run.log" >"$tmp/no_tune.log"
 expect 2 "no tuning run in the capture" "$tune" identify "$tmp/no_tune.log" --no-plots --out "$tmp/o"

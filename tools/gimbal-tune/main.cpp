@@ -3,7 +3,8 @@
 //   gimbal-tune identify CAPTURE [--config FILE] [--out DIR] [--no-plots] [--segment N]
 //                        [--min-coherence C] [--f-min HZ] [--f-max HZ]
 //   gimbal-tune design   CAPTURE [the same] [--wn-hz HZ] [--xi XI] [--min-gain-margin-db DB]
-//                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ] [--overlay FILE]
+//                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ]
+//                        [--notch-pole-damping Z] [--overlay FILE]
 //   gimbal-tune report   CAPTURE [--config FILE]... [--out DIR]
 //
 // Exit status: 0 done (report: the specification met, or none given); 1 an output could not be
@@ -294,6 +295,11 @@ int main(int argc, char** argv) {
       ->add_option("--wn-floor-hz", dopt.wn_floor_hz,
                    "the lowest target tried before the design is refused (default 5)")
       ->check(lx::finite_positive(1e4));
+  design
+      ->add_option("--notch-pole-damping", dopt.notch_pole_damping,
+                   "a notch's pole damping, its width (default 0.2; wider lets the loop go "
+                   "faster past a resonance)")
+      ->check(lx::finite_in(0.01, 0.99));
   design->add_option("--overlay", design_args.overlay,
                      "where the overlay goes (default <out>/overlay.toml)");
   ReportArgs report_args;
