@@ -26,13 +26,13 @@ namespace lockstep = sim::lockstep;
 inline constexpr double kTuneAt = 1.0;
 inline constexpr double kSweep = 24.0;
 
-/// A parked vehicle (a tuning run's setting), the paper's gimbal and sensors, for one sweep.
+/// A parked vehicle (a tuning run's setting), the paper's gimbal and sensors (tuning_capture()
+/// sets the duration from its run).
 inline sim::SimConfig parked() {
   sim::SimConfig c = sim::default_config();
   c.scenario.motion_preset = "static";
   c.scenario.motion = sim::motion_preset("static").value();
   c.scenario.seed = 7;
-  c.scenario.duration_s = kTuneAt + kSweep + 0.5;
   return c;
 }
 

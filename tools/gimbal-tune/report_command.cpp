@@ -12,6 +12,7 @@
 #include "gimbal/drivers/can/crc8.hpp"
 #include "gimbal/drivers/can/messages.hpp"
 #include "identify_json.hpp"
+#include "tune_capture.hpp"
 
 namespace gimbal::tunecli {
 
@@ -19,7 +20,6 @@ namespace can = drivers::can;
 
 namespace {
 
-constexpr std::uint32_t kReportCounterModulo = 15;
 constexpr double kReportMaxLostFraction = 0.01;
 constexpr std::size_t kReportMaxSpecItems = 64;
 
@@ -100,15 +100,12 @@ std::expected<ReportSeries, std::string> read_report_series(std::istream& in,
     const double q = d.dtheta_q_rad / dt_s;
     const double r = d.dtheta_r_rad / dt_s;
     if (last_counter) {
-      const std::uint32_t step =
-          (counter + kReportCounterModulo - *last_counter) % kReportCounterModulo;
-      if (step == 0) {
+      const std::optional<std::uint64_t> lost_steps =
+          frames_lost_between(*last_counter, counter, pending_bad);
+      if (!lost_steps) {
         continue;  // a repeat
       }
-      std::uint64_t lost = step - 1U;
-      while (lost < pending_bad) {
-        lost += kReportCounterModulo;
-      }
+      const std::uint64_t lost = *lost_steps;
       const double q0 = s.sight_q_rad_s.back();
       const double r0 = s.sight_r_rad_s.back();
       for (std::uint64_t k = 1; k <= lost; ++k) {

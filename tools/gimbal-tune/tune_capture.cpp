@@ -19,9 +19,21 @@ const char* to_string(TuneAxisName a) {
   return a == TuneAxisName::kAzimuth ? "azimuth" : "elevation";
 }
 
-namespace {
+std::optional<std::uint64_t> frames_lost_between(std::uint8_t last, std::uint8_t now,
+                                                 std::uint64_t bad_since) {
+  const std::uint32_t d = (std::uint32_t{now} + can::kCounterModulo - last) % can::kCounterModulo;
+  if (d == 0) {
+    return std::nullopt;
+  }
+  // More lost in a row than the counter shows: the bad frames say how many at least.
+  std::uint64_t lost = d - 1U;
+  while (lost < bad_since) {
+    lost += can::kCounterModulo;
+  }
+  return lost;
+}
 
-constexpr std::uint32_t kCounterModulo = 15;
+namespace {
 
 /// One axis's run being gathered.
 struct OpenRun {
@@ -78,18 +90,14 @@ class Gatherer {
       open->series.start_s = static_cast<double>(time_us) * 1e-6;
       append(open->series, m);
     } else {
-      const std::uint32_t d = (counter + kCounterModulo - open->last_counter) % kCounterModulo;
-      if (d == 0) {
+      const std::optional<std::uint64_t> lost =
+          frames_lost_between(open->last_counter, counter, open->pending_lost);
+      if (!lost) {
         ++open->series.duplicates;
         return;
       }
-      // More lost in a row than the counter shows: the bad frames say how many at least.
-      std::uint64_t lost = d - 1U;
-      while (lost < open->pending_lost) {
-        lost += kCounterModulo;
-      }
-      if (lost > 0) {
-        fill_between(open->series, m, lost);
+      if (*lost > 0) {
+        fill_between(open->series, m, *lost);
       }
       append(open->series, m);
     }

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <expected>
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ struct TuneCaptureOptions {
   double max_gap_s = 0.05;       ///< a longer silence on an axis ends its run
   std::size_t min_samples = 64;  ///< shorter runs are dropped (counted in none)
 };
+
+/// Frames lost between two good frames of one message whose E2E counters are `last` and `now`,
+/// with `bad_since` frames in between that failed their checks (each one lost at least):
+/// std::nullopt for a repeat of the last frame. The report's reader shares it.
+[[nodiscard]] std::optional<std::uint64_t> frames_lost_between(std::uint8_t last, std::uint8_t now,
+                                                               std::uint64_t bad_since);
 
 [[nodiscard]] std::expected<TuneCapture, std::string> read_tune_capture(
     std::istream& in, const TuneCaptureOptions& o = {});
