@@ -33,6 +33,28 @@ TEST(IdentifyThroughFirmware, RecoversALighterAndAHeavierGimbal) {
   }
 }
 
+// Overruns during a run: three ticks stalled 2 ms (each makes the grid skip its missed ticks)
+// and one stalled 12 ms (24 ticks skipped at 2 kHz, past the counter's modulus of 15). The
+// samples' counters are their ticks' grid indices, so every skipped tick is a sample missing
+// from its place, filled and counted as one lost on the bus is; the run keeps its length in
+// time and the inertia is not biased by the compressed time a run without them would show.
+TEST(IdentifyThroughFirmware, TicksTheSchedulerSkippedAreMissingSamplesOnTheGrid) {
+  sim::SimConfig c = test::parked();
+  using sim::FaultKind;
+  c.faults.events = {
+      {.time_s = test::kTuneAt + 5.0, .kind = FaultKind::kCpuStall, .count = 3, .stall_s = 0.002},
+      {.time_s = test::kTuneAt + 12.0, .kind = FaultKind::kCpuStall, .count = 1, .stall_s = 0.012}};
+  std::uint64_t skipped = 0;
+  const TuneCapture capture = test::tuning_capture(c, test::elevation_sweep(0.5), &skipped);
+  EXPECT_GE(skipped, 30U);
+  const double excitation_samples = test::kSweep * 2000.0;
+  // The excitation advances once per tick that ran: the run spans its samples plus the skipped.
+  const AxisIdentification id = test::identified(
+      capture, (excitation_samples + static_cast<double>(skipped)) / 2000.0, skipped);
+  const double truth = test::true_elevation_inertia(c);
+  EXPECT_NEAR(id.fit.inertia_kg_m2 / truth, 1.0, 0.05) << id.fit.inertia_kg_m2 << " vs " << truth;
+}
+
 // The paper's loop shakes on this gimbal (tests/closed_loop/truth_plant_test.cpp), and so does
 // one at 30 Hz: the first run on a new gimbal is made at a bring-up bandwidth of 2 Hz
 // (docs/tuning.md), where the loop's gain at the mode's peak stays below 1.

@@ -36,8 +36,10 @@ inline sim::SimConfig parked() {
   return c;
 }
 
-/// The capture of a run with one GMB_CmdTune at kTuneAt: the tuning runs in it.
-inline TuneCapture tuning_capture(sim::SimConfig c, const can::CmdTune& cmd) {
+/// The capture of a run with one GMB_CmdTune at kTuneAt: the tuning runs in it, read as
+/// gimbal-tune reads them (with the inner period). skipped_ticks: the scheduler's count.
+inline TuneCapture tuning_capture(sim::SimConfig c, const can::CmdTune& cmd,
+                                  std::uint64_t* skipped_ticks = nullptr) {
   c.scenario.duration_s = kTuneAt + cmd.duration_s + 0.5;
   auto queue = std::make_unique<fw::RecordQueue>();
   std::stringstream text;
@@ -59,8 +61,11 @@ inline TuneCapture tuning_capture(sim::SimConfig c, const can::CmdTune& cmd) {
   if (run) {
     EXPECT_EQ(run->counters.tune_runs, 1U);
     EXPECT_EQ(run->counters.tune_aborts, 0U);
+    if (skipped_ticks != nullptr) {
+      *skipped_ticks = run->scheduler.skipped_ticks;
+    }
   }
-  auto capture = read_tune_capture(text);
+  auto capture = read_tune_capture(text, {.sample_period_s = 1.0 / c.scenario.inner_rate_hz});
   EXPECT_TRUE(capture.has_value()) << (capture ? "" : capture.error());
   return capture ? *capture : TuneCapture{};
 }
@@ -80,14 +85,15 @@ inline double true_elevation_inertia(const sim::SimConfig& c) {
   return sim::plant::GimbalDynamics(sim::true_plant(c)).mass_matrix_kg_m2(0.0)(1, 1);
 }
 
-inline AxisIdentification identified(const TuneCapture& capture, double duration_s = kSweep) {
+inline AxisIdentification identified(const TuneCapture& capture, double duration_s = kSweep,
+                                     std::uint64_t lost = 0) {
   EXPECT_EQ(capture.runs.size(), 1U);
   if (capture.runs.empty()) {
     return {};
   }
   const TuneSeries& run = capture.runs.front();
   EXPECT_EQ(run.axis, TuneAxisName::kElevation);
-  EXPECT_EQ(run.lost, 0U);
+  EXPECT_EQ(run.lost, lost);
   EXPECT_NEAR(static_cast<double>(run.size()), duration_s * 2000.0, 2.0);
   auto id = identify_run(run, {});
   EXPECT_TRUE(id.has_value()) << (id ? "" : id.error());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -66,6 +67,52 @@ TEST(TuneCapture, LostFramesAreFilledAndCounted) {
   EXPECT_EQ(r.lost, 3U);
   EXPECT_NEAR(r.torque_N_m[101], 1.01, 0.003);  // on the line between samples 99 and 103
   EXPECT_NEAR(r.torque_N_m[150], 1.5, 0.002);   // and after them in step again
+}
+
+// A loop stall of 20 ticks (the counter shows 20 mod 15 = 5): the time stamps, given the inner
+// period, add the 15 the counter's modulus hides, so the samples after it stay on the grid.
+TEST(TuneCapture, AStallLongerThanTheCounterIsPlacedByTheTimeStamps) {
+  const std::string s = el_run(0, 200, 100, 20);
+  std::istringstream with_period(s);
+  auto c = read_tune_capture(with_period, {.sample_period_s = 500e-6});
+  ASSERT_TRUE(c.has_value()) << c.error();
+  const TuneSeries& r = c->runs.at(0);
+  ASSERT_EQ(r.size(), 200U);
+  EXPECT_EQ(r.lost, 20U);
+  EXPECT_NEAR(r.torque_N_m[150], 1.5, 0.002);
+  // Without the period the counters alone cannot see the 15: 5 fewer samples, and the ones
+  // after the stall 15 places early (what the period is there to prevent).
+  std::istringstream counters_only(s);
+  auto d = read_tune_capture(counters_only);
+  ASSERT_TRUE(d.has_value()) << d.error();
+  EXPECT_EQ(d->runs.at(0).lost, 5U);
+  EXPECT_EQ(d->runs.at(0).size(), 185U);
+}
+
+// Frames held in a queue and sent together (samples 100..106 stamped at 106's time: 7 periods
+// after 99, then none): within half the counter's modulus the counter decides, so no sample
+// moves.
+TEST(TuneCapture, FramesSentInABurstStayInPlace) {
+  std::string s;
+  for (int k = 0; k < 200; ++k) {
+    const int sent_at = (k >= 100 && k <= 106) ? 106 : k;
+    s += line<can::TuneSampleEl>(10'000 + 500U * static_cast<std::uint64_t>(sent_at),
+                                 static_cast<std::uint8_t>(k % 15), static_cast<double>(k));
+  }
+  std::istringstream in(s);
+  auto c = read_tune_capture(in, {.sample_period_s = 500e-6});
+  ASSERT_TRUE(c.has_value()) << c.error();
+  EXPECT_EQ(c->runs.at(0).lost, 0U);
+  ASSERT_EQ(c->runs.at(0).size(), 200U);
+  EXPECT_NEAR(c->runs.at(0).torque_N_m[103], 1.03, 0.002);
+}
+
+TEST(TuneCapture, ABadSamplePeriodIsRefused) {
+  for (double p :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    std::istringstream in(el_run(0, 100));
+    EXPECT_FALSE(read_tune_capture(in, {.sample_period_s = p}).has_value()) << p;
+  }
 }
 
 TEST(TuneCapture, ADuplicateFrameIsDroppedAndCounted) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <optional>
@@ -41,7 +42,11 @@ struct OpenRun {
   std::uint64_t last_us = 0;
   std::uint8_t last_counter = 0;
   std::uint64_t pending_lost = 0;  ///< bad frames since the last good one
+  double grid_offset_s = 0.0;      ///< with a sample period: where the run's grid is in time
 };
+
+/// A frame within this many periods of its grid time is on time.
+constexpr double kOnTimePeriods = 2.0;
 
 void append(TuneSeries& s, const can::TuneSample& m) {
   s.excitation_N_m.push_back(m.excitation_N_m);
@@ -72,7 +77,9 @@ class Gatherer {
   void frame(TuneAxisName axis, std::uint64_t time_us, const can::Payload& p, bool good,
              const can::TuneSample& m) {
     std::optional<OpenRun>& open = open_[static_cast<std::size_t>(axis)];
-    const double gap_s = open ? static_cast<double>(time_us - open->last_us) * 1e-6 : 0.0;
+    // The capture's reader refuses lines whose time goes backwards; 0 if one got here.
+    const double gap_s =
+        open && time_us > open->last_us ? static_cast<double>(time_us - open->last_us) * 1e-6 : 0.0;
     if (open && gap_s > options_.max_gap_s) {
       close(axis);
     }
@@ -90,21 +97,56 @@ class Gatherer {
       open->series.start_s = static_cast<double>(time_us) * 1e-6;
       append(open->series, m);
     } else {
-      const std::optional<std::uint64_t> lost =
+      std::optional<std::uint64_t> lost =
           frames_lost_between(open->last_counter, counter, open->pending_lost);
       if (!lost) {
         ++open->series.duplicates;
         return;
       }
+      *lost += wraps_hidden(*open, time_us, *lost);
       if (*lost > 0) {
         fill_between(open->series, m, *lost);
       }
       append(open->series, m);
     }
+    track_grid(*open, time_us);
     open->last_us = time_us;
     open->last_counter = counter;
     open->pending_lost = 0;
     open->series.end_s = static_cast<double>(time_us) * 1e-6;
+  }
+
+  /// Multiples of the counter's modulus hidden in a gap that the counters show as `lost`:
+  /// the k >= 0 that puts the frame on time on the run's grid (its stamp within
+  /// kOnTimePeriods of the grid time), or 0 when none does (a late frame: the firmware sends a
+  /// late tick's frame when it runs, and the ticks it then skips come after it; the next frame
+  /// on time gets them). Self-correcting: one late frame misplaces itself at most.
+  [[nodiscard]] std::uint64_t wraps_hidden(const OpenRun& run, std::uint64_t time_us,
+                                           std::uint64_t lost) const {
+    if (!(options_.sample_period_s > 0.0)) {
+      return 0;
+    }
+    const double period = options_.sample_period_s;
+    const double base = static_cast<double>(run.series.size() + lost);  // its index, k = 0
+    const double t = static_cast<double>(time_us) * 1e-6;
+    const double max_k = options_.max_gap_s / period / can::kCounterModulo + 1.0;
+    for (double k = 0.0; k <= max_k; k += 1.0) {
+      const double delay = t - run.grid_offset_s - (base + k * can::kCounterModulo) * period;
+      if (std::abs(delay) <= kOnTimePeriods * period) {
+        return static_cast<std::uint64_t>(k) * can::kCounterModulo;
+      }
+    }
+    return 0;
+  }
+
+  /// The grid's offset (a sample's time minus its index times the period): the least-delayed
+  /// frame's, rising at most 1e-3 periods a frame (a logger's clock drifts against the board's).
+  void track_grid(OpenRun& run, std::uint64_t time_us) const {
+    const double off = static_cast<double>(time_us) * 1e-6 -
+                       static_cast<double>(run.series.size() - 1U) * options_.sample_period_s;
+    run.grid_offset_s = run.series.size() == 1U
+                            ? off
+                            : std::min(off, run.grid_offset_s + 1e-3 * options_.sample_period_s);
   }
 
   void close(TuneAxisName axis) {
@@ -134,8 +176,10 @@ class Gatherer {
 
 std::expected<TuneCapture, std::string> read_tune_capture(std::istream& in,
                                                           const TuneCaptureOptions& o) {
-  if (!(o.max_gap_s > 0.0) || o.min_samples < 2) {
-    return std::unexpected("tune capture: max_gap_s must be > 0 and min_samples >= 2");
+  if (!(o.max_gap_s > 0.0) || o.min_samples < 2 || !(o.sample_period_s >= 0.0) ||
+      !std::isfinite(o.sample_period_s)) {
+    return std::unexpected(
+        "tune capture: max_gap_s must be > 0, min_samples >= 2 and sample_period_s finite, >= 0");
   }
   capture::CaptureReader reader(in);
   Gatherer g(o);

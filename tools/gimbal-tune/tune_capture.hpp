@@ -2,11 +2,17 @@
 // inner tick of a run, gathered into per-axis series for `gimbal-tune identify`.
 //
 // A run is a stretch of one axis's sample frames without a gap longer than max_gap_s in the
-// capture's time. Within it, the frames' E2E counters (0..14) order the samples: a duplicate
-// (the same counter again) is dropped; a jump of d > 1 is d - 1 lost samples, filled by linear
-// interpolation between their neighbours and counted (a Welch estimate needs a uniform
-// sampling). A frame whose CRC or range check fails is counted and treated as lost. A run
-// with more than max_lost_fraction of its samples lost is refused by identify, not here.
+// capture's time. Within it, the frames' E2E counters (0..14) order the samples: the firmware
+// sets a sample's counter to its inner tick's index on the grid (mod 15), so a jump of d > 1 is
+// d - 1 samples missing, whether the frames were lost on the bus or the scheduler skipped the
+// ticks (an overrun); they are filled by linear interpolation between their neighbours and
+// counted (a Welch estimate needs a uniform sampling). A duplicate (the same counter again) is
+// dropped. Given the inner period (sample_period_s), the capture's time stamps resolve what the
+// counter's modulus hides (a stall of the loop of 15 ticks or more): each frame is placed on
+// the run's time grid, at the counter's step plus the multiple of 15 that puts it within two
+// periods of its grid time; a frame late by more (the firmware sends a late tick's frame when
+// it runs, and skips the missed ticks after it) keeps the counter's step, and the next frame on
+// time gets the rest.
 //
 // Bad input is a value, never an exception: an unreadable file, a capture with no tuning
 // samples (the message says how many frames it held and how to record a run).
@@ -48,6 +54,7 @@ struct TuneCapture {
 struct TuneCaptureOptions {
   double max_gap_s = 0.05;       ///< a longer silence on an axis ends its run
   std::size_t min_samples = 64;  ///< shorter runs are dropped (counted in none)
+  double sample_period_s = 0.0;  ///< the inner period; 0: the counters alone place the samples
 };
 
 /// Frames lost between two good frames of one message whose E2E counters are `last` and `now`,

@@ -393,7 +393,8 @@ void Firmware::apply_tuning(const ModeOutputs& out, std::uint64_t now_ns, hal::T
       {.excitation_N_m = t.excitation_N_m,
        .torque_N_m = tau,
        .gyro_rate_rad_s = az ? held_r_rad_s_ : held_q_rad_s_,
-       .joint_rate_rad_s = az ? inner_.joint_rates.psi_m_rad_s : inner_.joint_rates.theta_m_rad_s});
+       .joint_rate_rad_s = az ? inner_.joint_rates.psi_m_rad_s : inner_.joint_rates.theta_m_rad_s},
+      last_inner_index_);
   if (t.abort != TuneAbort::kNone) {
     ++counters_.tune_aborts;
     modes_.tune_finished(true, now_ns);

@@ -24,13 +24,17 @@ std::uint32_t low_32(std::uint64_t n) { return static_cast<std::uint32_t>(n & 0x
 
 }  // namespace
 
-template <class Msg>
-void TelemetryPublisher::send(hal::CanBus& bus, const Msg& m) {
-  if (bus.send(can::to_hal(transmitter_.template encode_next<Msg>(m)))) {
+void TelemetryPublisher::count(bool sent) {
+  if (sent) {
     ++counters_.tx_frames;
   } else {
     ++counters_.tx_failures;
   }
+}
+
+template <class Msg>
+void TelemetryPublisher::send(hal::CanBus& bus, const Msg& m) {
+  count(bus.send(can::to_hal(transmitter_.template encode_next<Msg>(m))).has_value());
 }
 
 void TelemetryPublisher::publish_estimator_inputs(hal::CanBus& bus, const EstimatorInputs& in) {
@@ -56,15 +60,16 @@ void TelemetryPublisher::publish_estimator_inputs(hal::CanBus& bus, const Estima
 }
 
 void TelemetryPublisher::publish_tune_sample(hal::CanBus& bus, bool azimuth,
-                                             const can::TuneSample& s) {
+                                             const can::TuneSample& s, std::uint64_t tick_index) {
+  const auto counter = static_cast<std::uint8_t>(tick_index % can::kCounterModulo);
   if (azimuth) {
     can::TuneSampleAz m;
     static_cast<can::TuneSample&>(m) = s;
-    send(bus, m);
+    count(bus.send(can::to_hal(can::encode(m, counter))).has_value());
   } else {
     can::TuneSampleEl m;
     static_cast<can::TuneSample&>(m) = s;
-    send(bus, m);
+    count(bus.send(can::to_hal(can::encode(m, counter))).has_value());
   }
 }
 

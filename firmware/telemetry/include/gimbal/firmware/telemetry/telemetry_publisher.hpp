@@ -5,7 +5,11 @@
 //                              Faults, Timing, TimingMean (the telemetry task, 50 Hz)
 //   publish_estimator_inputs() GMB_EstDtg, EstEncoders, EstTime, EstIns: what one estimator
 //                              step took, so that `gimbal-replay estimator` can replay it
-//   publish_tune_sample()      GMB_TuneSampleAz or El: one inner tick of a tuning run
+//   publish_tune_sample()      GMB_TuneSampleAz or El: one inner tick of a tuning run. Its E2E
+//                              counter is the tick's index on the inner grid (mod 15), not
+//                              the frames sent: a tick the scheduler skipped is a gap in the
+//                              counters, as a frame lost on the bus is, so a capture's reader
+//                              places every sample on the time grid (docs/tuning.md)
 //
 // Counters of the frames sent and refused are kept here. Portable: no heap, no clock.
 #pragma once
@@ -66,13 +70,16 @@ class TelemetryPublisher {
  public:
   void publish(hal::CanBus& bus, const TelemetrySnapshot& s);
   void publish_estimator_inputs(hal::CanBus& bus, const EstimatorInputs& in);
-  void publish_tune_sample(hal::CanBus& bus, bool azimuth, const drivers::can::TuneSample& s);
+  /// tick_index: the inner tick's index on the scheduler's grid (skipped ticks count).
+  void publish_tune_sample(hal::CanBus& bus, bool azimuth, const drivers::can::TuneSample& s,
+                           std::uint64_t tick_index);
   [[nodiscard]] const TelemetryCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = TelemetryCounters{}; }
 
  private:
   template <class Msg>
   void send(hal::CanBus& bus, const Msg& m);
+  void count(bool sent);
 
   drivers::can::GimbalTransmitter transmitter_;
   TelemetryCounters counters_{};
