@@ -43,6 +43,26 @@ if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
     { echo "FAIL: no plots in '$out'"; fail=1; }
 fi
 
+# The fit against the config's model: the simulated gimbal is the model, within 10 %; a
+# limit no fit meets fails with exit 1, after identify.json is written.
+expect 0 "check: elevation inertia" "$tune" identify "$tmp/run.log" --segment 2048 --no-plots \
+  --out "$tmp/chk" --check-inertia-percent 10
+grep -q "^check: elevation inertia .* PASS$" "$tmp/stdout" || { echo "FAIL: no PASS line"; fail=1; }
+expect 1 "FAIL" "$tune" identify "$tmp/run.log" --segment 2048 --no-plots --out "$tmp/chk" \
+  --check-inertia-percent 0.0001
+[[ -f $tmp/chk/identify.json ]] || { echo "FAIL: no identify.json beside a failed check"; fail=1; }
+expect 2 "" "$tune" identify "$tmp/run.log" --check-inertia-percent -5
+
+# command: the very frame gimbal-sim --tune-at sent in that run (counter 0), as cansend takes it.
+expect 0 "" "$tune" command --amplitude 0.5 --f-start 2 --f-end 300 --duration 7
+sent=$(grep -o ' 122#[0-9A-F]*' "$tmp/run.log" | head -n 1 | tr -d ' ')
+[[ -n $sent && $(cat "$tmp/stdout") == "$sent" ]] ||
+  { echo "FAIL: gimbal-tune command printed '$(cat "$tmp/stdout")', the run sent '$sent'"; fail=1; }
+expect 2 "" "$tune" command --counter 15
+expect 2 "" "$tune" command --duration 0
+expect 2 "" "$tune" command --f-end inf
+expect 2 "" "$tune" command --axis roll
+
 # design: the overlay it writes loads over the config it was made for.
 expect 0 "design: natural frequency" "$tune" design "$tmp/run.log" --config "$tmp/parked.toml" \
   --segment 2048 --out "$tmp/design"

@@ -105,7 +105,10 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
                    {"torque_failures", c.torque_failures},
                    {"dtg_held_ticks", c.dtg_held_ticks},
                    {"encoder_held_ticks", c.encoder_held_ticks},
-                   {"stabilizer_bad_input", c.stabilizer_bad_input}};
+                   {"stabilizer_bad_input", c.stabilizer_bad_input},
+                   {"tune_runs", c.tune_runs},
+                   {"tune_aborts", c.tune_aborts},
+                   {"last_tune_abort", fw::to_string(f.tuning().last_abort())}};
   return j;
 }
 
@@ -136,6 +139,13 @@ void print_report(const nlohmann::json& j) {
               e["fused"].get<unsigned long long>(), e["gated"].get<unsigned long long>(),
               e["too_old"].get<unsigned long long>(), e["aligns"].get<unsigned long long>(),
               j["can"]["ins_samples"].get<unsigned long long>());
+  const auto& fj = j["firmware"];
+  std::printf(
+      "  commands accepted %llu, rejected %llu; tuning runs %llu, aborted %llu (last: %s)\n",
+      fj["commands_accepted"].get<unsigned long long>(),
+      fj["commands_rejected"].get<unsigned long long>(), fj["tune_runs"].get<unsigned long long>(),
+      fj["tune_aborts"].get<unsigned long long>(),
+      fj["last_tune_abort"].get<std::string>().c_str());
   const auto& cj = j["can"];
   std::printf(
       "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "

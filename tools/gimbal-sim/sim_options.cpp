@@ -9,6 +9,7 @@
 
 #include "gimbal/platform/linux/command_line.hpp"
 #include "gimbal/platform/linux/number_checks.hpp"
+#include "gimbal/platform/linux/tune_command_options.hpp"
 
 namespace gimbal::simcli {
 
@@ -101,38 +102,13 @@ std::variant<SimOptions, int> parse_sim_options(int argc, const char* const* arg
                            ->check(interface_name())
                            ->needs(record);
   double tune_at_s = 0.0;
-  drivers::can::CmdTune tune{.axis = 1,
-                             .kind = 0,
-                             .start = true,
-                             .amplitude_N_m = 0.5,
-                             .f_start_hz = 1.0,
-                             .f_end_hz = 300.0,
-                             .duration_s = 30.0};
-  std::string tune_axis = "elevation";
-  std::string tune_kind = "sweep";
+  lx::TuneCommandOptions tune;
   auto* tune_at = app.add_option("--tune-at", tune_at_s,
                                  "with --record: send a GMB_CmdTune at this scenario time, s "
                                  "(a tuning run; docs/tuning.md)")
                       ->check(lx::finite_in(0.0, 1e6))
                       ->needs(record);
-  app.add_option("--tune-axis", tune_axis, "with --tune-at: azimuth or elevation")
-      ->check(CLI::IsMember({"azimuth", "elevation"}))
-      ->needs(tune_at);
-  app.add_option("--tune-kind", tune_kind, "with --tune-at: sweep, multisine or prbs")
-      ->check(CLI::IsMember({"sweep", "multisine", "prbs"}))
-      ->needs(tune_at);
-  app.add_option("--tune-amplitude", tune.amplitude_N_m, "with --tune-at: N m (default 0.5)")
-      ->check(lx::finite_in(1e-3, 32.0))
-      ->needs(tune_at);
-  app.add_option("--tune-f-start", tune.f_start_hz, "with --tune-at: Hz (default 1)")
-      ->check(lx::finite_in(0.05, 204.0))
-      ->needs(tune_at);
-  app.add_option("--tune-f-end", tune.f_end_hz, "with --tune-at: Hz (default 300)")
-      ->check(lx::finite_in(1.0, 1023.0))
-      ->needs(tune_at);
-  app.add_option("--tune-duration", tune.duration_s, "with --tune-at: s (default 30)")
-      ->check(lx::finite_in(1.0, 1023.0))
-      ->needs(tune_at);
+  lx::add_tune_command_options(app, tune, "--tune-", tune_at);
   for (CLI::Option* simulation_only : {runs, threads, out, bias, record_iface}) {
     can->excludes(simulation_only);
   }
@@ -151,9 +127,7 @@ std::variant<SimOptions, int> parse_sim_options(int argc, const char* const* arg
     o.duration_s = duration_s;
   }
   if (!tune_at->empty()) {
-    tune.axis = tune_axis == "azimuth" ? 0U : 1U;
-    tune.kind = tune_kind == "sweep" ? 0U : (tune_kind == "multisine" ? 1U : 2U);
-    o.tune = companion::TuneCommandAt{.at_s = tune_at_s, .command = tune};
+    o.tune = companion::TuneCommandAt{.at_s = tune_at_s, .command = tune.resolved()};
   }
   if (!seed_opt->empty()) {
     o.seed = seed;

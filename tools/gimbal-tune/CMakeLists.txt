@@ -15,6 +15,7 @@ target_link_libraries(gimbal_tune_app
   PRIVATE gimbal::capture gimbal::driver_can gimbal::config fmt::fmt gimbal::warnings)
 add_executable(gimbal-tune main.cpp)
 target_link_libraries(gimbal-tune PRIVATE gimbal::tune_app gimbal::fw_config gimbal::platform_cli
+  gimbal::driver_can gimbal::control
   gimbal::platform_process CLI11::CLI11 fmt::fmt gimbal::warnings)
 target_compile_definitions(gimbal-tune PRIVATE
   GIMBAL_TUNE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/plot_tune.py")

@@ -38,8 +38,9 @@ std::expected<AxisIdentification, std::string> identify_run(const TuneSeries& ru
   const double lost_fraction = static_cast<double>(run.lost) / static_cast<double>(run.size());
   if (lost_fraction > o.max_lost_fraction) {
     return std::unexpected(fmt::format(
-        "{} run at {:.3f} s: {} of {} samples lost ({:.2f} % > {:.2f} %): record again on a "
-        "less loaded bus or host (candump -l on the gimbal's interface)",
+        "{} run at {:.3f} s: {} of {} samples missing ({:.2f} % > {:.2f} %: frames lost on the "
+        "bus, or ticks the firmware's loop skipped, which gimbal-fw's report counts): record "
+        "again on a less loaded bus, logger or board (candump -l on the gimbal's interface)",
         axis, run.start_s, run.lost, run.size(), 100.0 * lost_fraction,
         100.0 * o.max_lost_fraction));
   }

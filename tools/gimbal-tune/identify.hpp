@@ -65,6 +65,9 @@ struct AxisIdentification {
   /// The definition of tune::LoopResponse::natural_frequency_hz, on the measurement.
   double natural_frequency_hz = 0.0;
   tune::PlantFit fit;
+  /// The axis's inertia in the config's [plant] (M0 at the paper's point, what the dynamic
+  /// inversion uses), kg m^2; 0: not known (the caller fills it in, identify_run does not).
+  double model_inertia_kg_m2 = 0.0;
 };
 
 [[nodiscard]] std::expected<AxisIdentification, std::string> identify_run(const TuneSeries& run,

@@ -85,6 +85,7 @@ nlohmann::json to_json(const AxisIdentification& id) {
           {"margins", margins_json(id.margins)},
           {"natural_frequency_hz", id.natural_frequency_hz},
           {"fit", fit_json(id.fit)},
+          {"model_inertia_kg_m2", id.model_inertia_kg_m2},
           {"model", {{"magnitude_db", magnitude_db(model)}, {"phase_deg", phase_deg(model)}}}};
 }
 

@@ -1,16 +1,24 @@
 // gimbal-tune: a new gimbal's bring-up (docs/tuning.md).
 //
 //   gimbal-tune identify CAPTURE [--config FILE] [--out DIR] [--no-plots] [--segment N]
-//                        [--min-coherence C] [--f-min HZ] [--f-max HZ]
+//                        [--min-coherence C] [--f-min HZ] [--f-max HZ] [--max-lost-percent P]
+//                        [--check-inertia-percent P]
 //   gimbal-tune design   CAPTURE [the same] [--wn-hz HZ] [--xi XI] [--min-gain-margin-db DB]
 //                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ]
 //                        [--notch-pole-damping Z] [--overlay FILE]
 //   gimbal-tune report   CAPTURE [--config FILE]... [--out DIR]
+//   gimbal-tune command  [--axis A] [--kind K] [--amplitude N_M] [--f-start HZ] [--f-end HZ]
+//                        [--duration S] [--stop] [--counter N]
+//
+// identify --check-inertia-percent P: exit 1 when a run's fitted inertia is more than P % off
+// the config's [plant] (a check that the model the loop uses is the gimbal's). command prints
+// one GMB_CmdTune as cansend takes it (ID#DATA in hex), e.g. cansend vcan0 $(gimbal-tune command).
 //
 // Exit status: 0 done (report: the specification met, or none given); 1 an output could not be
 // written, or report's specification failed; 2 a bad command line, config or capture (no tuning
 // run, too little coherence, a saturated excitation, too many lost samples); 1 the outputs could
 // not be written.
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -24,10 +32,13 @@
 
 #include "design_command.hpp"
 #include "gimbal/config/gimbal_config.hpp"
+#include "gimbal/control/linear_model.hpp"
+#include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/fw_config/host_config.hpp"
 #include "gimbal/platform/linux/command_line.hpp"
 #include "gimbal/platform/linux/number_checks.hpp"
 #include "gimbal/platform/linux/run_program.hpp"
+#include "gimbal/platform/linux/tune_command_options.hpp"
 #include "identify.hpp"
 #include "identify_json.hpp"
 #include "report_command.hpp"
@@ -50,7 +61,14 @@ struct IdentifyArgs {
   double min_coherence = 0.8;
   double f_min_hz = 1.0;
   double f_max_hz = 0.0;
+  double check_inertia_percent = 0.0;  ///< 0: no check
+  double max_lost_percent = 1.0;
 };
+
+/// The fit's inertia against the config's model, in percent of the model's.
+double inertia_error_percent(const tc::AxisIdentification& id) {
+  return (id.fit.inertia_kg_m2 / id.model_inertia_kg_m2 - 1.0) * 100.0;
+}
 
 std::string describe(const tc::AxisIdentification& id) {
   std::string res;
@@ -59,19 +77,26 @@ std::string describe(const tc::AxisIdentification& id) {
   }
   const auto& m = id.margins;
   return fmt::format(
-      "{} run, {:.1f} s ({} samples, {} lost, {} segments):\n"
-      "  fit: J {:.5g} kg m^2, b {:.4g} N m s/rad, delay {:.3g} ms beyond the hold, "
-      "resonances:{} (RMS log error {:.3f} over {} bins)\n"
-      "  measured loop: gain margin {} at {}, phase margin {} at {}, bandwidth {:.1f} Hz, "
-      "natural frequency {:.1f} Hz\n",
-      gimbal::tunecli::to_string(id.axis), id.duration_s, id.samples, id.lost,
-      id.response.plant.segments, id.fit.inertia_kg_m2, id.fit.friction_N_m_s_rad,
-      id.fit.delay_s * 1e3, res.empty() ? " none" : res, id.fit.rms_log_error, id.fit.bins_used,
-      m.gain_margin_found ? fmt::format("{:.1f} dB", m.gain_margin_db) : std::string("none"),
-      m.gain_margin_found ? fmt::format("{:.1f} Hz", m.phase_crossover_hz) : std::string("-"),
-      m.phase_margin_found ? fmt::format("{:.1f} deg", m.phase_margin_deg) : std::string("none"),
-      m.phase_margin_found ? fmt::format("{:.1f} Hz", m.gain_crossover_hz) : std::string("-"),
-      m.closed_loop_bandwidth_hz, id.natural_frequency_hz);
+             "{} run, {:.1f} s ({} samples, {} lost, {} segments):\n"
+             "  fit: J {:.5g} kg m^2, b {:.4g} N m s/rad, delay {:.3g} ms beyond the hold, "
+             "resonances:{} (RMS log error {:.3f} over {} bins)\n"
+             "  measured loop: gain margin {} at {}, phase margin {} at {}, bandwidth {:.1f} Hz, "
+             "natural frequency {:.1f} Hz\n",
+             gimbal::tunecli::to_string(id.axis), id.duration_s, id.samples, id.lost,
+             id.response.plant.segments, id.fit.inertia_kg_m2, id.fit.friction_N_m_s_rad,
+             id.fit.delay_s * 1e3, res.empty() ? " none" : res, id.fit.rms_log_error,
+             id.fit.bins_used,
+             m.gain_margin_found ? fmt::format("{:.1f} dB", m.gain_margin_db) : std::string("none"),
+             m.gain_margin_found ? fmt::format("{:.1f} Hz", m.phase_crossover_hz)
+                                 : std::string("-"),
+             m.phase_margin_found ? fmt::format("{:.1f} deg", m.phase_margin_deg)
+                                  : std::string("none"),
+             m.phase_margin_found ? fmt::format("{:.1f} Hz", m.gain_crossover_hz)
+                                  : std::string("-"),
+             m.closed_loop_bandwidth_hz, id.natural_frequency_hz) +
+         fmt::format(
+             "  model: J {:.5g} kg m^2 in the config's [plant]; the fit is {:+.1f} % off it\n",
+             id.model_inertia_kg_m2, inertia_error_percent(id));
 }
 
 /// The config and the identification of every run of the capture; or the exit status.
@@ -88,7 +113,8 @@ std::variant<Identified, int> identify_capture(const IdentifyArgs& a) {
     return kExitBad;
   }
   out.config = std::move(*c);
-  auto capture = tc::read_tune_capture_file(a.capture);
+  auto capture = tc::read_tune_capture_file(
+      a.capture, {.sample_period_s = 1.0 / out.config.gimbal.inner_rate_hz});
   if (!capture) {
     std::cerr << "gimbal-tune: " << capture.error() << "\n";
     return kExitBad;
@@ -102,12 +128,17 @@ std::variant<Identified, int> identify_capture(const IdentifyArgs& a) {
                                 .f_max_hz = a.f_max_hz,
                                 .torque_limit_N_m = run.axis == tc::TuneAxisName::kAzimuth
                                                         ? ctl.tau_max_a_N_m
-                                                        : ctl.tau_max_e_N_m};
+                                                        : ctl.tau_max_e_N_m,
+                                .max_lost_fraction = a.max_lost_percent / 100.0};
     auto id = tc::identify_run(run, o);
     if (!id) {
       std::cerr << "gimbal-tune: " << a.capture << ": " << id.error() << "\n";
       return kExitBad;
     }
+    const Eigen::Matrix2d m0 =
+        gimbal::ctl::linearize_at_paper_point(out.config.gimbal.plant).M0_kg_m2;
+    const int index = run.axis == tc::TuneAxisName::kAzimuth ? 0 : 1;
+    id->model_inertia_kg_m2 = m0(index, index);
     std::cout << describe(*id);
     out.runs.push_back(std::move(*id));
   }
@@ -141,6 +172,17 @@ int run_identify(const IdentifyArgs& a) {
   if (!write_file(json_path, tc::identify_document(a.capture, results).dump(1) + "\n")) {
     return 1;
   }
+  bool inertia_ok = true;
+  if (a.check_inertia_percent > 0.0) {
+    for (const tc::AxisIdentification& r : results) {
+      const double e = inertia_error_percent(r);
+      const bool ok = std::abs(e) <= a.check_inertia_percent;
+      std::cout << fmt::format("check: {} inertia {:+.1f} % off the model (limit {} %): {}\n",
+                               tc::to_string(r.axis), e, a.check_inertia_percent,
+                               ok ? "PASS" : "FAIL");
+      inertia_ok = inertia_ok && ok;
+    }
+  }
   if (!a.no_plots) {
     const std::vector<std::string> plot{"/usr/bin/python3", GIMBAL_TUNE_PLOT_SCRIPT, "identify",
                                         json_path.string(), a.out_dir};
@@ -152,6 +194,31 @@ int run_identify(const IdentifyArgs& a) {
       return 1;
     }
   }
+  return inertia_ok ? 0 : 1;
+}
+
+struct CommandArgs {
+  lx::TuneCommandOptions tune;
+  bool stop = false;
+  std::uint64_t counter = 0;
+};
+
+/// One GMB_CmdTune as cansend's ID#DATA.
+int run_command(const CommandArgs& a) {
+  gimbal::drivers::can::CmdTune c = a.tune.resolved();
+  c.start = !a.stop;
+  std::uint8_t saturated = 0;
+  const gimbal::drivers::can::RawFrame f =
+      gimbal::drivers::can::encode(c, static_cast<std::uint8_t>(a.counter), &saturated);
+  if (saturated != 0) {  // the options' ranges are the frame's: not reached
+    std::cerr << "gimbal-tune: command: a value does not fit GMB_CmdTune\n";
+    return kExitBad;
+  }
+  std::string data;
+  for (std::size_t i = 0; i < f.dlc; ++i) {
+    data += fmt::format("{:02X}", f.data[i]);
+  }
+  std::cout << fmt::format("{:03X}#{}\n", f.id, data);
   return 0;
 }
 
@@ -263,6 +330,10 @@ void add_identify_options(CLI::App* c, IdentifyArgs& id) {
       ->check(lx::finite_in(0.01, 1e5));
   c->add_option("--f-max", id.f_max_hz, "the fit's highest frequency, Hz (0: 0.45 fs)")
       ->check(lx::finite_in(0.0, 1e5));
+  c->add_option("--max-lost-percent", id.max_lost_percent,
+                "refuse a run with more of its samples missing, filled by interpolation "
+                "(default 1)")
+      ->check(lx::finite_in(0.0, 50.0));
 }
 
 }  // namespace
@@ -277,6 +348,10 @@ int main(int argc, char** argv) {
       "identify", "plant, loop and margins from a capture's tuning runs (identify.json, PNG)");
   add_identify_options(identify, id);
   identify->add_flag("--no-plots", id.no_plots, "do not run the plot script");
+  identify
+      ->add_option("--check-inertia-percent", id.check_inertia_percent,
+                   "exit 1 when a fitted inertia is more than this off the config's [plant], %")
+      ->check(lx::finite_positive(1e3));
   IdentifyArgs design_id;
   DesignArgs design_args;
   gimbal::tune::DesignOptions& dopt = design_args.options;
@@ -315,6 +390,15 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   report->add_option("--out", report_args.out_dir, "output folder (report.json)");
+  CommandArgs command_args;
+  CLI::App* command = app.add_subcommand(
+      "command", "print a GMB_CmdTune as cansend takes it (cansend IFACE $(gimbal-tune command))");
+  lx::add_tune_command_options(*command, command_args.tune, "--", nullptr);
+  command->add_flag("--stop", command_args.stop, "a command that stops a running run");
+  command
+      ->add_option("--counter", command_args.counter,
+                   "the frame's E2E counter, 0..14 (the firmware takes any for a first frame)")
+      ->check(lx::decimal_in(0, gimbal::drivers::can::kCounterModulo - 1));
   if (auto status = lx::parse_command_line(app, argc, argv)) {
     return *status;
   }
@@ -326,6 +410,9 @@ int main(int argc, char** argv) {
   }
   if (report->parsed()) {
     return run_report(report_args);
+  }
+  if (command->parsed()) {
+    return run_command(command_args);
   }
   return kExitBad;
 }
