@@ -83,3 +83,42 @@ TEST(TruthFigures, AnOscillationAbove5HzIsTheJitterWhateverTheAzimuth) {
 
 }  // namespace
 }  // namespace gimbal::sim::closed_loop
+
+namespace gimbal::sim::closed_loop {
+namespace {
+
+// gimbal-sim --truth-rates: an elevation joint swinging at 7 Hz on a still, level vehicle is a
+// sight rate about the sight's own elevation axis of the joint's rate (nose up positive, as
+// theta_m), one value per inner step, and nothing about azimuth or of the base.
+TEST(TruthFigures, InnerRatesAreTheSightsOwnRatePerStep) {
+  const sim::ScenarioConfig sc = sim::default_config().scenario;
+  const double T = sim::inner_period_s(sc);
+  TruthFigures figures(sc);
+  figures.keep_inner_rates(sc);
+  const est::AttitudeBiasEkf ekf;
+  const Eigen::Matrix3d c_0_n = Eigen::Matrix3d::Identity();
+  const sim::MotionSample still{};
+  const Eigen::Vector2d bias = Eigen::Vector2d::Zero();
+  constexpr double kA = 1e-3;
+  const double w = 2.0 * std::numbers::pi * 7.0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = k * T;
+    figures.observe({t, c_0_n, still, {0.0, 0.0, kA * std::sin(w * t)}, bias}, ekf);
+  }
+  const InnerRateTruth& r = figures.inner_rates();
+  EXPECT_DOUBLE_EQ(r.sample_rate_hz, 2000.0);
+  ASSERT_EQ(r.sight_el_rad_s.size(), 4001U);
+  EXPECT_EQ(r.sight_el_rad_s[0], 0.0);
+  for (std::size_t k = 1; k <= 4000; ++k) {
+    // The step's mean rate: (theta(t_k) - theta(t_k-1)) / T.
+    const double tk = static_cast<double>(k) * T;
+    const double want = kA * (std::sin(w * tk) - std::sin(w * (tk - T))) / T;
+    ASSERT_NEAR(r.sight_el_rad_s[k], want, 1e-9) << k;
+    ASSERT_NEAR(r.sight_az_rad_s[k], 0.0, 1e-9) << k;
+    ASSERT_NEAR(r.base_el_rad_s[k], 0.0, 1e-12) << k;
+    ASSERT_NEAR(r.base_az_rad_s[k], 0.0, 1e-12) << k;
+  }
+}
+
+}  // namespace
+}  // namespace gimbal::sim::closed_loop

@@ -111,6 +111,31 @@ printf '[accuracy]\njitter = [{ f_lo_hz = 10.0, f_hi_hz = 1.0, max_rms_urad = 5 
 expect 2 "jitter[0]" "$tune" report "$tmp/paper.log" --config "$tmp/bad.toml"
 grep -v ' 180#' "$tmp/paper.log" >"$tmp/no_est.log"
 expect 2 "no GMB_EstDtg frame" "$tune" report "$tmp/no_est.log" --out "$tmp/rep"
+# report --truth: the simulation's truth at the inner rate (gimbal-sim --truth-rates), the same
+# specification; a file that is not one, a bad row, a row off the config's inner rate, a
+# --from-s that leaves nothing: each exit 2 with the line or the reason.
+expect 0 "" "$sim" --duration 6 --bias-estimation on --no-plots --quiet --truth-rates --out "$tmp/tr"
+truth=$tmp/tr/truth_rates_filter_on.csv
+[[ $(wc -l <"$truth") == 12002 ]] || { echo "FAIL: $truth has $(wc -l <"$truth") lines, not 12002"; fail=1; }
+# (6 s is 1-Hz bins at the inner rate: a band to 500 Hz, no rejection below a few Hz.)
+printf '[accuracy]\njitter = [{ f_lo_hz = 1.0, f_hi_hz = 10.0, max_rms_urad = 50.0 },\n  { f_lo_hz = 10.0, f_hi_hz = 500.0, max_rms_urad = 50.0 }]\n' >"$tmp/truth_spec.toml"
+expect 0 "elevation: 6.0 s at 2000 Hz" "$tune" report --truth "$truth" \
+  --config "$tmp/truth_spec.toml" --out "$tmp/rt"
+grep -q '"source": "truth"' "$tmp/rt/report.json" || { echo "FAIL: report.json's source"; fail=1; }
+expect 1 "verdict: fail" "$tune" report --truth "$truth" --config "$tmp/strict.toml" --out "$tmp/rt"
+expect 0 "elevation: 5.0 s" "$tune" report --truth "$truth" --from-s 1 --out "$tmp/rt"
+expect 2 "leaves nothing" "$tune" report --truth "$truth" --from-s 7 --out "$tmp/rt"
+expect 2 "line 1: not a gimbal-sim --truth-rates file" "$tune" report --truth "$tmp/paper.log"
+sed '5s/.*/0.001500,nan,0,0,0/' "$truth" >"$tmp/bad_truth.csv"
+expect 2 "line 5: want five finite numbers" "$tune" report --truth "$tmp/bad_truth.csv"
+sed '5s/,0*\([0-9.e-]*\)$/,1,2/' "$truth" >"$tmp/bad_truth.csv"
+expect 2 "line 5: want five finite numbers" "$tune" report --truth "$tmp/bad_truth.csv"
+printf '[scenario]\ninner_rate_hz = 1000.0\n' >"$tmp/khz.toml"
+expect 2 "line 3: t_s 0.0005 is not row 1 at the config's inner rate 1000 Hz" "$tune" report \
+  --truth "$truth" --config "$tmp/khz.toml"
+expect 2 "" "$sim" --truth-rates --record "$tmp/r.log" --duration 1
+expect 2 "" "$sim" --truth-rates --can vcan0
+
 # The board's and the simulator's readers leave [accuracy] to gimbal-tune.
 expect 0 "" "$sim" --config "$tmp/spec.toml" --duration 0.5 --bias-estimation on --no-plots --quiet --out "$tmp/s"
 

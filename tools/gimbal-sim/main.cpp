@@ -179,6 +179,7 @@ int run(int argc, char** argv) {
     // The first seed's run records the series for the CSV and the plots.
     gimbal::sim::closed_loop::RunOptions opt;
     opt.record_series = true;
+    opt.record_inner_truth = o.truth_rates;
     if (tty) {
       opt.progress = [&](double f) {
         std::cerr << fmt::format("\r  {}: {:5.1f}% of {:.0f} s simulated", label, 100.0 * f,
@@ -232,6 +233,12 @@ int run(int argc, char** argv) {
     const fs::path csv = fs::path(out_dir) / ("series_" + name + ".csv");
     if (!write_file(csv, gimbal::sim::closed_loop::series_csv(first->series))) {
       std::cerr << "gimbal-sim: cannot write " << csv << "\n";
+      return 2;
+    }
+    const fs::path rates = fs::path(out_dir) / ("truth_rates_" + name + ".csv");
+    if (o.truth_rates &&
+        !write_file(rates, gimbal::sim::closed_loop::inner_truth_csv(first->inner_truth))) {
+      std::cerr << "gimbal-sim: cannot write " << rates << "\n";
       return 2;
     }
     print_figures(label.c_str(), all);

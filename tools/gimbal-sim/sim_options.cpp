@@ -69,6 +69,10 @@ std::variant<SimOptions, int> parse_sim_options(int argc, const char* const* arg
   app.add_flag("--no-plots", o.no_plots, "do not run the plot script");
   app.add_flag("--print-config", o.print_config, "print the effective config as TOML and exit");
   app.add_flag("--quiet", o.quiet, "no progress line");
+  auto* truth_rates = app.add_flag(
+      "--truth-rates", o.truth_rates,
+      "also write truth_rates_<mode>.csv: the true sight and base rates at the inner rate, for "
+      "gimbal-tune report --truth (the first seed's run)");
   auto* can =
       app.add_option("--can", o.can.interface,
                      "real-time companion of gimbal-fw: send the scenario's INS on this CAN "
@@ -109,7 +113,8 @@ std::variant<SimOptions, int> parse_sim_options(int argc, const char* const* arg
                       ->check(lx::finite_in(0.0, 1e6))
                       ->needs(record);
   lx::add_tune_command_options(app, tune, "--tune-", tune_at);
-  for (CLI::Option* simulation_only : {runs, threads, out, bias, record_iface}) {
+  truth_rates->excludes(record);
+  for (CLI::Option* simulation_only : {runs, threads, out, bias, record_iface, truth_rates}) {
     can->excludes(simulation_only);
   }
   runs->excludes(record);

@@ -8,6 +8,7 @@
 //     --bias-estimation and --record-iface do not apply to it;
 //   - --start-at, --check and --telemetry-json apply only with --can; --check-max-sigma and
 //     --check-min-reduction only with --check;
+//   - --truth-rates only for a simulation (not --can, not --record);
 //   - --record-iface only with --record; --record runs one run (no --runs, no --threads),
 //     with bias estimation on or off (not both).
 // Host-only.
@@ -35,6 +36,7 @@ struct SimOptions {
   bool no_plots = false;
   bool print_config = false;
   bool quiet = false;
+  bool truth_rates = false;         ///< --truth-rates: truth_rates_<mode>.csv at the inner rate
   companion::CompanionOptions can;  ///< can.interface empty: no --can
   std::string record_path;
   std::string record_iface = "can0";

@@ -6,7 +6,7 @@
 //   gimbal-tune design   CAPTURE [the same] [--wn-hz HZ] [--xi XI] [--min-gain-margin-db DB]
 //                        [--min-phase-margin-deg DEG] [--wn-floor-hz HZ]
 //                        [--notch-pole-damping Z] [--overlay FILE]
-//   gimbal-tune report   CAPTURE [--config FILE]... [--out DIR]
+//   gimbal-tune report   CAPTURE [--config FILE]... [--out DIR] [--truth] [--from-s S]
 //   gimbal-tune command  [--axis A] [--kind K] [--amplitude N_M] [--f-start HZ] [--f-end HZ]
 //                        [--duration S] [--stop] [--counter N]
 //
@@ -266,6 +266,8 @@ int run_design(const IdentifyArgs& a, const DesignArgs& d) {
 
 struct ReportArgs {
   std::string capture;
+  bool truth = false;   ///< capture is a gimbal-sim --truth-rates file
+  double from_s = 0.0;  ///< the report starts this long after the record's start
   std::vector<std::string> configs;
   std::string out_dir = "out/gimbal-tune";
 };
@@ -282,9 +284,14 @@ int run_report(const ReportArgs& a) {
     return kExitBad;
   }
   std::ifstream in(a.capture, std::ios::binary);
-  auto series = tc::read_report_series(in, config->gimbal.estimator_rate_hz);
+  auto series = a.truth ? tc::read_truth_rates(in, config->gimbal.inner_rate_hz)
+                        : tc::read_report_series(in, config->gimbal.estimator_rate_hz);
   if (!series) {
     std::cerr << "gimbal-tune: " << a.capture << ": " << series.error() << "\n";
+    return kExitBad;
+  }
+  if (auto dropped = tc::drop_start(*series, a.from_s); !dropped) {
+    std::cerr << "gimbal-tune: " << a.capture << ": " << dropped.error() << "\n";
     return kExitBad;
   }
   auto report = tc::report_accuracy(*series, *spec);
@@ -299,8 +306,10 @@ int run_report(const ReportArgs& a) {
   if (!*spec) {
     std::cout << "  no [accuracy] specification in the config: figures only\n";
   }
-  nlohmann::json j = {
-      {"capture", a.capture}, {"lost_steps", series->lost_steps}, {"axes", tc::to_json(*report)}};
+  nlohmann::json j = {{"capture", a.capture},
+                      {"source", a.truth ? "truth" : "gyro"},
+                      {"lost_steps", series->lost_steps},
+                      {"axes", tc::to_json(*report)}};
   if (!write_file(fs::path(a.out_dir) / "report.json", j.dump(1) + "\n")) {
     return 1;
   }
@@ -390,6 +399,13 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   report->add_option("--out", report_args.out_dir, "output folder (report.json)");
+  report->add_flag("--truth", report_args.truth,
+                   "CAPTURE is a simulation's truth at the inner rate (gimbal-sim --truth-rates: "
+                   "truth_rates_<mode>.csv), not a candump log");
+  report
+      ->add_option("--from-s", report_args.from_s,
+                   "leave out the record's first S seconds (a start-up transient)")
+      ->check(lx::finite_in(0.0, 1e6));
   CommandArgs command_args;
   CLI::App* command = app.add_subcommand(
       "command", "print a GMB_CmdTune as cansend takes it (cansend IFACE $(gimbal-tune command))");

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
+#include <string_view>
 
 #include "gimbal/capture/reader.hpp"
 #include "gimbal/config/range.hpp"
@@ -184,6 +186,89 @@ std::expected<std::optional<tune::AccuracySpec>, std::string> read_accuracy_spec
   return spec;
 }
 
+std::expected<ReportSeries, std::string> read_truth_rates(std::istream& in, double inner_rate_hz) {
+  // The header gimbal-sim writes (platform/sim/closed_loop's kInnerTruthCsvHeader; the
+  // command-line test runs the two together).
+  constexpr std::string_view kHeader =
+      "t_s,sight_el_rad_s,sight_az_rad_s,base_el_rad_s,base_az_rad_s";
+  constexpr std::size_t kMaxRows = 100'000'000;  // 14 h at 2 kHz
+  if (!(inner_rate_hz > 0.0) || !std::isfinite(inner_rate_hz)) {
+    return std::unexpected("truth rates: the inner rate must be finite and > 0");
+  }
+  ReportSeries s;
+  s.sample_rate_hz = inner_rate_hz;
+  s.have_base = true;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') {
+      line.pop_back();
+    }
+    if (line_no == 1) {
+      if (line != kHeader) {
+        return std::unexpected(fmt::format(
+            "line 1: not a gimbal-sim --truth-rates file (the header must be \"{}\")", kHeader));
+      }
+      continue;
+    }
+    if (line.empty()) {
+      continue;
+    }
+    std::array<double, 5> v{};
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::size_t end = line.find(',', at);
+      const std::string field =
+          line.substr(at, end == std::string::npos ? std::string::npos : end - at);
+      char* stop = nullptr;
+      v[i] = std::strtod(field.c_str(), &stop);
+      const bool last = i + 1 == v.size();
+      if (field.empty() || stop != field.c_str() + field.size() || !std::isfinite(v[i]) ||
+          (last ? end != std::string::npos : end == std::string::npos)) {
+        return std::unexpected(
+            fmt::format("line {}: want five finite numbers separated by commas", line_no));
+      }
+      at = end + 1;
+    }
+    const double want_t = static_cast<double>(s.sight_q_rad_s.size()) / inner_rate_hz;
+    if (!(std::abs(v[0] - want_t) <= 1.5e-6)) {
+      return std::unexpected(fmt::format(
+          "line {}: t_s {} is not row {} at the config's inner rate {} Hz (t_s {:.6f}): give the "
+          "config the simulation ran with",
+          line_no, v[0], s.sight_q_rad_s.size(), inner_rate_hz, want_t));
+    }
+    if (s.sight_q_rad_s.size() >= kMaxRows) {
+      return std::unexpected(fmt::format("line {}: more than {} rows", line_no, kMaxRows));
+    }
+    s.sight_q_rad_s.push_back(v[1]);
+    s.sight_r_rad_s.push_back(v[2]);
+    s.base_q_rad_s.push_back(v[3]);
+    s.base_r_rad_s.push_back(v[4]);
+  }
+  if (line_no == 0) {
+    return std::unexpected("an empty file");
+  }
+  return s;
+}
+
+std::expected<void, std::string> drop_start(ReportSeries& s, double from_s) {
+  const double n = std::round(from_s * s.sample_rate_hz);
+  if (!(n >= 0.0) || n >= static_cast<double>(s.sight_q_rad_s.size())) {
+    return std::unexpected(
+        fmt::format("--from-s {} leaves nothing of the record's {:.1f} s", from_s,
+                    static_cast<double>(s.sight_q_rad_s.size()) / s.sample_rate_hz));
+  }
+  const auto k = static_cast<std::ptrdiff_t>(n);
+  for (std::vector<double>* v :
+       {&s.sight_q_rad_s, &s.sight_r_rad_s, &s.base_q_rad_s, &s.base_r_rad_s}) {
+    if (static_cast<std::ptrdiff_t>(v->size()) >= k) {
+      v->erase(v->begin(), v->begin() + k);
+    }
+  }
+  return {};
+}
+
 std::expected<std::vector<AxisAccuracy>, std::string> report_accuracy(
     const ReportSeries& s, const std::optional<tune::AccuracySpec>& spec) {
   if (spec) {
@@ -193,8 +278,10 @@ std::expected<std::vector<AxisAccuracy>, std::string> report_accuracy(
   }
   tune::AccuracyOptions o;
   o.bands = report_bands(spec, s.sample_rate_hz);
-  // Segments of about 10 s at the estimator's rate: 0.1-Hz bins, several averages in a minute.
-  o.welch.segment = 2048;
+  // Segments of at least 10.24 s (2048 at the estimator's 200 Hz, 32768 at the inner 2 kHz):
+  // bins of 0.1 Hz or finer, several averages in a minute.
+  o.welch.segment = std::size_t{1} << static_cast<unsigned>(std::clamp(
+                        std::ceil(std::log2(10.24 * s.sample_rate_hz) - 1e-9), 6.0, 22.0));
   while (o.welch.segment > 64 && o.welch.segment > s.sight_q_rad_s.size() / 4) {
     o.welch.segment /= 2;
   }

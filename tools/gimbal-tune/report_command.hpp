@@ -14,6 +14,13 @@
 //   rejection = [{ frequency_hz, min_rejection_db }, ...]   base-motion rejection limits
 // The report's bands are the spec's jitter bands (1-10 and 10-100 Hz without a spec, clipped
 // to the estimator's Nyquist frequency).
+//
+// `gimbal-tune report --truth FILE` reads the simulation's truth instead (gimbal-sim
+// --truth-rates: truth_rates_<mode>.csv): the true sight frame's rate about its elevation and
+// azimuth axes and the revolving base's about its own, at the inner rate, so that the whole
+// band up to the inner Nyquist frequency is seen, not what the DTG's increments average over
+// an estimator step. Its rows must be at the config's inner rate (t_s = k / fs, to 1 us); a
+// malformed row is refused with its line number.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +49,15 @@ struct ReportSeries {
 
 [[nodiscard]] std::expected<ReportSeries, std::string> read_report_series(std::istream& in,
                                                                           double estimator_rate_hz);
+
+/// A gimbal-sim --truth-rates file at inner_rate_hz (every row checked: five finite numbers,
+/// t_s on the grid).
+[[nodiscard]] std::expected<ReportSeries, std::string> read_truth_rates(std::istream& in,
+                                                                        double inner_rate_hz);
+
+/// Drops the first from_s seconds of every series (a start-up transient); refused when nothing
+/// would be left.
+[[nodiscard]] std::expected<void, std::string> drop_start(ReportSeries& s, double from_s);
 
 /// The [accuracy] section of the config files (a later file's replaces an earlier one's);
 /// std::nullopt when none has it. Refused with the key and the line, as the config's readers do.

@@ -80,6 +80,9 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
     out.series.reserve(series_capacity(total_steps, sc.output_decimation));
   }
   TruthFigures figures(sc);
+  if (options.record_inner_truth) {
+    figures.keep_inner_rates(sc);
+  }
   double last_nis = 0.0;
 
   std::optional<sim::InsSample> latest_ins;
@@ -170,6 +173,9 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   }
 
   figures.finish(s, total_steps, T);
+  if (options.record_inner_truth) {
+    out.inner_truth = figures.inner_rates();
+  }
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }

@@ -30,6 +30,17 @@ std::string series_csv(const std::vector<SeriesRecord>& series) {
   return out;
 }
 
+std::string inner_truth_csv(const InnerRateTruth& truth) {
+  std::string out = std::string(kInnerTruthCsvHeader) + "\n";
+  out.reserve(out.size() + truth.sight_el_rad_s.size() * 64);
+  for (std::size_t k = 0; k < truth.sight_el_rad_s.size(); ++k) {
+    out += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                       static_cast<double>(k) / truth.sample_rate_hz, truth.sight_el_rad_s[k],
+                       truth.sight_az_rad_s[k], truth.base_el_rad_s[k], truth.base_az_rad_s[k]);
+  }
+  return out;
+}
+
 nlohmann::json figures_json(const RunSummary& s) {
   nlohmann::json j;
   j["los_drift_deg"] = {{"az", number(s.los_drift_az_deg)},

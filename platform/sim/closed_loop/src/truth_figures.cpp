@@ -50,6 +50,16 @@ TruthFigures::TruthFigures(const sim::ScenarioConfig& sc)
       bias_y_{0.0, 0, std::numeric_limits<double>::infinity()},
       bias_z_{0.0, 0, std::numeric_limits<double>::infinity()} {}
 
+void TruthFigures::keep_inner_rates(const sim::ScenarioConfig& sc) {
+  keep_inner_ = true;
+  inner_.sample_rate_hz = 1.0 / sim::inner_period_s(sc);
+  const auto steps = static_cast<std::size_t>(sc.duration_s * inner_.sample_rate_hz) + 2U;
+  for (std::vector<double>* v : {&inner_.sight_el_rad_s, &inner_.sight_az_rad_s,
+                                 &inner_.base_el_rad_s, &inner_.base_az_rad_s}) {
+    v->reserve(steps);
+  }
+}
+
 void TruthFigures::observe(const TruthAt& truth, const est::AttitudeBiasEkf& ekf) {
   const double t = truth.t_s;
   const Eigen::Matrix3d c_n_m = truth.motion.C_n_b * est::C_b_m(truth.joints);
@@ -69,6 +79,16 @@ void TruthFigures::observe(const TruthAt& truth, const est::AttitudeBiasEkf& ekf
   const AzEl los = los_motion_.step(c_0_m);
   last_j_az_ = hp_az_.step(los.az_rad);
   last_j_el_ = hp_el_.step(los.el_rad);
+  if (keep_inner_) {
+    const double fs = inner_.sample_rate_hz;
+    const bool first = inner_.sight_el_rad_s.empty();
+    inner_.sight_el_rad_s.push_back(first ? 0.0 : (los.el_rad - last_los_.el_rad) * fs);
+    inner_.sight_az_rad_s.push_back(first ? 0.0 : (los.az_rad - last_los_.az_rad) * fs);
+    inner_.base_el_rad_s.push_back(first ? 0.0 : (base.el_rad - last_base_.el_rad) * fs);
+    inner_.base_az_rad_s.push_back(first ? 0.0 : (base.az_rad - last_base_.az_rad) * fs);
+    last_los_ = los;
+    last_base_ = base;
+  }
   const double el_deg = std::abs(truth.joints.theta_m_rad) * kRadToDeg;
   elevation_max_abs_deg_ = std::max(elevation_max_abs_deg_, el_deg);
   if (std::isinf(gimbal_lock_s_) && el_deg >= 90.0) {

@@ -99,6 +99,9 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     out.series.reserve(sim::closed_loop::series_capacity(total_steps, sc.output_decimation));
   }
   sim::closed_loop::TruthFigures figures(sc);
+  if (options.record_inner_truth) {
+    figures.keep_inner_rates(sc);
+  }
   const auto progress_every = std::max<std::uint64_t>(1, total_steps / 200);
   // Scenario time of a clock time: k T on the grid (as the loop has always counted), the exact
   // time off it (a tick woken late by a CPU stall).
@@ -182,6 +185,9 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   }
 
   figures.finish(s, total_steps, T);
+  if (options.record_inner_truth) {
+    out.inner_truth = figures.inner_rates();
+  }
   const fw::FusionCounters& fc = firmware.estimator().counters();
   s.updates_accepted = fc.fused;
   s.updates_rejected = fc.gated;

@@ -99,13 +99,24 @@ struct RunSummary {
   double wall_s = 0.0;
 };
 
+/// The truth at the inner rate, for `gimbal-tune report --truth` (gimbal-sim --truth-rates):
+/// per inner step, the true sight frame's rotation rate about its own elevation (y) and
+/// azimuth (z) axes, and the revolving base's (the turret frame t) about its own, rad/s. Each
+/// is a step's summed angle (SightLineMotion) over the step; the first step is 0.
+struct InnerRateTruth {
+  double sample_rate_hz = 0.0;
+  std::vector<double> sight_el_rad_s, sight_az_rad_s, base_el_rad_s, base_az_rad_s;
+};
+
 struct RunOutput {
   RunSummary summary;
   std::vector<SeriesRecord> series;  ///< empty unless asked for
+  InnerRateTruth inner_truth;        ///< empty unless asked for (record_inner_truth)
 };
 
 struct RunOptions {
   bool record_series = false;
+  bool record_inner_truth = false;  ///< RunOutput::inner_truth
   /// Called now and then with the fraction done (0..1); may be empty.
   std::function<void(double)> progress;
 };

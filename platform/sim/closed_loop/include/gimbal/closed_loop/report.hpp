@@ -16,6 +16,11 @@ namespace gimbal::sim::closed_loop {
 
 /// Header line and one line per record.
 [[nodiscard]] std::string series_csv(const std::vector<SeriesRecord>& series);
+/// The truth at the inner rate (gimbal-sim --truth-rates; read by gimbal-tune report --truth):
+/// "t_s,sight_el_rad_s,sight_az_rad_s,base_el_rad_s,base_az_rad_s", t_s = k / fs to the us.
+inline constexpr const char* kInnerTruthCsvHeader =
+    "t_s,sight_el_rad_s,sight_az_rad_s,base_el_rad_s,base_az_rad_s";
+[[nodiscard]] std::string inner_truth_csv(const InnerRateTruth& truth);
 
 /// The figures of one run (or of a statistic over runs) under the summary.json key names.
 [[nodiscard]] nlohmann::json figures_json(const RunSummary& s);

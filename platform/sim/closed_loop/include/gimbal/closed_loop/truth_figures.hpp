@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "gimbal/closed_loop/closed_loop.hpp"
 #include "gimbal/closed_loop/los_metrics.hpp"
@@ -35,6 +36,10 @@ struct TruthAt {
 class TruthFigures {
  public:
   explicit TruthFigures(const sim::ScenarioConfig& sc);
+
+  /// From now on observe() also keeps the rates at the inner rate (reserved for the run).
+  void keep_inner_rates(const sim::ScenarioConfig& sc);
+  [[nodiscard]] const InnerRateTruth& inner_rates() const { return inner_; }
 
   /// Drift, jitter, tones and bias error at t_k (call once per inner step, in order).
   void observe(const TruthAt& truth, const est::AttitudeBiasEkf& ekf);
@@ -75,6 +80,9 @@ class TruthFigures {
   double elevation_max_abs_deg_ = 0.0;
   double gimbal_lock_s_;
   BiasErrorStats bias_y_, bias_z_;
+  bool keep_inner_ = false;
+  InnerRateTruth inner_;
+  AzEl last_los_{}, last_base_{};
   // Of the last observe():
   DriftSample last_drift_{};
   double last_d_az_ = 0.0;
