@@ -29,7 +29,11 @@ Eigen::Vector2d joint_rate_error(const StabilizerInput& in, double max_elevation
 
 StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const LinearModel& model) {
   configured_ = false;
-  kp_ = ki_ = kp_d_ = ki_d_ = dt_s_ = 0.0;
+  kp_.setZero();
+  ki_.setZero();
+  kp_d_.setZero();
+  ki_d_.setZero();
+  dt_s_ = 0.0;
   a_prime_.setZero();
   b_prime_inv_.setZero();
   tau_trim_N_m_.setZero();
@@ -40,9 +44,14 @@ StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const Lin
     return StabilizerStatus::kBadRate;
   }
   const double dt_s = 1.0 / config.rate_hz;
-  const double wn_rad_s = 2.0 * std::numbers::pi * config.wn_hz;
-  if (!positive_finite(config.wn_hz) || !positive_finite(config.xi) || !(wn_rad_s * dt_s < 1.0)) {
-    return StabilizerStatus::kBadGains;
+  Eigen::Vector2d wn_rad_s;
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    const double wn_hz = axis_wn_hz(config, static_cast<std::size_t>(i));
+    wn_rad_s(i) = 2.0 * std::numbers::pi * wn_hz;
+    if (!positive_finite(config.wn_hz) || !positive_finite(wn_hz) || !positive_finite(config.xi) ||
+        !(wn_rad_s(i) * dt_s < 1.0)) {
+      return StabilizerStatus::kBadGains;
+    }
   }
   if (!positive_finite(config.tau_max_a_N_m) || !positive_finite(config.tau_max_e_N_m) ||
       !positive_finite(config.max_elevation_rad) ||
@@ -70,11 +79,13 @@ StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const Lin
   config_ = config;
   notches_ = notches;
   dt_s_ = dt_s;
-  kp_ = 2.0 * config.xi * wn_rad_s;
-  ki_ = wn_rad_s * wn_rad_s;
-  const DiscretePiGains gains = pole_matched_pi_gains(wn_rad_s, config.xi, dt_s);
-  kp_d_ = gains.kp_1_s;
-  ki_d_ = gains.ki_1_s2;
+  for (Eigen::Index i = 0; i < 2; ++i) {
+    kp_(i) = 2.0 * config.xi * wn_rad_s(i);
+    ki_(i) = wn_rad_s(i) * wn_rad_s(i);
+    const DiscretePiGains gains = pole_matched_pi_gains(wn_rad_s(i), config.xi, dt_s);
+    kp_d_(i) = gains.kp_1_s;
+    ki_d_(i) = gains.ki_1_s2;
+  }
   a_prime_ = a_prime;
   b_prime_inv_ = b_prime.inverse();
   tau_trim_N_m_ = model.tau_trim_N_m;
@@ -92,7 +103,8 @@ void Stabilizer::reset() {
 
 Eigen::Vector2d Stabilizer::torque(const Eigen::Vector2d& e, const Eigen::Vector2d& integral,
                                    const Eigen::Vector4d& x) const {
-  const Eigen::Vector2d ydd_c_rad_s2 = kp_d_ * e + ki_d_ * integral;    // (31)
+  const Eigen::Vector2d ydd_c_rad_s2 =
+      kp_d_.cwiseProduct(e) + ki_d_.cwiseProduct(integral);             // (31), per axis
   return b_prime_inv_ * (ydd_c_rad_s2 - a_prime_ * x) + tau_trim_N_m_;  // (30) + trim
 }
 
@@ -124,7 +136,7 @@ StabilizerOutput Stabilizer::step(const StabilizerInput& in) {
   }
   integral_ += d_integral;
   // Same as torque(e, integral_, x): the command is linear in the integral.
-  Eigen::Vector2d tau = tau_before + b_prime_inv_ * (ki_d_ * d_integral);
+  Eigen::Vector2d tau = tau_before + b_prime_inv_ * ki_d_.cwiseProduct(d_integral);
   for (Eigen::Index i = 0; i < 2; ++i) {
     tau(i) = notches_[static_cast<std::size_t>(i)].step(tau(i));
   }

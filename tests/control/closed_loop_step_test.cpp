@@ -14,6 +14,7 @@
 #include <ostream>
 #include <vector>
 
+#include "gimbal/control/pole_matching.hpp"
 #include "linear_plant_sim.hpp"
 
 namespace gimbal::ctl {
@@ -89,6 +90,45 @@ INSTANTIATE_TEST_SUITE_P(PaperAndSlowDesigns, ClosedLoopStep,
                                            StepCase{100.0, 0.8, 2000.0, 1},
                                            StepCase{50.0, 0.8, 4000.0, 0},
                                            StepCase{50.0, 0.8, 4000.0, 1}));
+
+// [controller] wn_elevation_hz: the elevation's own, slower loop (an axis with a structural
+// mode, docs/tuning.md) while the azimuth keeps wn_hz; each axis steps at its own natural
+// frequency, and the inversion still keeps the other still.
+TEST(ClosedLoopStepPerAxis, EachAxisClosesAtItsOwnNaturalFrequency) {
+  const LinearModel model = linearize_at_paper_point(GimbalParams{});
+  StabilizerConfig cfg;
+  cfg.wn_hz = 100.0;
+  cfg.wn_e_hz = 30.0;
+  Stabilizer stab;
+  ASSERT_EQ(stab.configure(cfg, model), StabilizerStatus::kOk);
+  const double dt_s = 1.0 / cfg.rate_hz;
+  EXPECT_DOUBLE_EQ(stab.kp_discrete(1),
+                   pole_matched_pi_gains(2.0 * std::numbers::pi * 30.0, cfg.xi, dt_s).kp_1_s);
+  EXPECT_DOUBLE_EQ(stab.ki_discrete(0),
+                   pole_matched_pi_gains(2.0 * std::numbers::pi * 100.0, cfg.xi, dt_s).ki_1_s2);
+  for (int axis : {0, 1}) {
+    test::LinearPlantSim plant(model);
+    stab.reset();
+    const double step_rad_s = 0.01;
+    const auto log = test::run_closed_loop(stab, plant, dt_s, 200, axis == 0 ? step_rad_s : 0.0,
+                                           axis == 1 ? step_rad_s : 0.0);
+    std::vector<double> y;
+    for (const auto& s : log) {
+      y.push_back(axis == 0 ? s.in.psi_m_rate_rad_s : s.in.theta_m_rate_rad_s);
+    }
+    const Identified id = identify_second_order(y, step_rad_s, dt_s);
+    EXPECT_NEAR(id.wn_hz / (axis == 0 ? 100.0 : 30.0), 1.0, 0.10) << "axis " << axis;
+    EXPECT_NEAR(y.back(), step_rad_s, 1e-3 * step_rad_s) << "axis " << axis;
+    const double other =
+        axis == 0 ? log.back().in.theta_m_rate_rad_s : log.back().in.psi_m_rate_rad_s;
+    EXPECT_LT(std::abs(other), 1e-4 * step_rad_s) << "axis " << axis;
+  }
+  // An axis's own wn meets the rule wn_hz meets.
+  cfg.wn_e_hz = 400.0;  // 2 pi 400 / 2000 > 1
+  EXPECT_EQ(stab.configure(cfg, model), StabilizerStatus::kBadGains);
+  cfg.wn_e_hz = -1.0;
+  EXPECT_EQ(stab.configure(cfg, model), StabilizerStatus::kBadGains);
+}
 
 }  // namespace
 }  // namespace gimbal::ctl

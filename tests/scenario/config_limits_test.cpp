@@ -52,6 +52,13 @@ TEST(ConfigLimits, WhatTheStabilizerRefusesIsRefusedAsAConfig) {
   // after the config was accepted ("controller: configuration refused", exit 1).
   expect_refused({"[controller]\nwn_hz = 400", "controller.wn_hz", "refused by the stabilizer"});
   expect_accepted("[controller]\nwn_hz = 300");
+  // An axis's own natural frequency by the same rules (0 is wn_hz's).
+  expect_refused({"[controller]\nwn_elevation_hz = 400", "controller.wn_hz", "wn_elevation_hz"});
+  expect_refused({"[controller]\nwn_azimuth_hz = 1500", "controller.wn_azimuth_hz",
+                  "below half of scenario.inner_rate_hz"});
+  expect_refused({"[controller]\nwn_elevation_hz = -1", "controller.wn_elevation_hz", ">= 0"});
+  expect_refused({"[controller]\nwn_azimuth_hz = nan", "controller.wn_azimuth_hz", ""});
+  expect_accepted("[controller]\nwn_elevation_hz = 30\nwn_azimuth_hz = 0");
 }
 
 TEST(ConfigLimits, AbsurdPlantParametersAreRefused) {

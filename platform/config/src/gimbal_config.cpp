@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "gimbal/config/gimbal_schema.hpp"
 #include "gimbal/config/range_validator.hpp"
@@ -91,9 +92,12 @@ void check_gimbal_rules(RangeValidator& v, const GimbalConfig& c) {
                                               format_double(c.estimator_rate_hz) + ")");
     }
   }
-  if (c.controller.wn_hz >= 0.5 * c.inner_rate_hz) {
-    v.add("controller.wn_hz", "must be below half of scenario.inner_rate_hz (got " +
-                                  format_double(c.controller.wn_hz) + ")");
+  for (const auto& [key, wn] : {std::pair{"controller.wn_hz", c.controller.wn_hz},
+                                std::pair{"controller.wn_azimuth_hz", c.controller.wn_a_hz},
+                                std::pair{"controller.wn_elevation_hz", c.controller.wn_e_hz}}) {
+    if (wn >= 0.5 * c.inner_rate_hz) {
+      v.add(key, "must be below half of scenario.inner_rate_hz (got " + format_double(wn) + ")");
+    }
   }
   check_inertia(v, "plant.J_Ga_a_kg_m2", c.plant.J_Ga_a_kg_m2);
   check_inertia(v, "plant.J_Gm_m_kg_m2", c.plant.J_Gm_m_kg_m2);
@@ -123,9 +127,10 @@ void check_gimbal_stabilizer(RangeValidator& v, const GimbalConfig& c) {
     case ctl::StabilizerStatus::kBadGains:
       v.add("controller.wn_hz",
             "refused by the stabilizer with controller.xi at "
-            "scenario.inner_rate_hz: 2 pi wn_hz / inner_rate_hz must be < 1 "
-            "(got " +
-                format_double(c.controller.wn_hz) + ")");
+            "scenario.inner_rate_hz: 2 pi wn / inner_rate_hz must be < 1 for wn_hz and each "
+            "axis's own wn_azimuth_hz / wn_elevation_hz (got " +
+                format_double(c.controller.wn_hz) + ", " + format_double(c.controller.wn_a_hz) +
+                ", " + format_double(c.controller.wn_e_hz) + ")");
       return;
     case ctl::StabilizerStatus::kSingularModel:
       v.add("plant",

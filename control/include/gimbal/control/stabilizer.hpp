@@ -43,6 +43,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "gimbal/control/linear_model.hpp"
@@ -51,7 +52,12 @@
 namespace gimbal::ctl {
 
 struct StabilizerConfig {
-  double wn_hz = 100.0;            ///< closed-loop natural frequency (wn = 2 pi wn_hz rad/s)
+  double wn_hz = 100.0;  ///< closed-loop natural frequency (wn = 2 pi wn_hz rad/s), both axes
+  /// An axis's own natural frequency, in place of wn_hz (0: wn_hz): an axis with a structural
+  /// mode needs a slower loop than the other (docs/tuning.md). Through the dynamic inversion the
+  /// two axes' loops are decoupled, so each has its own PI.
+  double wn_a_hz = 0.0;
+  double wn_e_hz = 0.0;
   double xi = 0.8;                 ///< closed-loop damping ratio
   double rate_hz = 2000.0;         ///< inner-loop rate; step() is called at this rate
   double tau_max_a_N_m = 20.0;     ///< azimuth amplifier limit
@@ -100,6 +106,12 @@ struct StabilizerOutput {
   StabilizerStatus status = StabilizerStatus::kNotConfigured;  ///< torques are 0 unless kOk
 };
 
+/// The natural frequency axis 0 (azimuth) or 1 (elevation) is designed for: its own, or wn_hz.
+[[nodiscard]] inline double axis_wn_hz(const StabilizerConfig& c, std::size_t axis) {
+  const double own = axis == 0 ? c.wn_a_hz : c.wn_e_hz;
+  return own != 0.0 ? own : c.wn_hz;
+}
+
 /// Eq. (32): joint-rate error [psi_md_dot - psi_m_dot, theta_md_dot - theta_m_dot] in rad/s
 /// from the task-frame rates, with |theta_m| clamped to max_elevation_rad for the secant.
 [[nodiscard]] Eigen::Vector2d joint_rate_error(const StabilizerInput& in, double max_elevation_rad);
@@ -107,7 +119,8 @@ struct StabilizerOutput {
 class Stabilizer {
  public:
   /// Validates the config and the model; on failure the stabilizer outputs zero torque.
-  /// Accepts rate_hz finite and > 0; wn_hz finite and > 0 with wn T < 1 rad (wn_hz <
+  /// Accepts rate_hz finite and > 0; wn_hz (and each axis's own, when not 0) finite and > 0
+  /// with wn T < 1 rad (wn_hz <
   /// rate_hz / (2 pi): 318 Hz at 2 kHz; beyond it a fraction of a sample of unmodelled delay
   /// costs a large share of the phase margin); xi finite and > 0; torque limits finite and
   /// > 0; max_elevation_rad in (0, pi/2); a finite model with B' invertible; every notch
@@ -119,10 +132,14 @@ class Stabilizer {
   [[nodiscard]] StabilizerOutput step(const StabilizerInput& in);
   void reset();  ///< clears the integrators and the notches' state
 
-  [[nodiscard]] double kp() const { return kp_; }  ///< continuous design gain 2 xi wn, 1/s
-  [[nodiscard]] double ki() const { return ki_; }  ///< continuous design gain wn^2, 1/s^2
-  [[nodiscard]] double kp_discrete() const { return kp_d_; }  ///< pole-matched, used by step()
-  [[nodiscard]] double ki_discrete() const { return ki_d_; }  ///< pole-matched, used by step()
+  // The gains of axis 0 (azimuth) or 1 (elevation).
+  /// Continuous design gain 2 xi wn, 1/s.
+  [[nodiscard]] double kp(Eigen::Index axis = 0) const { return kp_(axis); }
+  /// Continuous design gain wn^2, 1/s^2.
+  [[nodiscard]] double ki(Eigen::Index axis = 0) const { return ki_(axis); }
+  /// Pole-matched, used by step().
+  [[nodiscard]] double kp_discrete(Eigen::Index axis = 0) const { return kp_d_(axis); }
+  [[nodiscard]] double ki_discrete(Eigen::Index axis = 0) const { return ki_d_(axis); }
   [[nodiscard]] Eigen::Vector2d integral() const { return integral_; }  ///< rad, [az, el]
 
  private:
@@ -136,10 +153,10 @@ class Stabilizer {
   Eigen::Vector2d tau_max_N_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
   std::array<NotchCascade, 2> notches_{};  ///< [az, el]
-  double kp_ = 0.0;
-  double ki_ = 0.0;
-  double kp_d_ = 0.0;
-  double ki_d_ = 0.0;
+  Eigen::Vector2d kp_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ki_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d kp_d_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ki_d_ = Eigen::Vector2d::Zero();
   double dt_s_ = 0.0;
   bool configured_ = false;
 };

@@ -120,6 +120,8 @@ void visit_notch(V& v, N& n) {
 template <class V, class C>
 void visit_controller(V& v, C& c) {
   v.number("wn_hz", c.wn_hz, kOne, kPositive);
+  v.number("wn_azimuth_hz", c.wn_a_hz, kOne, kNonNegative);  // 0: wn_hz
+  v.number("wn_elevation_hz", c.wn_e_hz, kOne, kNonNegative);
   v.number("xi", c.xi, kOne, at_most(kPositive, kMaxDampingRatio));
   v.number("tau_max_a_N_m", c.tau_max_a_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
   v.number("tau_max_e_N_m", c.tau_max_e_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
