@@ -14,6 +14,7 @@
 
 #include "design_command.hpp"
 #include "gimbal/closed_loop/closed_loop.hpp"
+#include "gimbal/control/stabilizer.hpp"
 #include "gimbal/plant/drive_train.hpp"
 #include "gimbal/plant/gimbal_dynamics.hpp"
 #include "gimbal/scenario/motion.hpp"
@@ -64,7 +65,8 @@ std::optional<Tuned> auto_tune(const sim::SimConfig& bring_up, const can::CmdTun
   if (!tuned) {
     return std::nullopt;
   }
-  EXPECT_EQ(tuned->controller.wn_hz, design->wn_hz);
+  EXPECT_EQ(ctl::axis_wn_hz(tuned->controller, 1), design->elevation->wn_hz);
+  EXPECT_EQ(design->elevation->wn_hz, design->wn_hz);
   can::CmdTune second = test::elevation_sweep(second_amplitude_N_m);
   second.f_start_hz = design->natural_frequency_hz / 3.0;
   second.duration_s = kSecondSweep;

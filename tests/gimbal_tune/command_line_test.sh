@@ -68,13 +68,16 @@ expect 0 "design: natural frequency" "$tune" design "$tmp/run.log" --config "$tm
   --segment 2048 --out "$tmp/design"
 [[ -f $tmp/design/overlay.toml && -f $tmp/design/design.json ]] || { echo "FAIL: no overlay"; fail=1; }
 expect 0 "" "$sim" --config "$tmp/parked.toml" --config "$tmp/design/overlay.toml" --print-config
-# The effective config's [controller] wn_hz is the design's (not the paper's 100).
+# The effective config's [controller] wn_elevation_hz is the design's (not the paper's 100),
+# and wn_hz, for the azimuth, stays the paper's.
 /usr/bin/python3 - "$tmp/design/design.json" "$tmp/stdout" <<'PY' || fail=1
 import json, re, sys
-want = json.load(open(sys.argv[1]))["wn_hz"]
-got = [float(m.group(1)) for m in re.finditer(r"^wn_hz = (\S+)$", open(sys.argv[2]).read(), re.M)]
-if got != [want] or want == 100.0:
-    sys.exit(f"FAIL: the effective wn_hz {got} is not the design's {want}")
+want = json.load(open(sys.argv[1]))["axes"][0]["wn_hz"]
+text = open(sys.argv[2]).read()
+got = [float(m.group(1)) for m in re.finditer(r"^wn_elevation_hz = (\S+)$", text, re.M)]
+shared = [float(m.group(1)) for m in re.finditer(r"^wn_hz = (\S+)$", text, re.M)]
+if got != [want] or want == 100.0 or shared != [100.0]:
+    sys.exit(f"FAIL: the effective wn_elevation_hz {got} / wn_hz {shared}: the design's is {want}")
 PY
 expect 2 "" "$tune" design "$tmp/run.log" --notch-pole-damping 2
 expect 2 "" "$tune" design "$tmp/run.log" --wn-hz 0

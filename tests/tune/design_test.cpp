@@ -484,8 +484,9 @@ TEST(Design, OverlayLoadsThroughTheConfigReaderWithTheDesignedValues) {
   }
   std::sort(keys.begin(), keys.end());
   EXPECT_EQ(keys, (std::vector<std::string>{
-                      "controller.notch_azimuth", "controller.notch_elevation", "controller.wn_hz",
-                      "controller.xi", "plant.J_Ga_a_kg_m2", "plant.J_Gm_m_kg_m2"}));
+                      "controller.notch_azimuth", "controller.notch_elevation",
+                      "controller.wn_azimuth_hz", "controller.wn_elevation_hz", "controller.xi",
+                      "plant.J_Ga_a_kg_m2", "plant.J_Gm_m_kg_m2"}));
 
   config::GimbalConfig loaded = base;
   config::TomlReader r(*root);
@@ -499,7 +500,12 @@ TEST(Design, OverlayLoadsThroughTheConfigReaderWithTheDesignedValues) {
   EXPECT_EQ(loaded.plant.J_Ga_a_kg_m2, expected->plant.J_Ga_a_kg_m2);
   EXPECT_EQ(loaded.plant.J_Gm_m_kg_m2, expected->plant.J_Gm_m_kg_m2);
   EXPECT_EQ(loaded.controller, expected->controller);
-  EXPECT_EQ(loaded.controller.wn_hz, d->wn_hz);
+  // Each axis its own PI: the rigid azimuth keeps a faster loop than the elevation's mode
+  // allows, and wn_hz stays the base's.
+  EXPECT_EQ(loaded.controller.wn_a_hz, d->azimuth->wn_hz);
+  EXPECT_EQ(loaded.controller.wn_e_hz, d->elevation->wn_hz);
+  EXPECT_GT(d->azimuth->natural_frequency_hz, d->elevation->natural_frequency_hz);
+  EXPECT_EQ(loaded.controller.wn_hz, base.controller.wn_hz);
   EXPECT_EQ(loaded.controller.xi, d->xi);
   EXPECT_EQ(loaded.controller.notch_count_a, 0U);
   ASSERT_EQ(loaded.controller.notch_count_e, 1U);
@@ -519,8 +525,15 @@ TEST(Design, OverlayLoadsThroughTheConfigReaderWithTheDesignedValues) {
   // And the stabilizer runs the designed gains.
   ctl::Stabilizer stabilizer;
   ASSERT_EQ(stabilizer.configure(loaded.controller, m), ctl::StabilizerStatus::kOk);
-  EXPECT_EQ(stabilizer.kp_discrete(), d->kp_discrete_1_s);
-  EXPECT_EQ(stabilizer.ki_discrete(), d->ki_discrete_1_s2);
+  EXPECT_EQ(stabilizer.kp_discrete(0), d->azimuth->loop.kp_discrete_1_s);
+  EXPECT_EQ(stabilizer.ki_discrete(0), d->azimuth->loop.ki_discrete_1_s2);
+  EXPECT_EQ(stabilizer.kp_discrete(1), d->elevation->loop.kp_discrete_1_s);
+  EXPECT_EQ(stabilizer.ki_discrete(1), d->elevation->loop.ki_discrete_1_s2);
+  // Each as it was designed alone.
+  const auto el_alone = design_loop(std::nullopt, design_two_mass_fit());
+  ASSERT_TRUE(el_alone.has_value());
+  EXPECT_EQ(el_alone->elevation->wn_hz, d->elevation->wn_hz);
+  EXPECT_EQ(el_alone->wn_hz, d->wn_hz);  // the top level is the slower axis's
 }
 
 TEST(Design, Refusals) {

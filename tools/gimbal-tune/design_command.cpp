@@ -17,12 +17,13 @@ std::string describe_axis(const tune::AxisDesign& a) {
   }
   const tune::LoopResponse& l = a.loop;
   return fmt::format(
-      "  {}: inertia {:.5g} kg m^2, notches:{}\n"
+      "  {}: inertia {:.5g} kg m^2, PI wn {:.2f} Hz for a natural frequency of {:.2f} Hz, "
+      "notches:{}\n"
       "    designed loop: gain margin {:.1f} dB, phase margin {:.1f} deg at {:.1f} Hz, "
       "natural frequency {:.1f} Hz, bandwidth {:.1f} Hz\n",
-      tune::to_string(a.axis), a.inertia_kg_m2, notches.empty() ? " none" : notches,
-      l.worst_gain_margin_db, l.worst_phase_margin_deg, l.margins.gain_crossover_hz,
-      l.natural_frequency_hz, l.margins.closed_loop_bandwidth_hz);
+      tune::to_string(a.axis), a.inertia_kg_m2, a.wn_hz, a.natural_frequency_hz,
+      notches.empty() ? " none" : notches, l.worst_gain_margin_db, l.worst_phase_margin_deg,
+      l.margins.gain_crossover_hz, l.natural_frequency_hz, l.margins.closed_loop_bandwidth_hz);
 }
 
 nlohmann::json axis_json(const tune::AxisDesign& a) {
@@ -42,6 +43,8 @@ nlohmann::json axis_json(const tune::AxisDesign& a) {
   return {{"axis", tune::to_string(a.axis)},
           {"inertia_kg_m2", a.inertia_kg_m2},
           {"own_wn_hz", a.own_wn_hz},
+          {"wn_hz", a.wn_hz},
+          {"target_natural_frequency_hz", a.natural_frequency_hz},
           {"notches", notches},
           {"resonances", res},
           {"margins", margins_json(l.margins)},
@@ -63,7 +66,8 @@ tune::DesignOptions with_allowances(tune::DesignOptions requirement) {
 
 std::string describe(const tune::LoopDesign& d) {
   std::string s = fmt::format(
-      "design: natural frequency {:.2f} Hz{} (PI wn {:.2f} Hz), xi {:.3g} at {:.0f} Hz\n",
+      "design: natural frequency {:.2f} Hz{} (PI wn {:.2f} Hz; the slower axis's), xi {:.3g} at "
+      "{:.0f} Hz\n",
       d.natural_frequency_hz, d.lowered ? "" : " (the target)", d.wn_hz, d.xi, d.sample_rate_hz);
   if (d.lowered) {
     s += "  " + d.lowered_reason + "\n";

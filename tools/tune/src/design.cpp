@@ -232,11 +232,10 @@ AxisDesign design_axis_result(const DesignAxisPlant& a, double own_wn_hz, Design
   return d;
 }
 
-}  // namespace
-
-std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth_fit,
-                                                   const std::optional<PlantFit>& elevation_fit,
-                                                   const DesignOptions& o) {
+/// Rule 2 on the axes given, on one sequence of candidates (the first that every axis meets).
+std::expected<LoopDesign, std::string> design_loop_common(
+    const std::optional<PlantFit>& azimuth_fit, const std::optional<PlantFit>& elevation_fit,
+    const DesignOptions& o) {
   // A joint's viscous friction is passive: a fit's slightly negative b (noise: the loop hides
   // friction, which acts where |S| is tiny) is designed for as 0. Kept, its open-loop pole in
   // the right half-plane would need the Nyquist criterion's encirclement count, which the
@@ -357,6 +356,8 @@ std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>
     for (std::size_t i = 0; i < axes.size(); ++i) {
       AxisDesign a =
           design_axis_result(axes[i], own_wn[i], std::move(trials[i]), std::move(requested[i]));
+      a.wn_hz = wn;
+      a.natural_frequency_hz = target;
       (axes[i].axis == Axis::kAzimuth ? d.azimuth : d.elevation) = std::move(a);
     }
     return d;
@@ -366,6 +367,42 @@ std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>
       "a phase margin of {:.3g} deg with xi = {:.6g}: at {:.6g} Hz {}",
       o.wn_hz, o.wn_floor_hz, o.min_gain_margin_db, o.min_phase_margin_deg, o.xi, candidates.back(),
       design_axes_failures(axes, last, o)));
+}
+
+}  // namespace
+
+std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth,
+                                                   const std::optional<PlantFit>& elevation,
+                                                   const DesignOptions& o) {
+  if (!azimuth || !elevation) {
+    return design_loop_common(azimuth, elevation, o);
+  }
+  // Two axes: each on its own (an axis with a mode does not slow the other), merged.
+  auto az = design_loop_common(azimuth, std::nullopt, o);
+  if (!az) {
+    return az;
+  }
+  auto el = design_loop_common(std::nullopt, elevation, o);
+  if (!el) {
+    return el;
+  }
+  if (azimuth->sample_rate_hz != elevation->sample_rate_hz) {
+    return design_loop_common(azimuth, elevation, o);  // its refusal: one loop rate
+  }
+  const bool az_slower = az->natural_frequency_hz < el->natural_frequency_hz;
+  LoopDesign d = az_slower ? *az : *el;  // the slower axis's figures at the top level
+  d.azimuth = std::move(az->azimuth);
+  d.elevation = std::move(el->elevation);
+  d.lowered = az->lowered || el->lowered;
+  d.lowered_reason.clear();
+  for (const LoopDesign* one : {&*az, &*el}) {
+    if (one->lowered) {
+      d.lowered_reason +=
+          (d.lowered_reason.empty() ? "" : "; ") +
+          fmt::format("{}: {}", one->azimuth ? "azimuth" : "elevation", one->lowered_reason);
+    }
+  }
+  return d;
 }
 
 }  // namespace gimbal::tune

@@ -56,9 +56,9 @@ std::string design_axis_comment(const AxisDesign& a) {
   }
   return fmt::format(
       "# {}: J_model {:.6g} kg m^2 (the fit's), gain margin {:.3g} dB, phase margin {:.3g} deg, "
-      "closed-loop natural frequency {:.4g} Hz, own wn {:.6g} Hz{}\n",
+      "closed-loop natural frequency {:.4g} Hz (PI wn {:.6g} Hz), own wn {:.6g} Hz{}\n",
       to_string(a.axis), a.inertia_kg_m2, a.loop.worst_gain_margin_db,
-      a.loop.worst_phase_margin_deg, a.loop.natural_frequency_hz, a.own_wn_hz,
+      a.loop.worst_phase_margin_deg, a.loop.natural_frequency_hz, a.wn_hz, a.own_wn_hz,
       notches.empty() ? std::string(", no notch") : notches);
 }
 
@@ -83,8 +83,13 @@ std::expected<config::GimbalConfig, std::string> apply_design(const LoopDesign& 
     }
   }
   config::GimbalConfig c = base;
-  c.controller.wn_hz = d.wn_hz;
   c.controller.xi = d.xi;
+  if (d.azimuth) {
+    c.controller.wn_a_hz = d.azimuth->wn_hz;
+  }
+  if (d.elevation) {
+    c.controller.wn_e_hz = d.elevation->wn_hz;
+  }
   const Eigen::Matrix2d m0 = ctl::linearize_at_paper_point(base.plant).M0_kg_m2;
   if (d.azimuth) {
     const double rest = m0(0, 0) - base.plant.J_Ga_a_kg_m2(2, 2);
@@ -156,7 +161,12 @@ std::expected<std::string, std::string> overlay_toml(const LoopDesign& d,
     s += "J_Gm_m_kg_m2 = " + design_matrix_toml(c.plant.J_Gm_m_kg_m2) + "\n";
   }
   s += "\n[controller]\n";
-  s += "wn_hz = " + config::format_double(c.controller.wn_hz) + "\n";
+  if (d.azimuth) {
+    s += "wn_azimuth_hz = " + config::format_double(c.controller.wn_a_hz) + "\n";
+  }
+  if (d.elevation) {
+    s += "wn_elevation_hz = " + config::format_double(c.controller.wn_e_hz) + "\n";
+  }
   s += "xi = " + config::format_double(c.controller.xi) + "\n";
   if (d.azimuth) {
     s +=

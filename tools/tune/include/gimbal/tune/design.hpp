@@ -80,10 +80,11 @@
 //      fastest designed axis has that natural frequency (the fit's delay and the notches' lag
 //      move it off wn: a rigid axis with 0.3 ms of delay, at wn 70 Hz, closes at 77 Hz), and the
 //      margins are judged there. LoopDesign::wn_hz is that wn, natural_frequency_hz the target.
-//      [controller] wn_hz and xi are one pair for both axes (StabilizerConfig has no
-//      per-axis gains), so each axis is searched on the same sequence of candidates and the
-//      design is the first candidate both axes meet (the lower of the two axes' own figures,
-//      own_wn_hz, when each meets every candidate below its own). Candidates: wn_k = wn_hz
+//      Each axis has its own PI ([controller] wn_azimuth_hz, wn_elevation_hz; xi is one for
+//      both), so with both fits each axis is designed on its own and the two are merged: an
+//      axis with a mode does not slow the other. (On one axis the candidates are searched as
+//      below; LoopDesign's top-level wn_hz, natural_frequency_hz and gains are then the slower
+//      axis's, and lowered_reason names each lowered axis.) Candidates: wn_k = wn_hz
 //      (1 - wn_step_fraction)^k while above wn_floor_hz, then wn_floor_hz itself; xi is kept.
 //      The target must be finite, > 0 and meet the stabilizer's own rule 2 pi wn_hz / fs < 1
 //      (318 Hz at 2 kHz, below the Nyquist frequency); past the floor the design is refused,
@@ -247,6 +248,10 @@ struct AxisDesign {
   /// The first candidate (target natural frequency) this axis meets on its own (>= the
   /// design's natural_frequency_hz).
   double own_wn_hz = 0.0;
+  /// This axis's closed-loop natural frequency designed for, and the PI's wn that gives it:
+  /// what [controller] wn_azimuth_hz / wn_elevation_hz get.
+  double natural_frequency_hz = 0.0;
+  double wn_hz = 0.0;
   std::vector<ctl::NotchConfig> notches;   ///< at the design's wn_hz, by center frequency
   std::vector<ResonanceNotch> resonances;  ///< one per fitted resonance, in the fit's order
   LoopResponse loop;                       ///< the designed loop (wn_hz, xi, the notches)
@@ -262,7 +267,7 @@ struct LoopDesign {
   /// The closed loop's natural frequency designed for (LoopResponse::natural_frequency_hz of
   /// the fastest axis): the requested wn_hz, or the lowered one.
   double natural_frequency_hz = 0.0;
-  double wn_hz = 0.0;  ///< what [controller] wn_hz gets: the PI's wn that gives it
+  double wn_hz = 0.0;  ///< the PI's wn that gives it (AxisDesign::wn_hz: per axis)
   bool lowered = false;
   /// Empty when not lowered; else from what to what, and which margin of which axis failed at
   /// the requested target, e.g. "lowered the natural frequency from 100 to 17.4825 Hz (5 %
@@ -283,14 +288,16 @@ struct LoopDesign {
     const DesignOptions& o = {});
 
 /// `base` with the design applied ([plant] J_Ga_a_kg_m2[2][2] and/or J_Gm_m_kg_m2[1][1] as
-/// rule 1 says, [controller] wn_hz, xi and the designed axes' notch tables, replacing theirs),
+/// rule 1 says, [controller] xi and the designed axes' wn_azimuth_hz / wn_elevation_hz and
+/// notch tables, replacing theirs; an axis not designed keeps its wn),
 /// derived fields applied and validated (see the refusals above).
 [[nodiscard]] std::expected<config::GimbalConfig, std::string> apply_design(
     const LoopDesign& d, const config::GimbalConfig& base);
 
 /// The overlay's TOML text: only the keys apply_design() sets ([plant] J_Ga_a_kg_m2 when the
-/// azimuth is designed, J_Gm_m_kg_m2 when the elevation is; [controller] wn_hz, xi, and
-/// notch_azimuth / notch_elevation for the designed axes, [] when an axis needs none), each
+/// azimuth is designed, J_Gm_m_kg_m2 when the elevation is; [controller] xi, and
+/// wn_azimuth_hz / wn_elevation_hz and notch_azimuth / notch_elevation for the designed axes,
+/// [] when an axis needs no notch), each
 /// number in the shortest form that reads back as the same double (config::format_double), and
 /// comments with the figures. Read over `base` with config::read_gimbal() (what gimbal-fw and
 /// gimbal-sim read the gimbal's sections with) it gives apply_design(d, base) exactly. gimbal-sim
