@@ -70,6 +70,9 @@ inline constexpr double kMinQuantization_deg_s = 1e-9;  // below, x / q overflow
 inline constexpr std::int64_t kMinCountsPerRev = 360;   // 1 deg: coarser is no encoder
 inline constexpr double kMaxLatency_s = 10.0;
 inline constexpr double kMaxStiffness = 1e8;  // N m/rad: a 10-kHz mode on a 0.02 kg m^2 rotor
+inline constexpr double kMaxMisalignment_deg = 10.0;  // a mount, not a second vehicle
+inline constexpr double kMaxHiddenDelay_s = 1.0;
+inline constexpr double kMaxDelayJitter_s = 0.1;
 
 inline constexpr Range kOmega = at_most(kNonNegative, kMaxOmega_rad_s);
 inline constexpr Range kPhase = sane(kAny, -kMaxPhase_rad, kMaxPhase_rad);
@@ -163,6 +166,17 @@ void visit_ins(V& v, I& i) {
   v.choice("euler_error_model", i.euler_error_model,
            std::span<const Choice<InsEulerErrorModel>>(kEulerErrorModels));
   v.number("euler_tau_s", i.euler_tau_s, kOne, kTau);
+  v.vector("euler_tau_axis_s", i.euler_tau_axis_s, kOne, at_most(kNonNegative, config::kMaxTau_s));
+  v.number("heading_random_walk_deg_sqrt_h", i.heading_random_walk_rad_sqrt_s, kDegSqrtH, kArw);
+  v.number("schuler_amplitude_deg", i.schuler_amplitude_rad, kDeg,
+           at_most(kNonNegative, kMaxEulerSigma_deg));
+  v.number("schuler_phase_deg", i.schuler_phase_rad, kDeg,
+           sane(kAny, -kMaxAngle_deg, kMaxAngle_deg));
+  v.vector("mount_misalignment_deg", i.mount_misalignment_rad, kDeg,
+           sane(kAny, -kMaxMisalignment_deg, kMaxMisalignment_deg));
+  v.number("undisclosed_delay_s", i.undisclosed_delay_s, kOne,
+           at_most(kNonNegative, kMaxHiddenDelay_s));
+  v.number("delay_jitter_s", i.delay_jitter_s, kOne, at_most(kNonNegative, kMaxDelayJitter_s));
   v.vector("rate_fixed_bias_deg_h", i.rate_fixed_bias_rad_s, kDegH, kBias);
   v.boolean("draw_rate_fixed_bias", i.draw_rate_fixed_bias);
   v.number("rate_fixed_bias_sigma_deg_h", i.rate_fixed_bias_sigma_rad_s, kDegH, kBiasSigma);

@@ -93,9 +93,11 @@ enum class StreamId : std::uint64_t {
   kInsRateFixedBias = 0x0201,
   kInsRateBiasDrift = 0x0202,
   kInsRateNoise = 0x0203,
-  kInsEulerError = 0x0204,  ///< INS roll, pitch, heading errors (white or Gauss-Markov)
-  kEncoderNoise = 0x0301,   ///< psi_t, psi_m, theta_m encoder noise
-  kRunnerFirst = 0x1000,    ///< first identifier free for the closed-loop runner
+  kInsEulerError = 0x0204,   ///< INS roll, pitch, heading errors (white or Gauss-Markov)
+  kInsHeadingWalk = 0x0205,  ///< INS heading random walk
+  kInsDelayJitter = 0x0206,  ///< INS undisclosed delay's jitter
+  kEncoderNoise = 0x0301,    ///< psi_t, psi_m, theta_m encoder noise
+  kRunnerFirst = 0x1000,     ///< first identifier free for the closed-loop runner
 };
 
 /// One random stream: xoshiro256** keyed by (seed, stream id), uniform and normal draws.

@@ -8,10 +8,21 @@
 //
 // Errors:
 //   Euler angles: white (default) or first-order Gauss-Markov with the given stationary sigma
-//     and time constant, one independent process per angle; heading wrapped to [-pi, pi).
+//     and time constant (one, or one per angle: euler_tau_axis_s), one independent process
+//     per angle; heading wrapped to [-pi, pi).
+//   A real INS's, each off by default (issue 17; docs/config.md, [sensors.ins]):
+//     - a heading random walk: sigma sqrt(period) per message, from 0 at t = 0;
+//     - a Schuler oscillation of roll and pitch: A sin(w_s t + phi) and A cos(w_s t + phi),
+//       w_s = sqrt(g / R) (84.4 min), the two level channels a quarter period apart;
+//     - a mounting misalignment: the INS measures its own frame ins, C_b_ins = R1(a) R2(b)
+//       R3(c) (small angles about the body's x, y, z), so its Euler angles are those of
+//       C_n_b C_b_ins and its rates C_ins_b w_b_0_b;
+//     - a delay the firmware is not told: a message stamped valid at t - latency carries the
+//       truth of t - latency - delay - jitter, jitter uniform in [0, delay_jitter_s).
 //   Rates: fixed bias (configured, or drawn per run) + Gauss-Markov bias instability + white
 //     noise of standard deviation ARW / sqrt(period) per message.
-// Random streams: kInsRateFixedBias, kInsRateBiasDrift, kInsRateNoise, kInsEulerError.
+// Random streams: kInsRateFixedBias, kInsRateBiasDrift, kInsRateNoise, kInsEulerError,
+// kInsHeadingWalk, kInsDelayJitter (a model that is off draws nothing).
 #pragma once
 
 #include <Eigen/Dense>
@@ -35,6 +46,15 @@ struct InsConfig {
   Eigen::Vector3d euler_sigma_rad = Eigen::Vector3d(0.05, 0.05, 0.2) * est::units::kDeg;
   InsEulerErrorModel euler_error_model = InsEulerErrorModel::kWhite;
   double euler_tau_s = 60.0;  ///< Gauss-Markov time constant (euler_error_model kGaussMarkov)
+  /// Per angle [roll, pitch, heading], in place of euler_tau_s where not 0.
+  Eigen::Vector3d euler_tau_axis_s = Eigen::Vector3d::Zero();
+  double heading_random_walk_rad_sqrt_s = 0.0;  ///< 0: none
+  double schuler_amplitude_rad = 0.0;           ///< 0: none
+  double schuler_phase_rad = 0.0;
+  /// [about x_b, y_b, z_b] of the INS's frame against the body's (R1 R2 R3); 0: aligned.
+  Eigen::Vector3d mount_misalignment_rad = Eigen::Vector3d::Zero();
+  double undisclosed_delay_s = 0.0;  ///< beyond latency_s, not in the time stamps
+  double delay_jitter_s = 0.0;       ///< uniform [0, this) more, per message
   Eigen::Vector3d rate_fixed_bias_rad_s = Eigen::Vector3d(1.0, 1.0, 1.0) * est::units::kDegPerHour;
   bool draw_rate_fixed_bias = false;  ///< draw N(0, sigma^2) per axis instead
   double rate_fixed_bias_sigma_rad_s = 1.0 * est::units::kDegPerHour;
@@ -61,7 +81,8 @@ class InsModel {
   /// Earliest time at which the next poll() delivers a message.
   [[nodiscard]] double next_receive_time_s() const;
   /// Delivers the next message if now_s has reached its receive time (1 ns tolerance), with
-  /// the truth of motion.sample(now_s - latency).
+  /// the truth of motion.sample(now_s - latency - the undisclosed delay and its jitter),
+  /// stamped valid at now_s - latency.
   [[nodiscard]] std::optional<InsSample> poll(double now_s, const VehicleMotion& motion);
   /// Builds one message from the truth at its validity time (truth.t_s) and advances the
   /// error processes by one period. poll() calls it; call it directly to schedule yourself.
@@ -71,6 +92,8 @@ class InsModel {
   /// heading].
   [[nodiscard]] Eigen::Vector3d true_rate_bias_rad_s() const { return last_rate_bias_rad_s_; }
   [[nodiscard]] Eigen::Vector3d euler_error_rad() const { return last_euler_error_rad_; }
+  /// The delay beyond latency_s of the last poll()'s message (undisclosed delay + jitter), s.
+  [[nodiscard]] double last_hidden_delay_s() const { return last_hidden_delay_s_; }
   [[nodiscard]] const InsConfig& config() const { return config_; }
 
  private:
@@ -79,6 +102,13 @@ class InsModel {
   Rng drift_rng_;
   Rng rate_noise_rng_;
   Rng euler_rng_;
+  Rng heading_walk_rng_;
+  Rng delay_rng_;
+  Eigen::Matrix3d C_b_ins_ = Eigen::Matrix3d::Identity();
+  bool misaligned_ = false;
+  double heading_walk_rad_ = 0.0;
+  double heading_walk_step_rad_ = 0.0;
+  double last_hidden_delay_s_ = 0.0;
   Eigen::Vector3d fixed_bias_rad_s_ = Eigen::Vector3d::Zero();
   GaussMarkov drift_[3];
   GaussMarkov euler_gm_[3];
