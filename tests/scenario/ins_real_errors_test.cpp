@@ -12,24 +12,15 @@
 #include "gimbal/estimator/rotation.hpp"
 #include "gimbal/scenario/config.hpp"
 #include "gimbal/scenario/setup.hpp"
+#include "noiseless_ins.hpp"
 
 namespace gimbal::sim {
 namespace {
 
 using est::units::kDeg;
 
-InsConfig quiet_ins() {
-  InsConfig c;
-  c.rate_hz = 100.0;
-  c.euler_sigma_rad.setZero();
-  c.rate_fixed_bias_rad_s.setZero();
-  c.rate_bias_instability_rad_s = 0.0;
-  c.rate_arw_rad_sqrt_s = 0.0;
-  return c;
-}
-
 TEST(InsRealErrors, HeadingRandomWalkStartsAtZeroAndStepsBySigmaSqrtPeriod) {
-  InsConfig c = quiet_ins();
+  InsConfig c = test::noiseless_ins();
   c.heading_random_walk_rad_sqrt_s = 0.5 * est::units::kDegPerSqrtHour;
   InsModel ins(c, 3);
   const MotionSample still;
@@ -51,7 +42,7 @@ TEST(InsRealErrors, HeadingRandomWalkStartsAtZeroAndStepsBySigmaSqrtPeriod) {
 }
 
 TEST(InsRealErrors, SchulerOscillationIsOf84MinutesOnRollAndPitchAQuarterApart) {
-  InsConfig c = quiet_ins();
+  InsConfig c = test::noiseless_ins();
   c.schuler_amplitude_rad = 0.02 * kDeg;
   c.schuler_phase_rad = 30.0 * kDeg;
   InsModel ins(c, 1);
@@ -71,7 +62,7 @@ TEST(InsRealErrors, SchulerOscillationIsOf84MinutesOnRollAndPitchAQuarterApart) 
 TEST(InsRealErrors, AMisalignedMountMeasuresItsOwnFrame) {
   // Yawed 0.5 deg on the hull: the INS reads a heading 0.5 deg more, and a body roll rate
   // partly on its own y axis (its x axis is 0.5 deg to the right of the body's).
-  InsConfig c = quiet_ins();
+  InsConfig c = test::noiseless_ins();
   const double d = 0.5 * kDeg;
   c.mount_misalignment_rad = Eigen::Vector3d(0.0, 0.0, d);
   InsModel ins(c, 1);
@@ -95,7 +86,7 @@ TEST(InsRealErrors, AMisalignedMountMeasuresItsOwnFrame) {
 }
 
 TEST(InsRealErrors, AnUndisclosedDelayIsInTheTruthNotInTheTimeStamps) {
-  InsConfig c = quiet_ins();
+  InsConfig c = test::noiseless_ins();
   c.latency_s = 0.01;
   c.undisclosed_delay_s = 0.02;
   c.delay_jitter_s = 0.004;
@@ -131,7 +122,7 @@ TEST(InsRealErrors, AnUndisclosedDelayIsInTheTruthNotInTheTimeStamps) {
 // single time constant of its own gives, draw for draw (the three share their stream in a
 // fixed order), and the two differ.
 TEST(InsRealErrors, EachAngleMayHaveItsOwnGaussMarkovTimeConstant) {
-  InsConfig c = quiet_ins();
+  InsConfig c = test::noiseless_ins();
   c.euler_sigma_rad = Eigen::Vector3d(0.05, 0.05, 0.2) * kDeg;
   c.euler_error_model = InsEulerErrorModel::kGaussMarkov;
   c.euler_tau_s = 30.0;

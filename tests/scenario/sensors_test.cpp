@@ -9,6 +9,7 @@
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/scenario/config.hpp"
 #include "gimbal/scenario/setup.hpp"
+#include "noiseless_ins.hpp"
 
 namespace gimbal::sim {
 namespace {
@@ -100,15 +101,7 @@ TEST(DtgModel, AppliesScaleFactorErrorThenQuantization) {
                    std::round(((1.0 - 500e-6) * w.z() + c.fixed_bias_rad_s.y()) / q) * q);
 }
 
-InsConfig noiseless_ins() {
-  InsConfig c;
-  c.rate_hz = 100.0;  // the timing tests below count on a 10 ms period
-  c.euler_sigma_rad.setZero();
-  c.rate_fixed_bias_rad_s.setZero();
-  c.rate_bias_instability_rad_s = 0.0;
-  c.rate_arw_rad_sqrt_s = 0.0;
-  return c;
-}
+using test::noiseless_ins;
 
 TEST(InsModel, LatencyShiftsTheTruthByTheLatency) {
   InsConfig c = noiseless_ins();
