@@ -31,6 +31,15 @@ void put_u16(std::span<std::uint8_t> b, std::size_t at, std::uint16_t v) {
 
 }  // namespace
 
+std::optional<std::size_t> ParamStore::newest(const Records& rec) {
+  const bool a = rec[0].state == SlotState::kValid;
+  const bool b = rec[1].state == SlotState::kValid;
+  if (!a && !b) {
+    return std::nullopt;
+  }
+  return !a ? 1 : (!b ? 0 : (sequence_newer(rec[1].sequence, rec[0].sequence) ? 1 : 0));
+}
+
 const char* to_string(SlotState s) {
   switch (s) {
     case SlotState::kEmpty:
@@ -93,18 +102,16 @@ Result<StoreLoad, hal::Error> ParamStore::load(std::span<std::uint8_t> scratch,
     return std::unexpected(hal::Error::kInvalidArgument);
   }
   StoreLoad out;
-  std::array<SlotRecord, hal::NvSlots::kSlots> rec{};
+  Records rec{};
   for (std::size_t s = 0; s < rec.size(); ++s) {
     rec[s] = inspect(s, scratch, payload_out.size());
     out.slots[s] = rec[s].state;
   }
-  const bool a = rec[0].state == SlotState::kValid;
-  const bool b = rec[1].state == SlotState::kValid;
-  if (!a && !b) {
+  const std::optional<std::size_t> found = newest(rec);
+  if (!found) {
     return out;
   }
-  const std::size_t pick =
-      !a ? 1 : (!b ? 0 : (sequence_newer(rec[1].sequence, rec[0].sequence) ? 1 : 0));
+  const std::size_t pick = *found;
   // Read the chosen slot again (scratch holds the last one read) and copy its payload.
   const SlotRecord again = inspect(pick, scratch, payload_out.size());
   if (again.state != SlotState::kValid || again.sequence != rec[pick].sequence) {
@@ -127,18 +134,13 @@ Result<std::uint32_t, hal::Error> ParamStore::save(std::uint16_t schema_version,
   if (scratch.size() < slots_.capacity() || bytes > slots_.capacity()) {
     return std::unexpected(hal::Error::kInvalidArgument);
   }
-  std::array<SlotRecord, hal::NvSlots::kSlots> rec{};
+  Records rec{};
   for (std::size_t s = 0; s < rec.size(); ++s) {
     rec[s] = inspect(s, scratch, slots_.capacity());
   }
-  const bool a = rec[0].state == SlotState::kValid;
-  const bool b = rec[1].state == SlotState::kValid;
-  std::size_t newest = 0;
-  if (a || b) {
-    newest = !a ? 1 : (!b ? 0 : (sequence_newer(rec[1].sequence, rec[0].sequence) ? 1 : 0));
-  }
-  const std::size_t target = (a || b) ? 1 - newest : 0;
-  const std::uint32_t sequence = (a || b) ? rec[newest].sequence + 1U : 1U;
+  const std::optional<std::size_t> found = newest(rec);
+  const std::size_t target = found ? 1 - *found : 0;
+  const std::uint32_t sequence = found ? rec[*found].sequence + 1U : 1U;
   const std::span<std::uint8_t> r = scratch.first(bytes);
   put_u32(r, 0, kStoreMagic);
   put_u16(r, 4, kStoreFormat);

@@ -232,21 +232,22 @@ AxisDesign design_axis_result(const DesignAxisPlant& a, double own_wn_hz, Design
   return d;
 }
 
-/// Rule 2 on the axes given, on one sequence of candidates (the first that every axis meets).
-std::expected<LoopDesign, std::string> design_loop_common(
-    const std::optional<PlantFit>& azimuth_fit, const std::optional<PlantFit>& elevation_fit,
-    const DesignOptions& o) {
-  // A joint's viscous friction is passive: a fit's slightly negative b (noise: the loop hides
-  // friction, which acts where |S| is tiny) is designed for as 0. Kept, its open-loop pole in
-  // the right half-plane would need the Nyquist criterion's encirclement count, which the
-  // margins below do not make, and failed every candidate on a 0.6x gimbal (b = -0.012).
-  std::optional<PlantFit> azimuth = azimuth_fit;
-  std::optional<PlantFit> elevation = elevation_fit;
-  for (std::optional<PlantFit>* f : {&azimuth, &elevation}) {
-    if (*f && (*f)->friction_N_m_s_rad < 0.0) {
-      (*f)->friction_N_m_s_rad = 0.0;
-    }
+/// A joint's viscous friction is passive: a fit's slightly negative b (noise: the loop hides
+/// friction, which acts where |S| is tiny) is designed for as 0. Kept, its open-loop pole in
+/// the right half-plane would need the Nyquist criterion's encirclement count, which the
+/// margins below do not make, and failed every candidate on a 0.6x gimbal (b = -0.012).
+std::optional<PlantFit> design_passive(const std::optional<PlantFit>& fit) {
+  std::optional<PlantFit> f = fit;
+  if (f && f->friction_N_m_s_rad < 0.0) {
+    f->friction_N_m_s_rad = 0.0;
   }
+  return f;
+}
+
+/// The refusals of the fits given (as designed for: design_passive()) and of their rates.
+std::expected<void, std::string> design_check_fits(const std::optional<PlantFit>& azimuth,
+                                                   const std::optional<PlantFit>& elevation,
+                                                   const DesignOptions& o) {
   if (!azimuth && !elevation) {
     return std::unexpected(
         std::string("no axis to design: give the azimuth fit, the elevation "
@@ -273,6 +274,14 @@ std::expected<LoopDesign, std::string> design_loop_common(
         "the azimuth fit is sampled at {} Hz and the elevation fit at {} Hz: one loop rate",
         azimuth->sample_rate_hz, elevation->sample_rate_hz));
   }
+  return {};
+}
+
+/// Rule 2 on the axes given (checked: design_check_fits()), on one sequence of candidates
+/// (the first that every axis meets).
+std::expected<LoopDesign, std::string> design_loop_common(const std::optional<PlantFit>& azimuth,
+                                                          const std::optional<PlantFit>& elevation,
+                                                          const DesignOptions& o) {
   const double fs = azimuth ? azimuth->sample_rate_hz : elevation->sample_rate_hz;
   if (auto ok = design_check_options(o, fs); !ok) {
     return std::unexpected(ok.error());
@@ -371,9 +380,14 @@ std::expected<LoopDesign, std::string> design_loop_common(
 
 }  // namespace
 
-std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth,
-                                                   const std::optional<PlantFit>& elevation,
+std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>& azimuth_fit,
+                                                   const std::optional<PlantFit>& elevation_fit,
                                                    const DesignOptions& o) {
+  const std::optional<PlantFit> azimuth = design_passive(azimuth_fit);
+  const std::optional<PlantFit> elevation = design_passive(elevation_fit);
+  if (auto ok = design_check_fits(azimuth, elevation, o); !ok) {
+    return std::unexpected(ok.error());
+  }
   if (!azimuth || !elevation) {
     return design_loop_common(azimuth, elevation, o);
   }
@@ -385,9 +399,6 @@ std::expected<LoopDesign, std::string> design_loop(const std::optional<PlantFit>
   auto el = design_loop_common(std::nullopt, elevation, o);
   if (!el) {
     return el;
-  }
-  if (azimuth->sample_rate_hz != elevation->sample_rate_hz) {
-    return design_loop_common(azimuth, elevation, o);  // its refusal: one loop rate
   }
   const bool az_slower = az->natural_frequency_hz < el->natural_frequency_hz;
   LoopDesign d = az_slower ? *az : *el;  // the slower axis's figures at the top level

@@ -1,10 +1,7 @@
 #include "gimbal/platform/linux/file_slots.hpp"
 
-#include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <fcntl.h>
-#include <limits>
 #include <unistd.h>
 
 namespace gimbal::platform::linux_os {

@@ -24,6 +24,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "gimbal/hal/nv_slots.hpp"
@@ -82,6 +83,9 @@ class ParamStore {
     std::uint16_t schema_version = 0;
     std::size_t length = 0;
   };
+  using Records = std::array<SlotRecord, hal::NvSlots::kSlots>;
+  /// The slot of the newest valid record, if any.
+  [[nodiscard]] static std::optional<std::size_t> newest(const Records& rec);
   /// Reads and checks one slot (its payload left at scratch[kStoreHeaderBytes...]).
   [[nodiscard]] SlotRecord inspect(std::size_t slot, std::span<std::uint8_t> scratch,
                                    std::size_t max_payload);

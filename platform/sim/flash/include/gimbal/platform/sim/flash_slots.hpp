@@ -25,10 +25,7 @@ class FlashSlots final : public hal::NvSlots {
   static constexpr std::size_t kSectorBytes = 4096;
   static constexpr std::size_t kDataBytes = kSectorBytes - 4;  ///< a slot's capacity
 
-  FlashSlots() {
-    sectors_.fill({});
-    erase_all();
-  }
+  FlashSlots() { erase_all(); }
 
   /// The next writes may change this many bytes in all, then power is lost.
   void cut_after(std::uint64_t bytes) { budget_ = bytes; }
