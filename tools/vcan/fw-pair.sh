@@ -7,8 +7,8 @@
 # Usage: fw-pair.sh <gimbal-fw> <gimbal-sim> <iface> <seconds> <out-dir> [gimbal-fw config]
 #                   [SIGMA[:R]]
 # SIGMA[:R]: gimbal-sim's check that both bias sigmas end below SIGMA deg/h and R times (default
-# 5) below the first ones reported, as fw-replay.sh's <check> (default 15:5, the native check;
-# the emulated guest passes its own).
+# 5) below the first ones reported, as fw-replay.sh's <check> (default 15:5, the native check,
+# which the guest passes too).
 # GIMBAL_PAIR_FW_CHECK: gimbal-fw's check against the simulated truth (default
 # "--check-bias-error-deg-h 30"; the guest's: tools/vcan/run-socketcan-tests).
 set -u
