@@ -94,6 +94,29 @@ StabilizerStatus Stabilizer::configure(const StabilizerConfig& config, const Lin
   return StabilizerStatus::kOk;
 }
 
+StabilizerStatus Stabilizer::retune(const StabilizerConfig& config, const LinearModel& model) {
+  const Stabilizer before = *this;
+  const StabilizerStatus status = configure(config, model);
+  if (status != StabilizerStatus::kOk) {
+    *this = before;
+    return status;
+  }
+  StabilizerConfig same_gains = config;
+  same_gains.wn_hz = before.config_.wn_hz;
+  same_gains.wn_a_hz = before.config_.wn_a_hz;
+  same_gains.wn_e_hz = before.config_.wn_e_hz;
+  same_gains.xi = before.config_.xi;
+  same_gains.tau_max_a_N_m = before.config_.tau_max_a_N_m;
+  same_gains.tau_max_e_N_m = before.config_.tau_max_e_N_m;
+  const bool same_model = before.a_prime_ == a_prime_ && before.b_prime_inv_ == b_prime_inv_ &&
+                          before.tau_trim_N_m_ == tau_trim_N_m_;
+  if (before.configured_ && same_gains == before.config_ && same_model) {
+    integral_ = before.integral_.cwiseProduct(before.ki_d_).cwiseQuotient(ki_d_);
+    notches_ = before.notches_;
+  }
+  return StabilizerStatus::kOk;
+}
+
 void Stabilizer::reset() {
   integral_.setZero();
   for (NotchCascade& n : notches_) {

@@ -6,5 +6,5 @@ include(${PROJECT_SOURCE_DIR}/cmake/tomlplusplus.cmake)
 add_library(gimbal_config src/format.cpp src/toml_reader.cpp src/gimbal_config.cpp)
 add_library(gimbal::config ALIAS gimbal_config)
 target_include_directories(gimbal_config PUBLIC include)
-target_link_libraries(gimbal_config PUBLIC gimbal::control gimbal::estimator Eigen3::Eigen
+target_link_libraries(gimbal_config PUBLIC gimbal::control gimbal::estimator gimbal::fw_params Eigen3::Eigen
   PkgConfig::TOMLPLUSPLUS PRIVATE gimbal::warnings)

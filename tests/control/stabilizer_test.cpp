@@ -174,3 +174,72 @@ TEST(Stabilizer, NonFiniteInputGivesZeroTorqueAndHoldsIntegrals) {
 
 }  // namespace
 }  // namespace gimbal::ctl
+
+namespace gimbal::ctl {
+namespace {
+
+/// A loop with a non-zero integral on both axes.
+Stabilizer wound_up(const StabilizerConfig& c) {
+  Stabilizer s;
+  EXPECT_EQ(s.configure(c, linearize_at_paper_point(GimbalParams{})), StabilizerStatus::kOk);
+  StabilizerInput in;
+  in.r_m_rad_s = 3e-3;
+  in.q_m_rad_s = -2e-3;
+  for (int i = 0; i < 50; ++i) {
+    static_cast<void>(s.step(in));
+  }
+  EXPECT_NE(s.integral()(0), 0.0);
+  EXPECT_NE(s.integral()(1), 0.0);
+  return s;
+}
+
+TEST(StabilizerRetune, NewGainsKeepTheIntegralsShareOfTheCommand) {
+  const LinearModel model = linearize_at_paper_point(GimbalParams{});
+  StabilizerConfig c;
+  Stabilizer s = wound_up(c);
+  const Eigen::Vector2d share_before =
+      s.integral().cwiseProduct(Eigen::Vector2d(s.ki_discrete(0), s.ki_discrete(1)));
+  c.wn_hz = 60.0;
+  c.wn_e_hz = 40.0;
+  c.xi = 0.9;
+  c.tau_max_e_N_m = 12.0;
+  ASSERT_EQ(s.retune(c, model), StabilizerStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.kp(1), 2.0 * 0.9 * 2.0 * kPi * 40.0);
+  const Eigen::Vector2d share_after =
+      s.integral().cwiseProduct(Eigen::Vector2d(s.ki_discrete(0), s.ki_discrete(1)));
+  EXPECT_NEAR(share_after(0), share_before(0), 1e-12 * std::abs(share_before(0)));
+  EXPECT_NEAR(share_after(1), share_before(1), 1e-12 * std::abs(share_before(1)));
+  EXPECT_NE(s.integral()(0), 0.0);
+}
+
+TEST(StabilizerRetune, AnyOtherChangeClearsTheIntegrators) {
+  const LinearModel model = linearize_at_paper_point(GimbalParams{});
+  StabilizerConfig c;
+  Stabilizer s = wound_up(c);
+  c.max_elevation_rad = 1.0;
+  ASSERT_EQ(s.retune(c, model), StabilizerStatus::kOk);
+  EXPECT_EQ(s.integral(), Eigen::Vector2d::Zero());
+
+  Stabilizer t = wound_up(StabilizerConfig{});
+  GimbalParams heavier;
+  heavier.m_m_kg *= 1.5;
+  ASSERT_EQ(t.retune(StabilizerConfig{}, linearize_at_paper_point(heavier)), StabilizerStatus::kOk);
+  EXPECT_EQ(t.integral(), Eigen::Vector2d::Zero());
+}
+
+TEST(StabilizerRetune, ARefusedChangeLeavesTheLoopAsItWas) {
+  const LinearModel model = linearize_at_paper_point(GimbalParams{});
+  StabilizerConfig c;
+  Stabilizer s = wound_up(c);
+  const Eigen::Vector2d integral = s.integral();
+  const double kp = s.kp_discrete(0);
+  c.wn_hz = 400.0;  // wn T >= 1 at 2 kHz
+  EXPECT_EQ(s.retune(c, model), StabilizerStatus::kBadGains);
+  EXPECT_EQ(s.integral(), integral);
+  EXPECT_EQ(s.kp_discrete(0), kp);
+  StabilizerInput in;
+  EXPECT_EQ(s.step(in).status, StabilizerStatus::kOk);
+}
+
+}  // namespace
+}  // namespace gimbal::ctl

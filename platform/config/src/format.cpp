@@ -107,6 +107,9 @@ std::string describe(const Range& r) {
 }
 
 std::string range_problem(double v, const Range& r) {
+  if (in_range(v, r)) {
+    return {};
+  }
   if (std::isnan(v) || (std::isinf(v) && !r.allow_inf)) {
     return "must be a finite number (got " + format_double(v) + ")";
   }
@@ -115,10 +118,7 @@ std::string range_problem(double v, const Range& r) {
   if (!lo_ok || !hi_ok) {
     return describe(r) + " (got " + format_double(v) + ")";
   }
-  if (std::isfinite(v) && (v < r.sane_lo || v > r.sane_hi)) {
-    return describe(Range{.lo = r.sane_lo, .hi = r.sane_hi}) + " (got " + format_double(v) + ")";
-  }
-  return {};
+  return describe(Range{.lo = r.sane_lo, .hi = r.sane_hi}) + " (got " + format_double(v) + ")";
 }
 
 }  // namespace gimbal::config

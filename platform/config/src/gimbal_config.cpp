@@ -6,11 +6,11 @@
 #include <cmath>
 #include <utility>
 
-#include "gimbal/config/gimbal_schema.hpp"
 #include "gimbal/config/range_validator.hpp"
 #include "gimbal/config/toml_reader.hpp"
 #include "gimbal/config/toml_writer.hpp"
 #include "gimbal/control/linear_model.hpp"
+#include "gimbal/firmware/params/gimbal_schema.hpp"
 
 namespace gimbal::config {
 

@@ -17,8 +17,8 @@
 //   table_array(key, F& std::vector<T>, element_fn)       element_fn(v, T&) visits an element
 //   leave(keys)                        keys another reader owns (the reader marks them read)
 // The gimbal's own keys ([scenario]'s rates, [plant], [estimator], [fusion], [controller]) are
-// gimbal/config/gimbal_schema.hpp's, which the board's gimbal-fw reads them with. Cross-field
-// rules (rate ratios, inertia, the pitch limit) are in config_validate.cpp and
+// gimbal/firmware/params/gimbal_schema.hpp's, which the board's gimbal-fw reads them with.
+// Cross-field rules (rate ratios, inertia, the pitch limit) are in config_validate.cpp and
 // config::check_gimbal_rules().
 #pragma once
 
@@ -28,9 +28,9 @@
 #include <span>
 #include <string_view>
 
-#include "gimbal/config/gimbal_schema.hpp"
 #include "gimbal/config/range.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
+#include "gimbal/firmware/params/gimbal_schema.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim::detail {

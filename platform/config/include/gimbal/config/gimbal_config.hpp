@@ -24,6 +24,7 @@
 #include "gimbal/control/stabilizer.hpp"
 #include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/estimator/units.hpp"
+#include "gimbal/firmware/params/gimbal_schema.hpp"
 
 namespace gimbal::config {
 
@@ -32,8 +33,6 @@ class RangeValidator;  // range_validator.hpp
 
 /// The largest history the firmware's FusionEstimator holds (gimbal::fw::kMaxHistorySteps;
 /// closed_loop.cpp checks that the two agree).
-inline constexpr std::uint32_t kMaxFusionHistorySteps = 64;
-
 /// How the estimator fuses the INS (docs/firmware/estimation.md): at each message's validity
 /// time from a history of history_steps estimator steps, or (off) at the last step on arrival,
 /// as the paper does.

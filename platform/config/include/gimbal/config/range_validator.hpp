@@ -1,7 +1,7 @@
-// The range check of a config: a visitor of a schema (gimbal_schema.hpp, the scenario's) that
-// checks each field, in its TOML unit, against the key's Range and names the key path in each
-// message ("plant.m_a_kg: must be > 0 (got 0.0)"). It checks configs built in code as well as
-// loaded ones; cross-field rules are the schema owner's, added through add().
+// The range check of a config: a visitor of a schema (firmware/params gimbal_schema.hpp, the
+// scenario's) that checks each field, in its TOML unit, against the key's Range and names the key
+// path in each message ("plant.m_a_kg: must be > 0 (got 0.0)"). It checks configs built in code as
+// well as loaded ones; cross-field rules are the schema owner's, added through add().
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +25,12 @@ class RangeValidator {
 
   /// Keys another reader owns: nothing to check.
   void leave(std::span<const std::string_view> /*keys*/) {}
+
+  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  template <class F>
+  void live(F&& fn) {
+    fn();
+  }
 
   template <class F>
   void section(std::string_view key, F&& fn) {

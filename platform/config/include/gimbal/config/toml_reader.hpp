@@ -75,6 +75,12 @@ class TomlReader {
 
   /// A nested table: fn() reads its keys, then its unknown keys are reported. Absent: fn() is
   /// not called.
+  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  template <class F>
+  void live(F&& fn) {
+    fn();
+  }
+
   template <class F>
   void section(std::string_view key, F&& fn) {
     const toml::node* n = take(key);

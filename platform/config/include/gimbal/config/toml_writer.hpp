@@ -27,6 +27,12 @@ class TomlWriter {
   /// Keys another reader owns: nothing to write.
   void leave(std::span<const std::string_view> /*keys*/) {}
 
+  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  template <class F>
+  void live(F&& fn) {
+    fn();
+  }
+
   template <class F>
   void section(std::string_view key, F&& fn) {
     Frame f;

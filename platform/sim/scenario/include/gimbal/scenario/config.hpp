@@ -10,7 +10,7 @@
 // line), unknown key, wrong type, wrong array length, non-finite number, out-of-range value.
 // The document is read with the one TOML reader (gimbal/config/toml_reader.hpp), and the
 // gimbal's own keys ([scenario]'s rates, [plant], [estimator], [fusion], [controller]) through
-// the schema the board's gimbal-fw reads them with (gimbal/config/gimbal_schema.hpp); the
+// the schema the board's gimbal-fw reads them with (gimbal/firmware/params/gimbal_schema.hpp); the
 // sections of the gimbal-fw process (config::kHostSections) are left to it.
 //
 // Derived fields: the scenario's rates and latitude are the single source of

@@ -1,9 +1,12 @@
-// The TOML keys of the gimbal's own sections (internal to the config readers): what the board
-// reads and gimbal-sim reads too. Each visit_*() walks its keys once, with the field, its unit
-// (TOML value * unit = struct value) and its valid range; the reader, the writer and the range
-// validator are visitors of the walk (toml_reader.hpp, toml_writer.hpp, range_validator.hpp),
-// so the three cannot disagree about a key. The scenario's schema (platform/sim/scenario) calls
-// these for its gimbal sections.
+// The TOML keys of the gimbal's own sections: what the board reads and gimbal-sim reads too.
+// Each visit_*() walks its keys once, with the field, its unit (TOML value * unit = struct
+// value) and its valid range; the host's reader, writer and range validator
+// (platform/config: toml_reader.hpp, toml_writer.hpp, range_validator.hpp) and the firmware's
+// parameter table (param_table.hpp) are visitors of the walk, so none can disagree about a
+// key. The scenario's schema (platform/sim/scenario) calls these for its gimbal sections.
+// Portable: templates over the visitor and the structs, no strings, no heap.
+// v.live(fn): the keys fn visits may change while the loop runs (GMB_ParamReq set in any
+// mode); every other key only in CAGE or SAFE (docs/firmware/parameters.md).
 #pragma once
 
 #include <array>
@@ -11,11 +14,13 @@
 #include <limits>
 #include <string_view>
 
-#include "gimbal/config/gimbal_config.hpp"
-#include "gimbal/config/range.hpp"
 #include "gimbal/estimator/units.hpp"
+#include "gimbal/firmware/params/config_range.hpp"
 
 namespace gimbal::config {
+
+/// [fusion] history_steps at most (fw::kMaxHistorySteps, the estimator's ring).
+inline constexpr std::uint32_t kMaxFusionHistorySteps = 64;
 
 // The limits of docs/config.md, "Limits", in the TOML units.
 inline constexpr double kMaxRate_hz = 1e5;  // 10 us steps
@@ -93,19 +98,27 @@ void visit_plant(V& v, P& p) {
 template <class V, class E>
 void visit_estimator(V& v, E& e) {
   v.boolean("earth_rate_enabled", e.earth_rate_enabled);
-  v.vector("arw_deg_sqrt_h", e.arw_rad_sqrt_s, kDegSqrtH, kArw);
-  v.vector("bias_instability_deg_h", e.bias_instability_rad_s, kDegH, kBiasSigma);
-  v.vector("bias_instability_tau_s", e.bias_instability_tau_s, kOne, kTau);
+  // The noise model and the gate act from the next step on: live.
+  v.live([&] {
+    v.vector("arw_deg_sqrt_h", e.arw_rad_sqrt_s, kDegSqrtH, kArw);
+    v.vector("bias_instability_deg_h", e.bias_instability_rad_s, kDegH, kBiasSigma);
+    v.vector("bias_instability_tau_s", e.bias_instability_tau_s, kOne, kTau);
+  });
   v.vector("bias_state_tau_s", e.bias_state_tau_s, kOne, kPositiveOrInf);
   v.vector("bias_prior_deg_h", e.bias_prior_rad_s, kDegH, at_most(kPositive, kMaxBiasPrior_deg_h));
   v.vector("attitude_prior_deg", e.attitude_prior_rad, kDeg,
            at_most(kPositive, kMaxAttitudePrior_deg));
-  v.vector("ins_euler_sigma_deg", e.ins_euler_sigma_rad, kDeg,
-           at_most(kPositive, kMaxEulerSigma_deg));
-  v.vector("encoder_sigma_deg", e.encoder_sigma_rad, kDeg,
-           at_most(kPositive, kMaxEncoderSigma_deg));
+  v.live([&] {
+    v.vector("ins_euler_sigma_deg", e.ins_euler_sigma_rad, kDeg,
+             at_most(kPositive, kMaxEulerSigma_deg));
+    v.vector("encoder_sigma_deg", e.encoder_sigma_rad, kDeg,
+             at_most(kPositive, kMaxEncoderSigma_deg));
+  });
   v.boolean("model_roll_coupling", e.model_roll_coupling);
-  v.number("innovation_gate_nis", e.innovation_gate_nis, kOne, at_most(kNonNegative, kMaxNisGate));
+  v.live([&] {
+    v.number("innovation_gate_nis", e.innovation_gate_nis, kOne,
+             at_most(kNonNegative, kMaxNisGate));
+  });
 }
 
 template <class V, class N>
@@ -119,12 +132,15 @@ void visit_notch(V& v, N& n) {
 
 template <class V, class C>
 void visit_controller(V& v, C& c) {
-  v.number("wn_hz", c.wn_hz, kOne, kPositive);
-  v.number("wn_azimuth_hz", c.wn_a_hz, kOne, kNonNegative);  // 0: wn_hz
-  v.number("wn_elevation_hz", c.wn_e_hz, kOne, kNonNegative);
-  v.number("xi", c.xi, kOne, at_most(kPositive, kMaxDampingRatio));
-  v.number("tau_max_a_N_m", c.tau_max_a_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
-  v.number("tau_max_e_N_m", c.tau_max_e_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
+  // The PI gains (both of an axis come from its wn and xi) and the torque limits: live.
+  v.live([&] {
+    v.number("wn_hz", c.wn_hz, kOne, kPositive);
+    v.number("wn_azimuth_hz", c.wn_a_hz, kOne, kNonNegative);  // 0: wn_hz
+    v.number("wn_elevation_hz", c.wn_e_hz, kOne, kNonNegative);
+    v.number("xi", c.xi, kOne, at_most(kPositive, kMaxDampingRatio));
+    v.number("tau_max_a_N_m", c.tau_max_a_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
+    v.number("tau_max_e_N_m", c.tau_max_e_N_m, kOne, at_most(kPositive, kMaxTorque_N_m));
+  });
   v.number("max_elevation_deg", c.max_elevation_rad, kDeg, open(0.0, 90.0));
   v.boolean("anti_windup", c.anti_windup);
   v.fixed_table_array("notch_azimuth", c.notch_a, c.notch_count_a,

@@ -1,0 +1,1 @@
+gimbal_add_test(fw_params_tests SOURCES param_table_test.cpp LIBS gimbal::fw_params gimbal::config)
