@@ -43,6 +43,21 @@ EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
   return EkfStatus::kOk;
 }
 
+EkfStatus AttitudeBiasEkf::retune(const EkfConfig& config) {
+  const AttitudeBiasEkf before = *this;
+  const EkfStatus status = configure(config);
+  if (status != EkfStatus::kOk) {
+    *this = before;
+    return status;
+  }
+  c_n_m_ = before.c_n_m_;
+  b_rad_s_ = before.b_rad_s_;
+  p_ = before.p_;
+  configured_ = true;
+  initialized_ = before.initialized_;
+  return EkfStatus::kOk;
+}
+
 EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s) {
   if (!configured_) {
     return EkfStatus::kBadConfig;

@@ -3,6 +3,7 @@
 add_library(gimbal_fw_app
   src/firmware.cpp
   src/firmware_config.cpp
+  src/param_service.cpp
   src/start_error.cpp
 )
 add_library(gimbal::fw_app ALIAS gimbal_fw_app)
@@ -10,6 +11,6 @@ target_include_directories(gimbal_fw_app PUBLIC include)
 target_link_libraries(gimbal_fw_app
   PUBLIC gimbal::fw_scheduler gimbal::fw_estimation gimbal::fw_guidance gimbal::fw_modes
          gimbal::fw_ins gimbal::fw_inner_loop gimbal::fw_telemetry
-         gimbal::fw_health gimbal::fw_tune gimbal::control gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can
+         gimbal::fw_health gimbal::fw_tune gimbal::fw_params gimbal::control gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can
          gimbal::hal
   PRIVATE gimbal::core_flags gimbal::warnings)

@@ -129,8 +129,39 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   counters_ = FirmwareCounters{};
   telemetry_.reset_counters();
   start_ns_ = now_ns;
+  params_.start(config_, min_period_ns);
   started_ = true;
   return {};
+}
+
+void Firmware::apply_params() {
+  const ParamChange change = params_.take(config_, mode());
+  if (change.config == nullptr) {
+    return;
+  }
+  const FirmwareConfig& next = *change.config;
+  // Checked by the service with the same rules the parts apply: none can refuse it here; if
+  // one did, it keeps running on the config it had, the rest is not applied, and it is counted.
+  if (next.controller != config_.controller || next.model != config_.model) {
+    if (!loop_.retune(next.controller, ctl::linearize_at_paper_point(next.model)) ||
+        !dev_.torque.set_limits(next.controller.tau_max_a_N_m, next.controller.tau_max_e_N_m)) {
+      ++counters_.param_apply_failures;
+      return;
+    }
+  }
+  if (next.estimator != config_.estimator || next.fusion != config_.fusion) {
+    // Live keys (the noise model, the gate): the estimate kept. Any other: the estimator
+    // starts again and re-aligns (allowed only in CAGE or SAFE).
+    const bool kept = change.only_live && estimator_.retune(next.estimator);
+    if (!kept && !estimator_.configure(
+                     {.ekf = next.estimator,
+                      .fusion = next.fusion,
+                      .ins_outage_roll_rate_psd_rad2_s = next.ins_outage_roll_rate_psd_rad2_s})) {
+      ++counters_.param_apply_failures;
+      return;
+    }
+  }
+  config_ = next;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -144,6 +175,7 @@ void Firmware::inner_task(const TickInfo& tick) {
   const std::uint64_t now_ns = dev_.clock.now_ns();
   read_can();
   handle_commands(now_ns);
+  apply_params();
   read_dtg(tick);
   read_encoders(now_ns);
   drivers_up_ = drivers_up_ || mode_conditions().drivers_ready;

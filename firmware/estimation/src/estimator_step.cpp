@@ -15,6 +15,14 @@ bool EstimatorStep::configure(const EstimatorStepConfig& config) {
   return true;
 }
 
+bool EstimatorStep::retune(const est::EkfConfig& ekf) {
+  if (!fusion_.retune(ekf)) {
+    return false;
+  }
+  config_.ekf = ekf;
+  return true;
+}
+
 void EstimatorStep::integrate(const est::Vec3& raw_w_m_0_m_rad_s, std::uint64_t dt_ns,
                               bool ins_rates, double missed_var_rad2) {
   increment_rad_ += raw_w_m_0_m_rad_s * est::units::seconds(dt_ns);

@@ -56,6 +56,22 @@ gimbal::Result<void, FusionError> FusionEstimator::configure(const est::EkfConfi
   return {};
 }
 
+gimbal::Result<void, FusionError> FusionEstimator::retune(const est::EkfConfig& ekf) {
+  if (!configured_) {
+    return std::unexpected(FusionError::kNotConfigured);
+  }
+  est::AttitudeBiasEkf next = ekf_;
+  if (next.retune(ekf) != est::EkfStatus::kOk) {
+    return std::unexpected(FusionError::kBadEkfConfig);
+  }
+  ekf_ = next;
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    // Same checks as the one above: cannot be refused.
+    static_cast<void>(step(i).start.retune(ekf));
+  }
+  return {};
+}
+
 est::EkfStatus FusionEstimator::align(std::uint64_t t_ns, const InsAttitude& ins,
                                       const est::JointAngles& enc) {
   if (!configured_) {

@@ -27,6 +27,14 @@ gimbal::Result<void, InnerLoopError> InnerLoopStep::configure(const InnerLoopCon
   return {};
 }
 
+gimbal::Result<void, InnerLoopError> InnerLoopStep::retune(const ctl::StabilizerConfig& controller,
+                                                           const ctl::LinearModel& model) {
+  if (stabilizer_.retune(controller, model) != ctl::StabilizerStatus::kOk) {
+    return std::unexpected(InnerLoopError::kStabilizer);
+  }
+  return {};
+}
+
 InnerLoopOutput InnerLoopStep::step(const InnerLoopInput& in, EstimatorStep& estimator) {
   InnerLoopOutput out;
   const est::JointAngles& e = in.joints;

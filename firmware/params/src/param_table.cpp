@@ -13,7 +13,7 @@ namespace gimbal::fw::params {
 
 namespace {
 
-enum class Action : std::uint8_t { kCount, kDescribe, kGet, kSet, kFind, kHash };
+enum class Action : std::uint8_t { kCount, kDescribe, kGet, kSet, kFind, kHash, kReadAll, kLive };
 
 /// One part of a key's path: a section or key name, and an element index (-1: none).
 struct PathPart {
@@ -37,6 +37,8 @@ class Cursor {
   ParamInfo info;
   std::string_view wanted;  ///< kFind's name
   std::uint32_t hash = 2166136261U;
+  std::span<double> all_values;  ///< kReadAll's
+  std::span<bool> all_live;      ///< kLive's
   bool name_overflow = false;
 
   void leave(std::span<const std::string_view> /*keys*/) {}
@@ -104,6 +106,17 @@ class Cursor {
   }
 
  private:
+  template <class D>
+  static double toml_value(const D& field, double unit) {
+    if constexpr (std::is_same_v<D, bool>) {
+      return field ? 1.0 : 0.0;
+    } else if constexpr (std::is_integral_v<D>) {
+      return static_cast<double>(field);
+    } else {
+      return static_cast<double>(field) / unit;
+    }
+  }
+
   void push(PathPart p) {
     if (depth_ < path_.size()) {
       path_[depth_] = p;
@@ -177,6 +190,16 @@ class Cursor {
           }
         }
         return;
+      case Action::kReadAll:
+        if (id < all_values.size()) {
+          all_values[id] = toml_value(field, unit);
+        }
+        return;
+      case Action::kLive:
+        if (id < all_live.size()) {
+          all_live[id] = live_depth_ > 0;
+        }
+        return;
       case Action::kDescribe:
       case Action::kGet:
       case Action::kSet:
@@ -197,13 +220,7 @@ class Cursor {
     }
     using T = std::remove_cv_t<D>;
     if (action_ == Action::kGet) {
-      if constexpr (std::is_same_v<T, bool>) {
-        value = field ? 1.0 : 0.0;
-      } else if constexpr (std::is_integral_v<T>) {
-        value = static_cast<double>(field);
-      } else {
-        value = static_cast<double>(field) / unit;
-      }
+      value = toml_value(field, unit);
       return;
     }
     if constexpr (!std::is_const_v<D>) {
@@ -250,12 +267,8 @@ void walk(Cursor& c, const GimbalSections& s) {
 }
 
 /// A walk that cannot write: the fields are visited const.
-void walk_read_only(Cursor& c, const GimbalSections& s) {
-  const ctl::GimbalParams& model = s.model;
-  const est::EkfConfig& estimator = s.estimator;
-  const FusionConfig& fusion = s.fusion;
-  const ctl::StabilizerConfig& controller = s.controller;
-  walk(c, model, estimator, fusion, controller);
+void walk_read_only(Cursor& c, const ConstGimbalSections& s) {
+  walk(c, s.model, s.estimator, s.fusion, s.controller);
 }
 
 /// A walk over default structs, for what does not depend on the values.
@@ -281,7 +294,7 @@ std::uint32_t schema_hash() {
   return c.hash;
 }
 
-Result<ParamInfo, ParamError> describe(const GimbalSections& s, std::uint16_t id) {
+Result<ParamInfo, ParamError> describe(const ConstGimbalSections& s, std::uint16_t id) {
   Cursor c(Action::kDescribe, id);
   walk_read_only(c, s);
   if (!c.found) {
@@ -290,13 +303,25 @@ Result<ParamInfo, ParamError> describe(const GimbalSections& s, std::uint16_t id
   return c.info;
 }
 
-Result<double, ParamError> get(const GimbalSections& s, std::uint16_t id) {
+Result<double, ParamError> get(const ConstGimbalSections& s, std::uint16_t id) {
   Cursor c(Action::kGet, id);
   walk_read_only(c, s);
   if (!c.found) {
     return std::unexpected(ParamError::kUnknownId);
   }
   return c.value;
+}
+
+void read_all(const ConstGimbalSections& s, std::span<double> values) {
+  Cursor c(Action::kReadAll, 0);
+  c.all_values = values;
+  walk_read_only(c, s);
+}
+
+void live_marks(std::span<bool> live) {
+  Cursor c(Action::kLive, 0);
+  c.all_live = live;
+  walk_defaults(c);
 }
 
 Result<void, ParamError> set(const GimbalSections& s, std::uint16_t id, double value) {

@@ -1,7 +1,5 @@
 #include "gimbal/config/gimbal_config.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -10,6 +8,7 @@
 #include "gimbal/config/toml_reader.hpp"
 #include "gimbal/config/toml_writer.hpp"
 #include "gimbal/control/linear_model.hpp"
+#include "gimbal/firmware/params/gimbal_rules.hpp"
 #include "gimbal/firmware/params/gimbal_schema.hpp"
 
 namespace gimbal::config {
@@ -19,26 +18,23 @@ namespace {
 bool near_integer(double x) { return std::abs(x - std::round(x)) <= 1e-9 * std::max(1.0, x); }
 
 void check_inertia(RangeValidator& v, const std::string& path, const Eigen::Matrix3d& j) {
-  if (!j.allFinite()) {
-    return;  // reported per element
-  }
-  const double scale = j.cwiseAbs().maxCoeff();
-  if ((j - j.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
-    v.add(path, "must be symmetric");
-    return;
-  }
-  const Eigen::LLT<Eigen::Matrix3d> llt(j);
-  if (scale <= 0.0 || llt.info() != Eigen::Success ||
-      llt.matrixL().toDenseMatrix().diagonal().minCoeff() <= 1e-12 * std::sqrt(scale)) {
-    v.add(path, "must be positive definite");
-    return;
-  }
-  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(j).eigenvalues();
-  if (moments.minCoeff() < kMinInertia_kg_m2 || moments.maxCoeff() > kMaxInertia_kg_m2) {
-    v.add(path, "the principal moments must be in [" + format_bound(kMinInertia_kg_m2) + ", " +
-                    format_bound(kMaxInertia_kg_m2) + "] kg m^2 (got " +
-                    format_double(moments.minCoeff()) + " .. " + format_double(moments.maxCoeff()) +
-                    ")");
+  switch (inertia_problem(j)) {
+    case InertiaProblem::kNone:
+      return;
+    case InertiaProblem::kNotSymmetric:
+      v.add(path, "must be symmetric");
+      return;
+    case InertiaProblem::kNotPositiveDefinite:
+      v.add(path, "must be positive definite");
+      return;
+    case InertiaProblem::kMomentsOutOfLimits: {
+      const Eigen::Vector3d moments = principal_moments(j);
+      v.add(path, "the principal moments must be in [" + format_bound(kMinInertia_kg_m2) + ", " +
+                      format_bound(kMaxInertia_kg_m2) + "] kg m^2 (got " +
+                      format_double(moments.minCoeff()) + " .. " +
+                      format_double(moments.maxCoeff()) + ")");
+      return;
+    }
   }
 }
 
@@ -95,7 +91,7 @@ void check_gimbal_rules(RangeValidator& v, const GimbalConfig& c) {
   for (const auto& [key, wn] : {std::pair{"controller.wn_hz", c.controller.wn_hz},
                                 std::pair{"controller.wn_azimuth_hz", c.controller.wn_a_hz},
                                 std::pair{"controller.wn_elevation_hz", c.controller.wn_e_hz}}) {
-    if (wn >= 0.5 * c.inner_rate_hz) {
+    if (!wn_below_half_rate(wn, c.inner_rate_hz)) {
       v.add(key, "must be below half of scenario.inner_rate_hz (got " + format_double(wn) + ")");
     }
   }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <string>
@@ -101,6 +102,8 @@ TEST(ParamTable, EveryParameterIsTheFilesKeyWithTheFilesValue) {
     ++compared;
   }
   EXPECT_GT(compared, 60U);
+  std::printf("%u parameters, %zu compared with the file (schema hash %08x)\n",
+              static_cast<unsigned>(n), compared, static_cast<unsigned>(schema_hash()));
   EXPECT_TRUE(names.contains("controller.wn_hz"));
   EXPECT_TRUE(names.contains("estimator.arw_deg_sqrt_h[1]"));
   EXPECT_TRUE(names.contains("plant.J_Ga_a_kg_m2[0][2]"));

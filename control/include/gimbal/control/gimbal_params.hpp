@@ -34,6 +34,7 @@ struct GimbalParams {
   double b_a_N_m_s_rad = 0.5;  ///< viscous friction, azimuth joint
   double b_e_N_m_s_rad = 0.3;  ///< viscous friction, elevation joint
   double g_m_s2 = 9.80665;     ///< gravity, along +z of n (NED)
+  bool operator==(const GimbalParams&) const = default;
 };
 
 }  // namespace gimbal::ctl

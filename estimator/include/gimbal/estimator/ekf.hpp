@@ -63,6 +63,9 @@ inline constexpr double kMinCosElevation = 1e-5;
 class AttitudeBiasEkf {
  public:
   [[nodiscard]] EkfStatus configure(const EkfConfig& config);
+  /// A change on the running filter (docs/firmware/parameters.md): configure()'s checks and
+  /// noise model, with the attitude, the bias and the covariance kept. Refused: unchanged.
+  [[nodiscard]] EkfStatus retune(const EkfConfig& config);
   /// Initial attitude from one measurement (eq. 22), bias b0, covariance from the priors.
   [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z,
                                      const Vec3& b0_rad_s = Vec3::Zero());

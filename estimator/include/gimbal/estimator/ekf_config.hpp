@@ -45,6 +45,7 @@ struct EkfConfig {
   bool model_roll_coupling = true;
   /// Innovation gate on the normalised innovation squared (3 dof); 0 disables it.
   double innovation_gate_nis = 30.0;
+  bool operator==(const EkfConfig&) const = default;
 };
 
 }  // namespace gimbal::est

@@ -31,6 +31,7 @@
 #include "gimbal/drivers/dtg/dtg_driver.hpp"
 #include "gimbal/drivers/encoder/encoder_driver.hpp"
 #include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/app/param_service.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
@@ -116,6 +117,7 @@ struct FirmwareCounters {
   std::uint64_t stabilizer_bad_input = 0;
   std::uint64_t tune_runs = 0;    ///< tuning runs started
   std::uint64_t tune_aborts = 0;  ///< ended by a hard limit (TuningRun::last_abort() says which)
+  std::uint64_t param_apply_failures = 0;  ///< a checked parameter change a part refused
 };
 
 class Firmware {
@@ -159,6 +161,17 @@ class Firmware {
   [[nodiscard]] const drivers::can::InsSample& latest_ins() const { return ins_.latest(); }
   [[nodiscard]] bool aligned() const { return estimator_.aligned(); }
 
+  /// The parameter service (param_service.hpp): sets are checked in the current mode and
+  /// applied at the start of the next inner tick.
+  [[nodiscard]] const ParamService& params() const { return params_; }
+  [[nodiscard]] gimbal::Result<void, params::ParamError> set_param(std::uint16_t id, double value,
+                                                                   bool commit) {
+    return params_.set(id, value, mode(), commit);
+  }
+  [[nodiscard]] gimbal::Result<void, params::ParamError> revert_params() {
+    return params_.revert(mode());
+  }
+
   /// Task indices in the scheduler (registration order).
   static constexpr std::size_t kInnerTask = 0;
   static constexpr std::size_t kEstimatorTask = 1;
@@ -177,6 +190,8 @@ class Firmware {
   };
 
   void read_can();
+  /// A committed parameter change into the parts that use it (a task boundary).
+  void apply_params();
   void handle_commands(std::uint64_t now_ns);
   [[nodiscard]] drivers::can::CmdResult tune_command(const drivers::can::CmdTune& cmd,
                                                      std::uint64_t now_ns);
@@ -211,6 +226,7 @@ class Firmware {
   TuningRun tune_;
   HealthMonitor health_;
   Scheduler scheduler_;
+  ParamService params_;
   MemberTask<&Firmware::inner_task> inner_runner_{*this};
   MemberTask<&Firmware::estimator_task> estimator_runner_{*this};
   MemberTask<&Firmware::telemetry_task> telemetry_runner_{*this};

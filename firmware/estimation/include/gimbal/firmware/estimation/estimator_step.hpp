@@ -70,6 +70,8 @@ class EstimatorStep {
   /// Configures the EKF and the fusion, drops the increment and requests ALIGN; false when
   /// either refuses its config (then the step stays unconfigured).
   [[nodiscard]] bool configure(const EstimatorStepConfig& config);
+  /// The EKF's noise model and gate changed (FusionEstimator::retune): the estimate kept.
+  [[nodiscard]] bool retune(const est::EkfConfig& ekf);
 
   // The inner loop's side.
 

@@ -58,6 +58,7 @@ struct FusionConfig {
   std::uint64_t step_period_ns = 5'000'000;
   /// A silence longer than this makes the next measurement "after a gap".
   std::uint64_t gap_ns = 500'000'000;
+  bool operator==(const FusionConfig&) const = default;
 };
 
 /// INS Euler angles: C_n_b = R3(heading) R2(pitch) R1(roll).
@@ -69,9 +70,10 @@ struct InsAttitude {
 
 enum class FusionError : std::uint8_t {
   kBadEkfConfig,
-  kBadHistory,  ///< history_steps not in 1 .. kMaxHistorySteps
-  kBadPeriod,   ///< step_period_ns zero
-  kBadGap,      ///< gap_ns shorter than one step period
+  kBadHistory,     ///< history_steps not in 1 .. kMaxHistorySteps
+  kBadPeriod,      ///< step_period_ns zero
+  kBadGap,         ///< gap_ns shorter than one step period
+  kNotConfigured,  ///< retune() before a successful configure()
 };
 
 enum class FuseVerdict : std::uint8_t {
@@ -104,6 +106,10 @@ class FusionEstimator {
  public:
   [[nodiscard]] gimbal::Result<void, FusionError> configure(const est::EkfConfig& ekf,
                                                             const FusionConfig& fusion);
+  /// The EKF's noise model and gate changed on the running estimator: the estimate, the
+  /// history and the deferred measurements are kept, and every step of the history replays
+  /// with the new model from then on. Refused (the EKF's checks): unchanged.
+  [[nodiscard]] gimbal::Result<void, FusionError> retune(const est::EkfConfig& ekf);
   /// Initial attitude (eq. 22) at time t_ns from an INS attitude and the encoder angles at that
   /// time; clears the history.
   [[nodiscard]] est::EkfStatus align(std::uint64_t t_ns, const InsAttitude& ins,

@@ -77,6 +77,10 @@ struct InnerLoopOutput {
 class InnerLoopStep {
  public:
   [[nodiscard]] gimbal::Result<void, InnerLoopError> configure(const InnerLoopConfig& config);
+  /// New gains, limits or model on the running loop (ctl::Stabilizer::retune: bumpless when
+  /// only the gains and limits changed). Refused: unchanged.
+  [[nodiscard]] gimbal::Result<void, InnerLoopError> retune(const ctl::StabilizerConfig& controller,
+                                                            const ctl::LinearModel& model);
   /// One tick; integrates raw * dt into estimator's increment and reads its estimate.
   [[nodiscard]] InnerLoopOutput step(const InnerLoopInput& in, EstimatorStep& estimator);
 

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string_view>
 
 #include "gimbal/control/gimbal_params.hpp"
@@ -64,6 +65,23 @@ struct GimbalSections {
   ctl::StabilizerConfig& controller;
 };
 
+/// The same sections, read only.
+struct ConstGimbalSections {
+  const ctl::GimbalParams& model;
+  const est::EkfConfig& estimator;
+  const FusionConfig& fusion;
+  const ctl::StabilizerConfig& controller;
+  // NOLINTNEXTLINE(google-explicit-constructor): a read-only view of the same structs
+  ConstGimbalSections(const GimbalSections& s)
+      : model(s.model), estimator(s.estimator), fusion(s.fusion), controller(s.controller) {}
+  ConstGimbalSections(const ctl::GimbalParams& m, const est::EkfConfig& e, const FusionConfig& f,
+                      const ctl::StabilizerConfig& c)
+      : model(m), estimator(e), fusion(f), controller(c) {}
+};
+
+/// At least param_count(): the size of the arrays read_all() and live_marks() fill.
+inline constexpr std::size_t kMaxParams = 160;
+
 /// How many parameters there are (the same for every config).
 [[nodiscard]] std::uint16_t param_count();
 
@@ -71,10 +89,17 @@ struct GimbalSections {
 /// was written by another schema (the store migrates it by name).
 [[nodiscard]] std::uint32_t schema_hash();
 
-[[nodiscard]] Result<ParamInfo, ParamError> describe(const GimbalSections& s, std::uint16_t id);
+[[nodiscard]] Result<ParamInfo, ParamError> describe(const ConstGimbalSections& s,
+                                                     std::uint16_t id);
 
 /// The value in the TOML unit (a bool 0 or 1).
-[[nodiscard]] Result<double, ParamError> get(const GimbalSections& s, std::uint16_t id);
+[[nodiscard]] Result<double, ParamError> get(const ConstGimbalSections& s, std::uint16_t id);
+
+/// Every value in id order (TOML unit), in one walk; values.size() >= param_count().
+void read_all(const ConstGimbalSections& s, std::span<double> values);
+
+/// Every parameter's live mark in id order, in one walk; live.size() >= param_count().
+void live_marks(std::span<bool> live);
 
 /// Writes value (TOML unit) after checking its type and the key's range; nothing else (the
 /// cross-key rules are the caller's: fw::validate()). On an error nothing is written.

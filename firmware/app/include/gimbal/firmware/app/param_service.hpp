@@ -1,0 +1,92 @@
+// The parameter service's rules (issue 16; docs/firmware/parameters.md), over the parameter
+// table (firmware/params): what a list, describe, get, set or revert may do to the running
+// firmware's config, and when a set takes effect. The CAN requests (GMB_ParamReq) call it;
+// the firmware applies what it staged at a task boundary (Firmware::inner_task, before the
+// loop runs), so a tick never runs half a change.
+//
+// - A set is checked by the config file's rules: the key's type and range (the schema's), then
+//   the whole config it makes (the cross-key rules, gimbal_rules.hpp, and fw::validate()).
+// - A key the schema marks live may change in any mode; any other only in CAGE or SAFE (and
+//   the mode is checked again when the change is applied).
+// - Sets are staged until one with commit: the staged ones are then applied together, so a
+//   group (an axis's wn and xi, say) never runs half-changed.
+// - Defaults: the config the firmware started with; revert stages them all (a commit).
+// Portable: three FirmwareConfig copies, no heap.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "gimbal/drivers/can/command_messages.hpp"
+#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/params/param_table.hpp"
+#include "gimbal/hal/result.hpp"
+
+namespace gimbal::fw {
+
+struct ParamServiceCounters {
+  std::uint64_t sets_accepted = 0;
+  std::uint64_t refused_unknown_id = 0;
+  std::uint64_t refused_wrong_type = 0;
+  std::uint64_t refused_out_of_range = 0;
+  std::uint64_t refused_unsafe_mode = 0;
+  std::uint64_t refused_by_rules = 0;
+  std::uint64_t applied = 0;           ///< committed sets applied at a task boundary
+  std::uint64_t dropped_at_apply = 0;  ///< committed, but the mode no longer allowed them
+};
+
+/// A committed set, taken at a task boundary.
+struct ParamChange {
+  const FirmwareConfig* config = nullptr;  ///< nullptr: nothing to apply
+  bool only_live = true;  ///< every key that differs from the running config is live
+};
+
+class ParamService {
+ public:
+  /// The config the firmware runs, which is also what revert returns to. min_period_ns: the
+  /// platform's (fw::validate()).
+  void start(const FirmwareConfig& running, std::uint64_t min_period_ns);
+
+  [[nodiscard]] static std::uint16_t count() { return params::param_count(); }
+  [[nodiscard]] gimbal::Result<params::ParamInfo, params::ParamError> describe(
+      std::uint16_t id) const;
+  /// The staged value (the running one once applied), in the key's TOML unit.
+  [[nodiscard]] gimbal::Result<double, params::ParamError> get(std::uint16_t id) const;
+  [[nodiscard]] gimbal::Result<double, params::ParamError> default_value(std::uint16_t id) const;
+
+  /// Stages value for id; with commit, everything staged is applied at the next boundary.
+  [[nodiscard]] gimbal::Result<void, params::ParamError> set(std::uint16_t id, double value,
+                                                             drivers::can::Mode mode, bool commit);
+  /// Stages every default (a commit).
+  [[nodiscard]] gimbal::Result<void, params::ParamError> revert(drivers::can::Mode mode);
+
+  /// At a task boundary: the committed change against running (the firmware's config now),
+  /// if any. A change with a key that is not live while mode is not CAGE or SAFE is dropped
+  /// (counted), and the staged values return to the running ones.
+  [[nodiscard]] ParamChange take(const FirmwareConfig& running, drivers::can::Mode mode);
+
+  [[nodiscard]] const ParamServiceCounters& counters() const { return counters_; }
+  [[nodiscard]] bool pending() const { return committed_; }
+
+ private:
+  [[nodiscard]] static params::GimbalSections sections(FirmwareConfig& c);
+  [[nodiscard]] static params::ConstGimbalSections sections(const FirmwareConfig& c);
+  /// Every key that differs between a and b is live (two walks).
+  [[nodiscard]] bool only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b);
+  void count_refusal(params::ParamError e);
+
+  FirmwareConfig defaults_{};
+  FirmwareConfig staged_{};
+  FirmwareConfig candidate_{};
+  std::uint64_t min_period_ns_ = 1;
+  bool committed_ = false;
+  ParamServiceCounters counters_{};
+  std::array<bool, params::kMaxParams> live_{};
+  std::array<double, params::kMaxParams> values_a_{};
+  std::array<double, params::kMaxParams> values_b_{};
+};
+
+/// A parameter may change in mode: live, or the mode is CAGE or SAFE.
+[[nodiscard]] bool param_change_allowed(bool live, drivers::can::Mode mode);
+
+}  // namespace gimbal::fw

@@ -1,0 +1,129 @@
+#include "gimbal/firmware/app/param_service.hpp"
+
+#include "gimbal/firmware/params/gimbal_rules.hpp"
+
+namespace gimbal::fw {
+
+using drivers::can::Mode;
+using params::ParamError;
+
+bool param_change_allowed(bool live, Mode mode) {
+  return live || mode == Mode::kCage || mode == Mode::kSafe;
+}
+
+params::GimbalSections ParamService::sections(FirmwareConfig& c) {
+  return {c.model, c.estimator, c.fusion, c.controller};
+}
+
+params::ConstGimbalSections ParamService::sections(const FirmwareConfig& c) {
+  return {c.model, c.estimator, c.fusion, c.controller};
+}
+
+void ParamService::start(const FirmwareConfig& running, std::uint64_t min_period_ns) {
+  defaults_ = running;
+  staged_ = running;
+  min_period_ns_ = min_period_ns;
+  committed_ = false;
+  params::live_marks(live_);
+}
+
+gimbal::Result<params::ParamInfo, ParamError> ParamService::describe(std::uint16_t id) const {
+  return params::describe(sections(staged_), id);
+}
+
+gimbal::Result<double, ParamError> ParamService::get(std::uint16_t id) const {
+  return params::get(sections(staged_), id);
+}
+
+gimbal::Result<double, ParamError> ParamService::default_value(std::uint16_t id) const {
+  return params::get(sections(defaults_), id);
+}
+
+void ParamService::count_refusal(ParamError e) {
+  switch (e) {
+    case ParamError::kUnknownId:
+      ++counters_.refused_unknown_id;
+      return;
+    case ParamError::kWrongType:
+      ++counters_.refused_wrong_type;
+      return;
+    case ParamError::kOutOfRange:
+      ++counters_.refused_out_of_range;
+      return;
+    case ParamError::kUnsafeMode:
+      ++counters_.refused_unsafe_mode;
+      return;
+    case ParamError::kRefused:
+    case ParamError::kBadRequest:
+    case ParamError::kStoreFailed:
+      ++counters_.refused_by_rules;
+      return;
+  }
+}
+
+gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double value, Mode mode,
+                                                   bool commit) {
+  const auto info = describe(id);
+  if (!info) {
+    count_refusal(info.error());
+    return std::unexpected(info.error());
+  }
+  if (!param_change_allowed(info->live, mode)) {
+    count_refusal(ParamError::kUnsafeMode);
+    return std::unexpected(ParamError::kUnsafeMode);
+  }
+  candidate_ = staged_;
+  if (const auto r = params::set(sections(candidate_), id, value); !r) {
+    count_refusal(r.error());
+    return r;
+  }
+  if (config::gimbal_rule_problem(candidate_.model, candidate_.controller) != nullptr ||
+      !validate(candidate_, min_period_ns_)) {
+    count_refusal(ParamError::kRefused);
+    return std::unexpected(ParamError::kRefused);
+  }
+  staged_ = candidate_;
+  committed_ = committed_ || commit;
+  ++counters_.sets_accepted;
+  return {};
+}
+
+gimbal::Result<void, ParamError> ParamService::revert(Mode mode) {
+  if (!param_change_allowed(only_live_differ(defaults_, staged_), mode)) {
+    count_refusal(ParamError::kUnsafeMode);
+    return std::unexpected(ParamError::kUnsafeMode);
+  }
+  staged_ = defaults_;
+  committed_ = true;
+  return {};
+}
+
+bool ParamService::only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b) {
+  params::read_all(sections(a), values_a_);
+  params::read_all(sections(b), values_b_);
+  const std::uint16_t n = params::param_count();
+  for (std::uint16_t id = 0; id < n && id < values_a_.size(); ++id) {
+    // A NaN cannot be staged; -0.0 against 0.0 is no change.
+    if (values_a_[id] != values_b_[id] && !live_[id]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+ParamChange ParamService::take(const FirmwareConfig& running, Mode mode) {
+  if (!committed_) {
+    return {};
+  }
+  committed_ = false;
+  const bool only_live = only_live_differ(running, staged_);
+  if (!param_change_allowed(only_live, mode)) {
+    ++counters_.dropped_at_apply;
+    staged_ = running;
+    return {};
+  }
+  ++counters_.applied;
+  return {.config = &staged_, .only_live = only_live};
+}
+
+}  // namespace gimbal::fw

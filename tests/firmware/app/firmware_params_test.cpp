@@ -1,0 +1,145 @@
+// The parameter service on the running firmware (docs/firmware/parameters.md): a live set is
+// applied at the next inner tick and the loop runs on; a set that is not
+// live waits for CAGE or SAFE; a group is applied together; the config file's rules refuse.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "firmware_fixture.hpp"
+#include "gimbal/estimator/units.hpp"
+#include "gimbal/firmware/params/param_table.hpp"
+
+namespace gimbal::fw {
+namespace {
+
+namespace can = drivers::can;
+using params::ParamError;
+using testing::FirmwareOnBoard;
+
+constexpr std::uint64_t kParamTicksPerS = 2000;
+
+std::uint16_t id_of(std::string_view name) { return params::find(name).value(); }
+
+void param_test_command_mode(FirmwareOnBoard& f, Mode m) {
+  can::CmdMode cmd;
+  cmd.mode_req = static_cast<std::uint32_t>(m);
+  for (int i = 0; i < 4 && f.firmware->mode() != m; ++i) {
+    f.send_from_host(cmd);
+    f.run_ticks(kParamTicksPerS / 20);
+  }
+}
+
+TEST(FirmwareParams, ALiveGainChangeInStabilizeTakesEffectAtTheNextTickAndTheLoopRunsOn) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  f.run_ticks(2 * kParamTicksPerS);
+  ASSERT_TRUE(f.firmware->set_param(id_of("controller.wn_elevation_hz"), 60.0, true));
+  // Staged, not yet running.
+  EXPECT_EQ(f.firmware->params().get(id_of("controller.wn_elevation_hz")).value(), 60.0);
+  EXPECT_EQ(f.firmware->config().controller.wn_e_hz, 0.0);
+  f.tick();
+  EXPECT_EQ(f.firmware->config().controller.wn_e_hz, 60.0);
+  EXPECT_EQ(f.firmware->params().counters().applied, 1U);
+  // The integrators are kept (rescaled, bumpless: StabilizerRetune in tests/control).
+  f.run_ticks(5 * kParamTicksPerS);
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+  EXPECT_TRUE(f.firmware->aligned());
+  EXPECT_EQ(f.firmware->counters().param_apply_failures, 0U);
+}
+
+TEST(FirmwareParams, AKeyThatIsNotLiveWaitsForCageOrSafe) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  const std::uint16_t mass = id_of("plant.m_m_kg");
+  const auto refused = f.firmware->set_param(mass, 15.0, true);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error(), ParamError::kUnsafeMode);
+  EXPECT_EQ(f.firmware->params().counters().refused_unsafe_mode, 1U);
+  EXPECT_EQ(f.firmware->params().get(mass).value(), 14.0);
+
+  param_test_command_mode(f, Mode::kCage);
+  ASSERT_EQ(f.firmware->mode(), Mode::kCage);
+  ASSERT_TRUE(f.firmware->set_param(mass, 15.0, true));
+  f.tick();
+  EXPECT_EQ(f.firmware->config().model.m_m_kg, 15.0);
+  f.run_ticks(kParamTicksPerS);
+  EXPECT_EQ(f.firmware->mode(), Mode::kCage);
+}
+
+TEST(FirmwareParams, AGroupIsAppliedTogetherAtItsCommit) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  ASSERT_TRUE(f.firmware->set_param(id_of("controller.wn_azimuth_hz"), 70.0, false));
+  f.run_ticks(10);
+  EXPECT_EQ(f.firmware->config().controller.wn_a_hz, 0.0);  // staged, no commit yet
+  ASSERT_TRUE(f.firmware->set_param(id_of("controller.xi"), 0.8, true));
+  f.tick();
+  EXPECT_EQ(f.firmware->config().controller.wn_a_hz, 70.0);
+  EXPECT_EQ(f.firmware->config().controller.xi, 0.8);
+}
+
+TEST(FirmwareParams, TheFilesRulesRefuseAndNothingChanges) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  const FirmwareConfig before = f.firmware->config();
+  struct Case {
+    const char* name;
+    double value;
+    ParamError error;
+  };
+  for (const Case& c :
+       {Case{"controller.wn_hz", 1500.0, ParamError::kRefused},  // above half the inner rate
+        Case{"controller.wn_hz", 400.0, ParamError::kRefused},   // 2 pi wn T >= 1
+        Case{"controller.xi", -1.0, ParamError::kOutOfRange},
+        Case{"controller.xi", std::nan(""), ParamError::kOutOfRange},
+        Case{"estimator.innovation_gate_nis", 1e9, ParamError::kOutOfRange}}) {
+    const auto r = f.firmware->set_param(id_of(c.name), c.value, true);
+    ASSERT_FALSE(r) << c.name << " = " << c.value;
+    EXPECT_EQ(r.error(), c.error) << c.name << " = " << c.value;
+  }
+  EXPECT_EQ(f.firmware->set_param(params::param_count(), 1.0, true).error(),
+            ParamError::kUnknownId);
+  f.run_ticks(10);
+  EXPECT_EQ(f.firmware->config().controller, before.controller);
+  EXPECT_EQ(f.firmware->config().estimator, before.estimator);
+  EXPECT_FALSE(f.firmware->params().pending());
+  const ParamServiceCounters& n = f.firmware->params().counters();
+  EXPECT_EQ(n.refused_by_rules, 2U);
+  EXPECT_EQ(n.refused_out_of_range, 3U);
+  EXPECT_EQ(n.refused_unknown_id, 1U);
+  EXPECT_EQ(n.sets_accepted, 0U);
+}
+
+TEST(FirmwareParams, ALiveNoiseChangeKeepsTheEstimate) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  f.run_ticks(5 * kParamTicksPerS);
+  const est::Vec3 bias = f.firmware->estimator().ekf().bias_rad_s();
+  const std::uint64_t aligns = f.firmware->counters().aligns;
+  ASSERT_TRUE(f.firmware->set_param(id_of("estimator.ins_euler_sigma_deg[2]"), 0.3, true));
+  f.tick();
+  EXPECT_NEAR(f.firmware->estimator().ekf().config().ins_euler_sigma_rad.z(),
+              0.3 * est::units::kDeg, 1e-15);
+  EXPECT_TRUE(f.firmware->aligned());
+  EXPECT_NEAR((f.firmware->estimator().ekf().bias_rad_s() - bias).norm(), 0.0,
+              1.0 * est::units::kDegPerHour);
+  f.run_ticks(kParamTicksPerS);
+  EXPECT_EQ(f.firmware->counters().aligns, aligns);
+}
+
+TEST(FirmwareParams, RevertReturnsToTheStartingConfig) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  const FirmwareConfig start = f.firmware->config();
+  ASSERT_TRUE(f.firmware->set_param(id_of("controller.tau_max_a_N_m"), 12.0, true));
+  f.tick();
+  ASSERT_EQ(f.firmware->config().controller.tau_max_a_N_m, 12.0);
+  ASSERT_TRUE(f.firmware->revert_params());
+  f.tick();
+  EXPECT_EQ(f.firmware->config().controller, start.controller);
+  EXPECT_EQ(f.firmware->params().default_value(id_of("controller.tau_max_a_N_m")).value(),
+            start.controller.tau_max_a_N_m);
+}
+
+}  // namespace
+}  // namespace gimbal::fw
