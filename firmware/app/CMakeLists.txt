@@ -11,6 +11,6 @@ target_include_directories(gimbal_fw_app PUBLIC include)
 target_link_libraries(gimbal_fw_app
   PUBLIC gimbal::fw_scheduler gimbal::fw_estimation gimbal::fw_guidance gimbal::fw_modes
          gimbal::fw_ins gimbal::fw_inner_loop gimbal::fw_telemetry
-         gimbal::fw_health gimbal::fw_tune gimbal::fw_params gimbal::control gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can
+         gimbal::fw_health gimbal::fw_tune gimbal::fw_params gimbal::fw_store gimbal::control gimbal::driver_dtg gimbal::driver_encoder gimbal::driver_can
          gimbal::hal
   PRIVATE gimbal::core_flags gimbal::warnings)

@@ -6,6 +6,8 @@
 #include "gimbal/control/linear_model.hpp"
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/tune_messages.hpp"
+#include "gimbal/firmware/params/param_blob.hpp"
+#include "gimbal/firmware/store/param_store.hpp"
 
 namespace gimbal::fw {
 
@@ -51,6 +53,7 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
     return std::unexpected(StartError::kBadConfig);
   }
   config_ = config;
+  load_saved_params(config_, min_period_ns);
   inner_period_ns_ = kNsPerS / config_.rates.inner_hz;
   dtg_divider_ = dtg_poll_divider(config_);
   const std::uint64_t now_ns = dev_.clock.now_ns();
@@ -129,9 +132,93 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   counters_ = FirmwareCounters{};
   telemetry_.reset_counters();
   start_ns_ = now_ns;
-  params_.start(config_, min_period_ns);
+  params_.start(config, config_, min_period_ns);
   started_ = true;
   return {};
+}
+
+const char* to_string(StoreStatus s) {
+  switch (s) {
+    case StoreStatus::kNoStore:
+      return "no store";
+    case StoreStatus::kEmpty:
+      return "empty";
+    case StoreStatus::kLoaded:
+      return "loaded";
+    case StoreStatus::kCorrupt:
+      return "corrupt";
+    case StoreStatus::kRefused:
+      return "refused";
+    case StoreStatus::kUnreadable:
+      return "unreadable";
+  }
+  return "?";
+}
+
+void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_period_ns) {
+  store_key_.fill('\0');
+  store_keys_loaded_ = 0;
+  if (dev_.store == nullptr) {
+    store_status_ = StoreStatus::kNoStore;
+    return;
+  }
+  ParamStore store(*dev_.store);
+  const auto loaded = store.load(store_scratch_, store_payload_);
+  if (!loaded) {
+    store_status_ = StoreStatus::kUnreadable;
+    return;
+  }
+  if (!loaded->loaded) {
+    const bool all_empty = std::all_of(loaded->slots.begin(), loaded->slots.end(),
+                                       [](SlotState s) { return s == SlotState::kEmpty; });
+    store_status_ = all_empty ? StoreStatus::kEmpty : StoreStatus::kCorrupt;
+    return;
+  }
+  FirmwareConfig merged = config;
+  const params::GimbalSections sections{merged.model, merged.estimator, merged.fusion,
+                                        merged.controller};
+  const auto applied = params::apply_blob(
+      std::span<const std::uint8_t>(store_payload_).first(loaded->length), sections);
+  const char* key = nullptr;
+  if (!applied) {
+    key = applied.error().key.data();
+  } else {
+    key = ParamService::rules_problem(merged, min_period_ns);
+  }
+  if (!applied || key != nullptr) {
+    store_status_ = StoreStatus::kRefused;
+    std::string_view k(key != nullptr ? key : "");
+    std::copy_n(k.begin(), std::min(k.size(), store_key_.size() - 1), store_key_.begin());
+    return;
+  }
+  config = merged;
+  store_status_ = StoreStatus::kLoaded;
+  store_keys_loaded_ = *applied;
+}
+
+gimbal::Result<std::uint32_t, SaveError> Firmware::save_params() {
+  if (dev_.store == nullptr) {
+    return std::unexpected(SaveError::kNoStore);
+  }
+  const FirmwareConfig& defaults = params_.defaults();
+  const auto n =
+      params::encode_changes(params::ConstGimbalSections(config_.model, config_.estimator,
+                                                         config_.fusion, config_.controller),
+                             params::ConstGimbalSections(defaults.model, defaults.estimator,
+                                                         defaults.fusion, defaults.controller),
+                             store_payload_);
+  if (!n || *n + kStoreHeaderBytes > dev_.store->capacity()) {
+    return std::unexpected(SaveError::kTooLarge);
+  }
+  ParamStore store(*dev_.store);
+  const std::uint32_t hash = params::schema_hash();
+  const auto saved =
+      store.save(static_cast<std::uint16_t>(hash ^ (hash >> 16U)),
+                 std::span<const std::uint8_t>(store_payload_).first(*n), store_scratch_);
+  if (!saved) {
+    return std::unexpected(SaveError::kMedium);
+  }
+  return *saved;
 }
 
 void Firmware::apply_params() {

@@ -19,8 +19,19 @@ params::ConstGimbalSections ParamService::sections(const FirmwareConfig& c) {
   return {c.model, c.estimator, c.fusion, c.controller};
 }
 
-void ParamService::start(const FirmwareConfig& running, std::uint64_t min_period_ns) {
-  defaults_ = running;
+const char* ParamService::rules_problem(const FirmwareConfig& c, std::uint64_t min_period_ns) {
+  if (const char* key = config::gimbal_rule_problem(c.model, c.controller); key != nullptr) {
+    return key;
+  }
+  if (auto ok = validate(c, min_period_ns); !ok) {
+    return ok.error().field;
+  }
+  return nullptr;
+}
+
+void ParamService::start(const FirmwareConfig& defaults, const FirmwareConfig& running,
+                         std::uint64_t min_period_ns) {
+  defaults_ = defaults;
   staged_ = running;
   min_period_ns_ = min_period_ns;
   committed_ = false;
@@ -77,8 +88,7 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
     count_refusal(r.error());
     return r;
   }
-  if (config::gimbal_rule_problem(candidate_.model, candidate_.controller) != nullptr ||
-      !validate(candidate_, min_period_ns_)) {
+  if (rules_problem(candidate_, min_period_ns_) != nullptr) {
     count_refusal(ParamError::kRefused);
     return std::unexpected(ParamError::kRefused);
   }

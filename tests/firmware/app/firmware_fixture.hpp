@@ -24,7 +24,7 @@ struct FirmwareOnBoard {
   drivers::can::HostReceiver host_rx;
 
   explicit FirmwareOnBoard(sim::SimConfig config = sim::default_config(),
-                           void (*edit)(FirmwareConfig&) = nullptr) {
+                           void (*edit)(FirmwareConfig&) = nullptr, hal::NvSlots* store = nullptr) {
     auto made = sim::lockstep::SimBoard::create(config);
     EXPECT_TRUE(made.has_value());
     board = std::move(*made);
@@ -33,7 +33,8 @@ struct FirmwareOnBoard {
                                                           .encoder_edges = board->encoder_edges(),
                                                           .can = board->gimbal_can(),
                                                           .torque = board->torque(),
-                                                          .clock = board->clock()});
+                                                          .clock = board->clock(),
+                                                          .store = store});
     FirmwareConfig fc = sim::lockstep::firmware_config_for(config, *board);
     if (edit != nullptr) {
       edit(fc);

@@ -3,11 +3,17 @@
 // live waits for CAGE or SAFE; a group is applied together; the config file's rules refuse.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
 #include "firmware_fixture.hpp"
 #include "gimbal/estimator/units.hpp"
+#include "gimbal/firmware/params/param_blob.hpp"
 #include "gimbal/firmware/params/param_table.hpp"
+#include "gimbal/firmware/store/param_store.hpp"
+#include "gimbal/platform/sim/flash_slots.hpp"
 
 namespace gimbal::fw {
 namespace {
@@ -139,6 +145,73 @@ TEST(FirmwareParams, RevertReturnsToTheStartingConfig) {
   EXPECT_EQ(f.firmware->config().controller, start.controller);
   EXPECT_EQ(f.firmware->params().default_value(id_of("controller.tau_max_a_N_m")).value(),
             start.controller.tau_max_a_N_m);
+}
+
+/// A saved record by hand: a blob of (name, value) entries.
+void save_by_hand(hal::NvSlots& slots,
+                  std::initializer_list<std::pair<std::string_view, double>> kv) {
+  std::vector<std::uint8_t> blob = {
+      params::kBlobFormat, 0, 0, 0, 0, static_cast<std::uint8_t>(kv.size()), 0};
+  for (const auto& [name, value] : kv) {
+    blob.push_back(static_cast<std::uint8_t>(name.size()));
+    blob.insert(blob.end(), name.begin(), name.end());
+    const auto bits = std::bit_cast<std::uint64_t>(value);
+    for (int i = 0; i < 8; ++i) {
+      blob.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
+    }
+  }
+  std::vector<std::uint8_t> scratch(slots.capacity());
+  ASSERT_TRUE(ParamStore(slots).save(7, blob, scratch).has_value());
+}
+
+TEST(FirmwareParamStore, ASavedChangeRunsAtTheNextStartOverTheFilesConfig) {
+  sim::FlashSlots flash;
+  {
+    FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
+    EXPECT_EQ(f.firmware->store_status(), StoreStatus::kEmpty);
+    ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+    ASSERT_TRUE(f.firmware->set_param(id_of("controller.wn_elevation_hz"), 60.0, true));
+    f.tick();
+    const auto seq = f.firmware->save_params();
+    ASSERT_TRUE(seq.has_value());
+  }
+  FirmwareOnBoard g(sim::default_config(), nullptr, &flash);
+  EXPECT_EQ(g.firmware->store_status(), StoreStatus::kLoaded);
+  EXPECT_EQ(g.firmware->store_keys_loaded(), 1U);
+  EXPECT_EQ(g.firmware->config().controller.wn_e_hz, 60.0);
+  // The defaults stay the file's: revert goes back to them, a save holds only the difference.
+  EXPECT_EQ(g.firmware->params().default_value(id_of("controller.wn_elevation_hz")).value(), 0.0);
+  ASSERT_TRUE(g.run_until(Mode::kStabilize, 400));
+}
+
+TEST(FirmwareParamStore, ACorruptStoreRunsOnTheFilesConfigWithTheStatusSaid) {
+  sim::FlashSlots flash;
+  const std::array<std::uint8_t, 40> garbage{0x47, 0x4D, 0x42, 0x53, 1, 0, 9, 9};
+  ASSERT_TRUE(static_cast<hal::NvSlots&>(flash).write(0, garbage).has_value());
+  FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
+  EXPECT_EQ(f.firmware->store_status(), StoreStatus::kCorrupt);
+  EXPECT_EQ(f.firmware->config().controller, FirmwareOnBoard().firmware->config().controller);
+  EXPECT_TRUE(f.run_until(Mode::kStabilize, 400));
+}
+
+TEST(FirmwareParamStore, ARecordThisFirmwareRefusesNamesTheKeyAndIsNotApplied) {
+  struct Case {
+    std::initializer_list<std::pair<std::string_view, double>> kv;
+    const char* key;
+  };
+  const double file_xi = FirmwareOnBoard().firmware->config().controller.xi;
+  for (const Case& c : {Case{{{"controller.xi", 0.9}, {"controller.gone_hz", 3.0}},
+                             "controller.gone_hz"},                        // another schema's key
+                        Case{{{"controller.xi", -0.5}}, "controller.xi"},  // out of range
+                        Case{{{"controller.wn_hz", 1500.0}}, "controller.wn_hz"}}) {  // rules
+    sim::FlashSlots flash;
+    save_by_hand(flash, c.kv);
+    FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
+    EXPECT_EQ(f.firmware->store_status(), StoreStatus::kRefused) << c.key;
+    EXPECT_EQ(f.firmware->store_key(), c.key);
+    EXPECT_EQ(f.firmware->config().controller.xi, file_xi) << c.key;
+    EXPECT_TRUE(f.run_until(Mode::kStabilize, 400)) << c.key;
+  }
 }
 
 }  // namespace

@@ -45,6 +45,7 @@
 #include "gimbal/hal/can_bus.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/hal/gpio_edges.hpp"
+#include "gimbal/hal/nv_slots.hpp"
 #include "gimbal/hal/result.hpp"
 #include "gimbal/hal/spi_device.hpp"
 #include "gimbal/hal/torque_output.hpp"
@@ -57,6 +58,28 @@ struct FirmwareDevices {
   hal::CanBus& can;
   hal::TorqueOutput& torque;
   hal::MonotonicClock& clock;
+  /// The parameter store (docs/firmware/store.md, parameters.md "Saved"); nullptr: the
+  /// config given to start() only.
+  hal::NvSlots* store = nullptr;
+};
+
+/// What start() found in the parameter store.
+enum class StoreStatus : std::uint8_t {
+  kNoStore,     ///< no store device
+  kEmpty,       ///< nothing saved: the config given to start()
+  kLoaded,      ///< the saved set applied over it
+  kCorrupt,     ///< no whole record, though a slot holds bytes: the config given (health flag)
+  kRefused,     ///< a whole record this firmware refuses: the config given (store_key() names
+                ///< the key, or "" for a malformed set)
+  kUnreadable,  ///< the medium failed, or its slots are larger than the firmware's buffer
+};
+
+[[nodiscard]] const char* to_string(StoreStatus s);
+
+enum class SaveError : std::uint8_t {
+  kNoStore,   ///< no store device
+  kTooLarge,  ///< the changed keys do not fit a slot
+  kMedium,    ///< the medium refused the write (the old record stays)
 };
 
 enum class StartError : std::uint8_t {
@@ -171,6 +194,15 @@ class Firmware {
   [[nodiscard]] gimbal::Result<void, params::ParamError> revert_params() {
     return params_.revert(mode());
   }
+  /// Saves the running parameters that differ from start()'s config into the store; its
+  /// sequence number. A medium write can take milliseconds (an fsync, a flash erase): call it
+  /// from the platform's own context, not from a task.
+  [[nodiscard]] gimbal::Result<std::uint32_t, SaveError> save_params();
+  [[nodiscard]] StoreStatus store_status() const { return store_status_; }
+  /// The key a refused record named (StoreStatus::kRefused), or "".
+  [[nodiscard]] std::string_view store_key() const { return store_key_.data(); }
+  /// The keys the saved set changed (StoreStatus::kLoaded).
+  [[nodiscard]] std::uint16_t store_keys_loaded() const { return store_keys_loaded_; }
 
   /// Task indices in the scheduler (registration order).
   static constexpr std::size_t kInnerTask = 0;
@@ -192,6 +224,8 @@ class Firmware {
   void read_can();
   /// A committed parameter change into the parts that use it (a task boundary).
   void apply_params();
+  /// The saved set over config (start()); sets store_status_.
+  void load_saved_params(FirmwareConfig& config, std::uint64_t min_period_ns);
   void handle_commands(std::uint64_t now_ns);
   [[nodiscard]] drivers::can::CmdResult tune_command(const drivers::can::CmdTune& cmd,
                                                      std::uint64_t now_ns);
@@ -227,6 +261,13 @@ class Firmware {
   HealthMonitor health_;
   Scheduler scheduler_;
   ParamService params_;
+  /// One slot's bytes, twice: the store's scratch and the payload (FlashSlots: 4 092 B).
+  static constexpr std::size_t kStoreBufferBytes = 4096;
+  std::array<std::uint8_t, kStoreBufferBytes> store_scratch_{};
+  std::array<std::uint8_t, kStoreBufferBytes> store_payload_{};
+  StoreStatus store_status_ = StoreStatus::kNoStore;
+  std::array<char, params::kNameCapacity> store_key_{};
+  std::uint16_t store_keys_loaded_ = 0;
   MemberTask<&Firmware::inner_task> inner_runner_{*this};
   MemberTask<&Firmware::estimator_task> estimator_runner_{*this};
   MemberTask<&Firmware::telemetry_task> telemetry_runner_{*this};

@@ -43,9 +43,12 @@ struct ParamChange {
 
 class ParamService {
  public:
-  /// The config the firmware runs, which is also what revert returns to. min_period_ns: the
-  /// platform's (fw::validate()).
-  void start(const FirmwareConfig& running, std::uint64_t min_period_ns);
+  /// defaults: what revert returns to and what a save is the difference from (the config
+  /// start() was given); running: what the firmware runs (the saved set over it).
+  /// min_period_ns: the platform's (fw::validate()).
+  void start(const FirmwareConfig& defaults, const FirmwareConfig& running,
+             std::uint64_t min_period_ns);
+  [[nodiscard]] const FirmwareConfig& defaults() const { return defaults_; }
 
   [[nodiscard]] static std::uint16_t count() { return params::param_count(); }
   [[nodiscard]] gimbal::Result<params::ParamInfo, params::ParamError> describe(
@@ -67,6 +70,11 @@ class ParamService {
 
   [[nodiscard]] const ParamServiceCounters& counters() const { return counters_; }
   [[nodiscard]] bool pending() const { return committed_; }
+
+  /// The cross-key rules and fw::validate() on a whole config: the first key they name, or
+  /// nullptr (what a set's last check runs).
+  [[nodiscard]] static const char* rules_problem(const FirmwareConfig& c,
+                                                 std::uint64_t min_period_ns);
 
  private:
   [[nodiscard]] static params::GimbalSections sections(FirmwareConfig& c);

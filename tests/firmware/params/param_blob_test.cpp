@@ -1,0 +1,129 @@
+// The saved parameter set: the changed keys by name, loaded by name (a set from another schema
+// loads where its names exist), and every bad blob refused with the key named, never applied.
+#include "gimbal/firmware/params/param_blob.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <string>
+#include <vector>
+
+#include "gimbal/config/gimbal_config.hpp"
+
+namespace gimbal::fw::params {
+namespace {
+
+struct BlobSections {
+  BlobSections() : config(config::default_gimbal_config()) {}
+  GimbalSections view() { return {config.plant, config.estimator, fusion, config.controller}; }
+  config::GimbalConfig config;
+  FusionConfig fusion;
+};
+
+std::uint16_t blob_id(std::string_view name) { return find(name).value(); }
+
+/// A blob by hand: entries of (name, value).
+std::vector<std::uint8_t> blob_of(const std::vector<std::pair<std::string, double>>& entries) {
+  std::vector<std::uint8_t> b = {
+      kBlobFormat, 0, 0, 0, 0, static_cast<std::uint8_t>(entries.size()), 0};
+  for (const auto& [name, value] : entries) {
+    b.push_back(static_cast<std::uint8_t>(name.size()));
+    b.insert(b.end(), name.begin(), name.end());
+    const auto bits = std::bit_cast<std::uint64_t>(value);
+    for (int i = 0; i < 8; ++i) {
+      b.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
+    }
+  }
+  return b;
+}
+
+TEST(ParamBlob, TheChangedKeysRoundTripAndNothingElseIsWritten) {
+  BlobSections changed;
+  BlobSections defaults;
+  ASSERT_TRUE(set(changed.view(), blob_id("controller.wn_elevation_hz"), 42.5));
+  ASSERT_TRUE(set(changed.view(), blob_id("estimator.arw_deg_sqrt_h[2]"), 0.0123));
+  ASSERT_TRUE(set(changed.view(), blob_id("fusion.history_steps"), 48.0));
+  std::array<std::uint8_t, 512> buf{};
+  const auto n = encode_changes(changed.view(), defaults.view(), buf);
+  ASSERT_TRUE(n.has_value());
+  // Header, then three entries of name + 9 bytes.
+  EXPECT_EQ(*n, kBlobHeaderBytes + 3 * 9 + std::string("controller.wn_elevation_hz").size() +
+                    std::string("estimator.arw_deg_sqrt_h[2]").size() +
+                    std::string("fusion.history_steps").size());
+  BlobSections loaded;
+  const auto applied = apply_blob(std::span(buf).first(*n), loaded.view());
+  ASSERT_TRUE(applied.has_value());
+  EXPECT_EQ(*applied, 3U);
+  std::array<double, kMaxParams> a{};
+  std::array<double, kMaxParams> b{};
+  read_all(changed.view(), a);
+  read_all(loaded.view(), b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(ParamBlob, ASetFromAnotherSchemaLoadsByName) {
+  // Another writer's order and hash: the names decide.
+  auto blob = blob_of({{"fusion.history_steps", 16.0}, {"controller.xi", 0.9}});
+  blob[1] = 0xAB;  // another schema's hash
+  BlobSections s;
+  ASSERT_TRUE(apply_blob(blob, s.view()).has_value());
+  EXPECT_EQ(s.fusion.history_steps, 16U);
+  EXPECT_EQ(s.config.controller.xi, 0.9);
+}
+
+TEST(ParamBlob, ARefusedEntryNamesItsKey) {
+  struct Case {
+    std::vector<std::pair<std::string, double>> entries;
+    BlobError error;
+    const char* key;
+  };
+  for (const Case& c :
+       {Case{{{"controller.xi", 0.9}, {"controller.gone_hz", 1.0}},
+             BlobError::kUnknownKey,
+             "controller.gone_hz"},
+        Case{{{"controller.xi", -1.0}}, BlobError::kBadValue, "controller.xi"},
+        Case{{{"fusion.history_steps", 2.5}}, BlobError::kBadValue, "fusion.history_steps"},
+        Case{{{"controller.xi", 0.9}, {"controller.xi", 0.8}},
+             BlobError::kDuplicate,
+             "controller.xi"}}) {
+    BlobSections s;
+    const auto r = apply_blob(blob_of(c.entries), s.view());
+    ASSERT_FALSE(r.has_value()) << c.key;
+    EXPECT_EQ(r.error().error, c.error) << c.key;
+    EXPECT_EQ(r.error().key_view(), c.key);
+  }
+}
+
+TEST(ParamBlob, EveryTruncationAndAnExtraByteAreMalformed) {
+  const auto blob = blob_of({{"controller.xi", 0.9}, {"estimator.innovation_gate_nis", 20.0}});
+  for (std::size_t len = 0; len < blob.size(); ++len) {
+    BlobSections s;
+    const auto r = apply_blob(std::span(blob).first(len), s.view());
+    ASSERT_FALSE(r.has_value()) << len;
+    EXPECT_EQ(r.error().error, BlobError::kMalformed) << len;
+  }
+  auto longer = blob;
+  longer.push_back(0);
+  BlobSections s;
+  EXPECT_EQ(apply_blob(longer, s.view()).error().error, BlobError::kMalformed);
+  auto other_format = blob;
+  other_format[0] = kBlobFormat + 1;
+  EXPECT_EQ(apply_blob(other_format, s.view()).error().error, BlobError::kMalformed);
+  auto zero_name = blob;
+  zero_name[kBlobHeaderBytes] = 0;
+  EXPECT_EQ(apply_blob(zero_name, s.view()).error().error, BlobError::kMalformed);
+}
+
+TEST(ParamBlob, ABufferTooSmallIsAnOverflowNamingTheKeyThatDidNotFit) {
+  BlobSections changed;
+  BlobSections defaults;
+  ASSERT_TRUE(set(changed.view(), blob_id("controller.xi"), 0.9));
+  std::array<std::uint8_t, kBlobHeaderBytes + 4> small{};
+  const auto r = encode_changes(changed.view(), defaults.view(), small);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().error, BlobError::kOverflow);
+  EXPECT_EQ(r.error().key_view(), "controller.xi");
+}
+
+}  // namespace
+}  // namespace gimbal::fw::params
