@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "../params/param_blob_builder.hpp"
 #include "firmware_fixture.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/firmware/params/param_blob.hpp"
@@ -147,19 +148,9 @@ TEST(FirmwareParams, RevertReturnsToTheStartingConfig) {
             start.controller.tau_max_a_N_m);
 }
 
-/// A saved record by hand: a blob of (name, value) entries.
-void save_by_hand(hal::NvSlots& slots,
-                  std::initializer_list<std::pair<std::string_view, double>> kv) {
-  std::vector<std::uint8_t> blob = {
-      params::kBlobFormat, 0, 0, 0, 0, static_cast<std::uint8_t>(kv.size()), 0};
-  for (const auto& [name, value] : kv) {
-    blob.push_back(static_cast<std::uint8_t>(name.size()));
-    blob.insert(blob.end(), name.begin(), name.end());
-    const auto bits = std::bit_cast<std::uint64_t>(value);
-    for (int i = 0; i < 8; ++i) {
-      blob.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
-    }
-  }
+/// A saved record by hand (another writer's).
+void save_by_hand(hal::NvSlots& slots, const std::vector<std::pair<std::string_view, double>>& kv) {
+  const std::vector<std::uint8_t> blob = params::testing::blob_of(kv);
   std::vector<std::uint8_t> scratch(slots.capacity());
   ASSERT_TRUE(ParamStore(slots).save(7, blob, scratch).has_value());
 }
@@ -196,7 +187,7 @@ TEST(FirmwareParamStore, ACorruptStoreRunsOnTheFilesConfigWithTheStatusSaid) {
 
 TEST(FirmwareParamStore, ARecordThisFirmwareRefusesNamesTheKeyAndIsNotApplied) {
   struct Case {
-    std::initializer_list<std::pair<std::string_view, double>> kv;
+    std::vector<std::pair<std::string_view, double>> kv;
     const char* key;
   };
   const double file_xi = FirmwareOnBoard().firmware->config().controller.xi;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gimbal/config/gimbal_config.hpp"
+#include "param_blob_builder.hpp"
 
 namespace gimbal::fw::params {
 namespace {
@@ -22,20 +23,7 @@ struct BlobSections {
 
 std::uint16_t blob_id(std::string_view name) { return find(name).value(); }
 
-/// A blob by hand: entries of (name, value).
-std::vector<std::uint8_t> blob_of(const std::vector<std::pair<std::string, double>>& entries) {
-  std::vector<std::uint8_t> b = {
-      kBlobFormat, 0, 0, 0, 0, static_cast<std::uint8_t>(entries.size()), 0};
-  for (const auto& [name, value] : entries) {
-    b.push_back(static_cast<std::uint8_t>(name.size()));
-    b.insert(b.end(), name.begin(), name.end());
-    const auto bits = std::bit_cast<std::uint64_t>(value);
-    for (int i = 0; i < 8; ++i) {
-      b.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
-    }
-  }
-  return b;
-}
+using testing::blob_of;
 
 TEST(ParamBlob, TheChangedKeysRoundTripAndNothingElseIsWritten) {
   BlobSections changed;
@@ -73,7 +61,7 @@ TEST(ParamBlob, ASetFromAnotherSchemaLoadsByName) {
 
 TEST(ParamBlob, ARefusedEntryNamesItsKey) {
   struct Case {
-    std::vector<std::pair<std::string, double>> entries;
+    std::vector<std::pair<std::string_view, double>> entries;
     BlobError error;
     const char* key;
   };
