@@ -20,7 +20,7 @@ target_include_directories(gimbal_fw_program PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gimbal_fw_program
   PUBLIC gimbal::fw_app gimbal::fw_config gimbal::capture_recorder gimbal::platform_clock
          gimbal::linux_realtime gimbal::platform_cli gimbal::platform_systemd
-         CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+         gimbal::platform_store CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE gimbal::warnings)
 
 add_executable(gimbal-fw board_main.cpp board_devices.cpp)

@@ -40,8 +40,13 @@ int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
     return 1;
   }
   rec.comment("gimbal: source=gimbal-fw platform=linux clock=monotonic_us");
-  fw::Firmware f(
-      {.dtg_spi = spi, .encoder_edges = gpio, .can = **can, .torque = pwm, .clock = clock});
+  std::optional<lx::FileSlots> store = open_param_store(o);
+  fw::Firmware f({.dtg_spi = spi,
+                  .encoder_edges = gpio,
+                  .can = **can,
+                  .torque = pwm,
+                  .clock = clock,
+                  .store = store ? &*store : nullptr});
   const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
     return rc;
@@ -55,8 +60,9 @@ int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
       run_loop(f, waiter, clock, end, ticks, exit_ns, [&] { service.after_tick(f, clock); });
   service.stopping();
   (void)pwm.enable(false);
+  const int rc_save = save_params_at_end(o, f);
   const int rc2 = finish(o, f, ticks, exit_ns, rec, std::nullopt);
-  return rc != 0 ? rc : rc2;
+  return rc != 0 ? rc : (rc2 != 0 ? rc2 : rc_save);
 }
 
 class BoardPlatform final : public Platform {

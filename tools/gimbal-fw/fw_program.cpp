@@ -108,7 +108,18 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
                    {"stabilizer_bad_input", c.stabilizer_bad_input},
                    {"tune_runs", c.tune_runs},
                    {"tune_aborts", c.tune_aborts},
-                   {"last_tune_abort", fw::to_string(f.tuning().last_abort())}};
+                   {"last_tune_abort", fw::to_string(f.tuning().last_abort())},
+                   {"param_apply_failures", c.param_apply_failures}};
+  const fw::ParamServiceCounters& pc = f.params().counters();
+  j["params"] = {
+      {"store", fw::to_string(f.store_status())},
+      {"store_key", std::string(f.store_key())},
+      {"store_keys_loaded", f.store_keys_loaded()},
+      {"sets_accepted", pc.sets_accepted},
+      {"applied", pc.applied},
+      {"refused", pc.refused_unknown_id + pc.refused_wrong_type + pc.refused_out_of_range +
+                      pc.refused_unsafe_mode + pc.refused_by_rules},
+      {"dropped_at_apply", pc.dropped_at_apply}};
   return j;
 }
 
@@ -146,6 +157,15 @@ void print_report(const nlohmann::json& j) {
       fj["commands_rejected"].get<unsigned long long>(), fj["tune_runs"].get<unsigned long long>(),
       fj["tune_aborts"].get<unsigned long long>(),
       fj["last_tune_abort"].get<std::string>().c_str());
+  const auto& pj = j["params"];
+  std::printf(
+      "  parameters: store %s%s%s, %llu keys loaded; sets accepted %llu, applied %llu, "
+      "refused %llu\n",
+      pj["store"].get<std::string>().c_str(),
+      pj["store_key"].get<std::string>().empty() ? "" : " at ",
+      pj["store_key"].get<std::string>().c_str(), pj["store_keys_loaded"].get<unsigned long long>(),
+      pj["sets_accepted"].get<unsigned long long>(), pj["applied"].get<unsigned long long>(),
+      pj["refused"].get<unsigned long long>());
   const auto& cj = j["can"];
   std::printf(
       "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "
@@ -188,6 +208,31 @@ bool RunEnd::reached(std::uint64_t now_ns) const {
     return true;
   }
   return false;
+}
+
+std::optional<lx::FileSlots> open_param_store(const Options& o) {
+  if (o.param_store.empty()) {
+    return std::nullopt;
+  }
+  return std::optional<lx::FileSlots>(std::in_place, o.param_store, fw::Firmware::kStoreSlotBytes);
+}
+
+int save_params_at_end(const Options& o, fw::Firmware& f) {
+  if (!o.save_params) {
+    return 0;
+  }
+  const auto saved = f.save_params();
+  if (!saved) {
+    std::fprintf(stderr, "gimbal-fw: --save-params: the parameters were not saved in %s (%s)\n",
+                 o.param_store.c_str(),
+                 saved.error() == fw::SaveError::kTooLarge ? "the changed keys do not fit a slot"
+                                                           : "the store refused the write");
+    return 1;
+  }
+  if (!o.quiet) {
+    std::printf("gimbal-fw: parameters saved in %s (record %u)\n", o.param_store.c_str(), *saved);
+  }
+  return 0;
 }
 
 int finish(const Options& o, const fw::Firmware& f, std::uint64_t ticks, std::uint64_t exit_ns,
@@ -296,11 +341,22 @@ int run_program(int argc, char** argv, Platform& p) {
   app.add_option("--record", o.record,
                  "write every CAN frame sent and received to this capture file (candump -l "
                  "format; docs/protocols/capture.md)");
+  app.add_option("--param-store", o.param_store,
+                 "the parameter store's directory (two slot files): its saved parameters run "
+                 "over the config at start (docs/firmware/parameters.md, \"Saved\")")
+      ->check(CLI::ExistingDirectory);
+  app.add_flag("--save-params", o.save_params,
+               "at an orderly end, save the running parameters that differ from the config "
+               "into --param-store");
   app.add_option("--trace-ins", o.trace_ins,
                  "sim: print the first N INS samples against the simulated truth")
       ->check(lx::decimal_in(0, 1'000'000));
   if (const auto rc = lx::parse_command_line(app, argc, argv)) {
     return *rc;
+  }
+  if (o.save_params && o.param_store.empty()) {
+    std::fprintf(stderr, "gimbal-fw: --save-params needs --param-store DIR\n");
+    return lx::kExitBadCommandLine;
   }
   if (o.platform != p.name()) {
     std::fprintf(stderr,

@@ -25,6 +25,7 @@
 #include "gimbal/fw_config/host_config.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/hal/tick_waiter.hpp"
+#include "gimbal/platform/linux/file_slots.hpp"
 
 namespace gimbal::app {
 
@@ -41,6 +42,8 @@ struct Options {
   double check_bias_error_sigmas = 0.0;  ///< sim: ... or exceeds this many of its own sigmas
   unsigned trace_ins = 0;                ///< sim: print the first N INS samples against the truth
   std::string record;                    ///< capture file for the CAN traffic ("" = none)
+  std::string param_store;               ///< the parameter store's directory ("" = none)
+  bool save_params = false;              ///< save the running parameters at an orderly end
 };
 
 class Platform {
@@ -102,6 +105,13 @@ template <class AfterTick>
   exit_ns = clock.now_ns();
   return rc;
 }
+
+/// The parameter store of --param-store (nullopt without it), its slots no larger than the
+/// firmware reads.
+[[nodiscard]] std::optional<platform::linux_os::FileSlots> open_param_store(const Options& o);
+
+/// --save-params at an orderly end: saves and says so; 1 when the save failed, else 0.
+[[nodiscard]] int save_params_at_end(const Options& o, fw::Firmware& f);
 
 /// The end-of-run report: printed (unless --quiet) and written (--stats-json); truth: the
 /// simulated platform's, added as "truth". 0, or 1 when --stats-json cannot be written.

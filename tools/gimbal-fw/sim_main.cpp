@@ -71,11 +71,13 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
     rec.comment(
         fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
   }
+  std::optional<lx::FileSlots> store = open_param_store(o);
   fw::Firmware f({.dtg_spi = board.dtg_spi(),
                   .encoder_edges = board.encoder_edges(),
                   .can = **can,
                   .torque = board.torque(),
-                  .clock = clock});
+                  .clock = clock,
+                  .store = store ? &*store : nullptr});
   fw::FirmwareConfig fc = sim::lockstep::firmware_config_for(world, board);
   hostcfg::apply_firmware_settings(hc.firmware, fc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
@@ -140,9 +142,10 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
       {"dtg_bias_deg_h", {b_true.x(), b_true.y()}},
       {"bias_error_deg_h", {b_hat.y() - b_true.x(), b_hat.z() - b_true.y()}},
       {"scenario_time_s", board.scenario_time_s()}};
+  const int rc_save = save_params_at_end(o, f);
   const int rc2 = finish(o, f, ticks, exit_ns, rec, truth);
-  if (rc != 0 || rc2 != 0) {
-    return rc != 0 ? rc : rc2;
+  if (rc != 0 || rc2 != 0 || rc_save != 0) {
+    return rc != 0 ? rc : (rc2 != 0 ? rc2 : rc_save);
   }
   if (o.check_bias_error_deg_h > 0.0 || o.check_bias_error_sigmas > 0.0) {
     const est::Vec3 b = f.estimator().ekf().bias_rad_s() / est::units::kDegPerHour;

@@ -616,6 +616,9 @@ void Firmware::telemetry_task(const TickInfo& tick) {
   s.flags = health_.flags();
   s.aligned = estimator_.aligned();
   s.hold_active = out.hold_active && loop_.guidance().hold_engaged();
+  s.param_store_fault = store_status_ == StoreStatus::kCorrupt ||
+                        store_status_ == StoreStatus::kRefused ||
+                        store_status_ == StoreStatus::kUnreadable;
   s.earth_fixed = out.earth_fixed;
   s.last_cmd_result = static_cast<std::uint32_t>(last_cmd_result_);
   s.commands_rejected = counters_.commands_rejected;

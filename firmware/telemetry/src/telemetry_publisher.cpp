@@ -94,6 +94,7 @@ void TelemetryPublisher::publish(hal::CanBus& bus, const TelemetrySnapshot& s) {
   st.health = s.flags;  // HealthFlags is can::StatusFlags
   st.aligned = s.aligned;
   st.hold_active = s.hold_active;
+  st.param_store_fault = s.param_store_fault;
   st.earth_fixed = s.earth_fixed;
   st.last_cmd_result = s.last_cmd_result;
   st.cmd_reject_count = low_byte(s.commands_rejected);

@@ -169,6 +169,8 @@ TEST(FirmwareParamStore, ASavedChangeRunsAtTheNextStartOverTheFilesConfig) {
   FirmwareOnBoard g(sim::default_config(), nullptr, &flash);
   EXPECT_EQ(g.firmware->store_status(), StoreStatus::kLoaded);
   EXPECT_EQ(g.firmware->store_keys_loaded(), 1U);
+  g.run_ticks(100);
+  EXPECT_FALSE(g.host_rx.latest<can::TlmStatus>().value.param_store_fault);
   EXPECT_EQ(g.firmware->config().controller.wn_e_hz, 60.0);
   // The defaults stay the file's: revert goes back to them, a save holds only the difference.
   EXPECT_EQ(g.firmware->params().default_value(id_of("controller.wn_elevation_hz")).value(), 0.0);
@@ -181,6 +183,8 @@ TEST(FirmwareParamStore, ACorruptStoreRunsOnTheFilesConfigWithTheStatusSaid) {
   ASSERT_TRUE(static_cast<hal::NvSlots&>(flash).write(0, garbage).has_value());
   FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
   EXPECT_EQ(f.firmware->store_status(), StoreStatus::kCorrupt);
+  f.run_ticks(100);
+  EXPECT_TRUE(f.host_rx.latest<can::TlmStatus>().value.param_store_fault);
   EXPECT_EQ(f.firmware->config().controller, FirmwareOnBoard().firmware->config().controller);
   EXPECT_TRUE(f.run_until(Mode::kStabilize, 400));
 }

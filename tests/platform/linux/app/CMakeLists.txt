@@ -26,6 +26,13 @@ add_test(NAME gimbal_fw_run_end
                  "$<TARGET_PROPERTY:gimbal-fw-sim,CROSSCOMPILING_EMULATOR>"
          COMMAND_EXPAND_LISTS)
 set_tests_properties(gimbal_fw_run_end PROPERTIES TIMEOUT 180)
+# --param-store: an empty store, a saved record loaded by the next run, a corrupt store reported
+# and run past (docs/firmware/parameters.md, "Saved"), bad store options exit 2.
+add_test(NAME gimbal_fw_param_store
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/param_store_run_test.py $<TARGET_FILE:gimbal-fw-sim>
+                 "$<TARGET_PROPERTY:gimbal-fw-sim,CROSSCOMPILING_EMULATOR>"
+         COMMAND_EXPAND_LISTS)
+set_tests_properties(gimbal_fw_param_store PROPERTIES TIMEOUT 240)
 # The board's gimbal-fw links no simulator (its symbols, read with the toolchain's nm).
 if(TARGET gimbal-fw-sim)
   add_test(NAME gimbal_fw_board_links_no_simulator

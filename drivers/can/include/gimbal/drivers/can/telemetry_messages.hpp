@@ -119,6 +119,7 @@ struct TlmStatus {
                                        spec::flag("FlagHoldActive", 28),
                                        spec::flag("FlagEarthFixed", 29),
                                        spec::flag("FlagEncoderUnreferenced", 30),
+                                       spec::flag("FlagParamStore", 31),
                                        spec::integer("LastCmdResult", 32, 4, 4.0),
                                        spec::integer("CmdRejectCount", 36, 8, 255.0),
                                        spec::integer("Uptime", 44, 20, 1048575.0)};
@@ -127,17 +128,21 @@ struct TlmStatus {
   bool aligned = false;
   bool hold_active = false;
   bool earth_fixed = false;
+  /// The saved parameters were not used (a corrupt, refused or unreadable store): the
+  /// firmware runs on its config file (docs/firmware/parameters.md, "Saved").
+  bool param_store_fault = false;
   std::uint32_t last_cmd_result = 0;   ///< CmdResult value
   std::uint32_t cmd_reject_count = 0;  ///< modulo 256
   std::uint32_t uptime_s = 0;
   // In kSignals order (the wire format): the health flags are not contiguous on the wire
-  // (FlagEncoderUnreferenced follows FlagEarthFixed).
+  // (FlagEncoderUnreferenced follows FlagEarthFixed), and FlagParamStore is not one of them.
   auto fields() {
     return std::tie(mode, health.ins_silent, health.ins_invalid, health.dtg_fault,
                     health.encoder_fault, health.overrun, health.can_bus_off, health.torque_sat_az,
                     health.torque_sat_el, health.est_divergence, health.can_rx_errors,
                     health.cmd_rejected, aligned, hold_active, earth_fixed,
-                    health.encoder_unreferenced, last_cmd_result, cmd_reject_count, uptime_s);
+                    health.encoder_unreferenced, param_store_fault, last_cmd_result,
+                    cmd_reject_count, uptime_s);
   }
 };
 

@@ -204,6 +204,10 @@ class Firmware {
   /// The keys the saved set changed (StoreStatus::kLoaded).
   [[nodiscard]] std::uint16_t store_keys_loaded() const { return store_keys_loaded_; }
 
+  /// The largest store slot the firmware reads (its two buffers' size; FlashSlots: 4 092 B);
+  /// a device with larger slots is kUnreadable.
+  static constexpr std::size_t kStoreSlotBytes = 4096;
+
   /// Task indices in the scheduler (registration order).
   static constexpr std::size_t kInnerTask = 0;
   static constexpr std::size_t kEstimatorTask = 1;
@@ -261,10 +265,8 @@ class Firmware {
   HealthMonitor health_;
   Scheduler scheduler_;
   ParamService params_;
-  /// One slot's bytes, twice: the store's scratch and the payload (FlashSlots: 4 092 B).
-  static constexpr std::size_t kStoreBufferBytes = 4096;
-  std::array<std::uint8_t, kStoreBufferBytes> store_scratch_{};
-  std::array<std::uint8_t, kStoreBufferBytes> store_payload_{};
+  std::array<std::uint8_t, kStoreSlotBytes> store_scratch_{};  ///< the store's scratch
+  std::array<std::uint8_t, kStoreSlotBytes> store_payload_{};
   StoreStatus store_status_ = StoreStatus::kNoStore;
   std::array<char, params::kNameCapacity> store_key_{};
   std::uint16_t store_keys_loaded_ = 0;

@@ -48,6 +48,7 @@ struct TelemetrySnapshot {
   HealthFlags flags{};
   bool aligned = false;
   bool hold_active = false;
+  bool param_store_fault = false;  ///< the saved parameters were not used
   bool earth_fixed = false;
   std::uint32_t last_cmd_result = 0;
   std::uint64_t commands_rejected = 0;

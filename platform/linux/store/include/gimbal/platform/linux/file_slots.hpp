@@ -22,7 +22,9 @@ class FileSlots final : public hal::NvSlots {
  public:
   static constexpr std::size_t kCapacity = 64 * 1024;
 
-  explicit FileSlots(std::string dir) : dir_(std::move(dir)) {}
+  /// capacity: a slot's bytes at most (a firmware's store buffer: Firmware::kStoreSlotBytes).
+  explicit FileSlots(std::string dir, std::size_t capacity = kCapacity)
+      : dir_(std::move(dir)), capacity_(capacity) {}
 
   [[nodiscard]] std::string slot_path(std::size_t slot) const;
   void cut_after(std::uint64_t bytes) { cut_ = bytes; }
@@ -30,13 +32,14 @@ class FileSlots final : public hal::NvSlots {
   [[nodiscard]] int last_errno() const { return errno_; }
 
  private:
-  [[nodiscard]] std::size_t DoCapacity() const override { return kCapacity; }
+  [[nodiscard]] std::size_t DoCapacity() const override { return capacity_; }
   gimbal::Result<std::size_t, hal::Error> DoRead(std::size_t slot,
                                                  std::span<std::uint8_t> out) override;
   hal::Status DoWrite(std::size_t slot, std::span<const std::uint8_t> data) override;
   hal::Status fail();
 
   std::string dir_;
+  std::size_t capacity_ = kCapacity;
   std::uint64_t cut_ = std::numeric_limits<std::uint64_t>::max();
   int errno_ = 0;
 };
