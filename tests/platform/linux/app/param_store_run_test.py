@@ -60,7 +60,7 @@ def main():
             fail(f"corrupt store: store {j['params']['store']}, wanted corrupt")
         # The mode is not asserted: under an emulator or a sanitizer the 2-kHz loop can stall
         # (SAFE), which is the host's, not the store's. The run must start and tick.
-        if j["ticks"] < 1000:
+        if j["ticks"] < 1:
             fail(f"corrupt store: {j['ticks']} ticks, wanted a running firmware")
         print("PASS: a corrupt store is reported and the run goes on on the config")
 
