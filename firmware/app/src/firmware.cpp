@@ -175,10 +175,8 @@ void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_perio
     return;
   }
   FirmwareConfig merged = config;
-  const params::GimbalSections sections{merged.model, merged.estimator, merged.fusion,
-                                        merged.controller};
   const auto applied = params::apply_blob(
-      std::span<const std::uint8_t>(store_payload_).first(loaded->length), sections);
+      std::span<const std::uint8_t>(store_payload_).first(loaded->length), param_sections(merged));
   const char* key = nullptr;
   if (!applied) {
     key = applied.error().key.data();
@@ -200,13 +198,8 @@ gimbal::Result<std::uint32_t, SaveError> Firmware::save_params() {
   if (dev_.store == nullptr) {
     return std::unexpected(SaveError::kNoStore);
   }
-  const FirmwareConfig& defaults = params_.defaults();
-  const auto n =
-      params::encode_changes(params::ConstGimbalSections(config_.model, config_.estimator,
-                                                         config_.fusion, config_.controller),
-                             params::ConstGimbalSections(defaults.model, defaults.estimator,
-                                                         defaults.fusion, defaults.controller),
-                             store_payload_);
+  const auto n = params::encode_changes(param_sections(config_), param_sections(params_.defaults()),
+                                        store_payload_);
   if (!n || *n + kStoreHeaderBytes > dev_.store->capacity()) {
     return std::unexpected(SaveError::kTooLarge);
   }

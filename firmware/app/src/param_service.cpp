@@ -11,14 +11,6 @@ bool param_change_allowed(bool live, Mode mode) {
   return live || mode == Mode::kCage || mode == Mode::kSafe;
 }
 
-params::GimbalSections ParamService::sections(FirmwareConfig& c) {
-  return {c.model, c.estimator, c.fusion, c.controller};
-}
-
-params::ConstGimbalSections ParamService::sections(const FirmwareConfig& c) {
-  return {c.model, c.estimator, c.fusion, c.controller};
-}
-
 const char* ParamService::rules_problem(const FirmwareConfig& c, std::uint64_t min_period_ns) {
   if (const char* key = config::gimbal_rule_problem(c.model, c.controller); key != nullptr) {
     return key;
@@ -39,15 +31,15 @@ void ParamService::start(const FirmwareConfig& defaults, const FirmwareConfig& r
 }
 
 gimbal::Result<params::ParamInfo, ParamError> ParamService::describe(std::uint16_t id) const {
-  return params::describe(sections(staged_), id);
+  return params::describe(param_sections(staged_), id);
 }
 
 gimbal::Result<double, ParamError> ParamService::get(std::uint16_t id) const {
-  return params::get(sections(staged_), id);
+  return params::get(param_sections(staged_), id);
 }
 
 gimbal::Result<double, ParamError> ParamService::default_value(std::uint16_t id) const {
-  return params::get(sections(defaults_), id);
+  return params::get(param_sections(defaults_), id);
 }
 
 void ParamService::count_refusal(ParamError e) {
@@ -84,7 +76,7 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
     return std::unexpected(ParamError::kUnsafeMode);
   }
   candidate_ = staged_;
-  if (const auto r = params::set(sections(candidate_), id, value); !r) {
+  if (const auto r = params::set(param_sections(candidate_), id, value); !r) {
     count_refusal(r.error());
     return r;
   }
@@ -109,8 +101,8 @@ gimbal::Result<void, ParamError> ParamService::revert(Mode mode) {
 }
 
 bool ParamService::only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b) {
-  params::read_all(sections(a), values_a_);
-  params::read_all(sections(b), values_b_);
+  params::read_all(param_sections(a), values_a_);
+  params::read_all(param_sections(b), values_b_);
   const std::uint16_t n = params::param_count();
   for (std::uint16_t id = 0; id < n && id < values_a_.size(); ++id) {
     // A NaN cannot be staged; -0.0 against 0.0 is no change.

@@ -60,11 +60,9 @@ gimbal::Result<void, FusionError> FusionEstimator::retune(const est::EkfConfig& 
   if (!configured_) {
     return std::unexpected(FusionError::kNotConfigured);
   }
-  est::AttitudeBiasEkf next = ekf_;
-  if (next.retune(ekf) != est::EkfStatus::kOk) {
+  if (ekf_.retune(ekf) != est::EkfStatus::kOk) {  // refused: left as it was
     return std::unexpected(FusionError::kBadEkfConfig);
   }
-  ekf_ = next;
   for (std::size_t i = 0; i < history_.size(); ++i) {
     // Same checks as the one above: cannot be refused.
     static_cast<void>(step(i).start.retune(ekf));

@@ -39,7 +39,6 @@ class Cursor {
   std::uint32_t hash = 2166136261U;
   std::span<double> all_values;  ///< kReadAll's
   std::span<bool> all_live;      ///< kLive's
-  bool name_overflow = false;
 
   void leave(std::span<const std::string_view> /*keys*/) {}
 
@@ -125,16 +124,14 @@ class Cursor {
   }
   void pop() { --depth_; }
 
-  /// The name of the key in the current path, with its element indices, into info.name.
-  bool write_name(std::string_view key, int i, int j) {
+  /// The name of the key in the current path, with its element indices, into info.name
+  /// (cut at kNameCapacity - 1: ParamTable's tests find every name in the file).
+  void write_name(std::string_view key, int i, int j) {
     std::size_t n = 0;
-    bool ok = depth_ <= path_.size();
     auto put = [&](std::string_view s) {
       for (char ch : s) {
         if (n + 1 < info.name.size()) {
           info.name[n++] = ch;
-        } else {
-          ok = false;
         }
       }
     };
@@ -164,7 +161,6 @@ class Cursor {
     put_index(i);
     put_index(j);
     info.name[n] = '\0';
-    return ok;
   }
 
   template <class D>
@@ -175,7 +171,7 @@ class Cursor {
       case Action::kCount:
         return;
       case Action::kHash:
-        name_overflow = !write_name(key, i, j) || name_overflow;
+        write_name(key, i, j);
         for (char ch : info.name_view()) {
           hash = (hash ^ static_cast<unsigned char>(ch)) * 16777619U;
         }
@@ -183,7 +179,7 @@ class Cursor {
         return;
       case Action::kFind:
         if (!found) {
-          static_cast<void>(write_name(key, i, j));
+          write_name(key, i, j);
           if (info.name_view() == wanted) {
             found = true;
             info.id = id;
@@ -211,7 +207,7 @@ class Cursor {
     found = true;
     if (action_ == Action::kDescribe) {
       info.id = id;
-      static_cast<void>(write_name(key, i, j));
+      write_name(key, i, j);
       info.type = type;
       info.unit = unit;
       info.range = range;

@@ -3,9 +3,7 @@
 // live waits for CAGE or SAFE; a group is applied together; the config file's rules refuse.
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
-#include <initializer_list>
 #include <vector>
 
 #include "../params/param_blob_builder.hpp"

@@ -181,9 +181,18 @@ TEST(ParamTable, LiveMarksAreTheSchemas) {
   EXPECT_FALSE(live("fusion.history_steps"));
 }
 
-TEST(ParamTable, TheSchemaHashNamesTheSchema) {
-  EXPECT_EQ(schema_hash(), schema_hash());
-  EXPECT_NE(schema_hash(), 2166136261U);  // the empty walk's
+TEST(ParamTable, TheSchemaHashIsTheNamesAndTypesInIdOrder) {
+  // FNV-1a over each name's bytes then its type, recomputed here from describe().
+  Sections s(config::default_gimbal_config());
+  std::uint32_t h = 2166136261U;
+  for (std::uint16_t id = 0; id < param_count(); ++id) {
+    const ParamInfo info = describe(s.view(), id).value();
+    for (const char ch : info.name_view()) {
+      h = (h ^ static_cast<unsigned char>(ch)) * 16777619U;
+    }
+    h = (h ^ static_cast<std::uint8_t>(info.type)) * 16777619U;
+  }
+  EXPECT_EQ(schema_hash(), h);
 }
 
 }  // namespace

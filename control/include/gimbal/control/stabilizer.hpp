@@ -128,7 +128,6 @@ class Stabilizer {
   /// returned. Resets the integrators and the notches in either case.
   [[nodiscard]] StabilizerStatus configure(const StabilizerConfig& config,
                                            const LinearModel& model);
-  /// One inner-loop period. Not configured or non-finite input: zero torque and a status.
   /// A change on the running loop (docs/firmware/parameters.md): when config differs from the
   /// configured one only in the gains (wn_hz, wn_a_hz, wn_e_hz, xi) and the torque limits,
   /// the integrators and the notches' state are kept and each axis's integral is rescaled by
@@ -136,6 +135,7 @@ class Stabilizer {
   /// any other change is configure() (integrators cleared). Refused (status not kOk): the
   /// stabilizer is left as it was.
   [[nodiscard]] StabilizerStatus retune(const StabilizerConfig& config, const LinearModel& model);
+  /// One inner-loop period. Not configured or non-finite input: zero torque and a status.
   [[nodiscard]] StabilizerOutput step(const StabilizerInput& in);
   void reset();  ///< clears the integrators and the notches' state
 

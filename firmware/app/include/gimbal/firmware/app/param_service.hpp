@@ -35,6 +35,14 @@ struct ParamServiceCounters {
   std::uint64_t dropped_at_apply = 0;  ///< committed, but the mode no longer allowed them
 };
 
+/// The structs of c that hold the parameters (the table's view of a FirmwareConfig).
+[[nodiscard]] inline params::GimbalSections param_sections(FirmwareConfig& c) {
+  return {c.model, c.estimator, c.fusion, c.controller};
+}
+[[nodiscard]] inline params::ConstGimbalSections param_sections(const FirmwareConfig& c) {
+  return {c.model, c.estimator, c.fusion, c.controller};
+}
+
 /// A committed set, taken at a task boundary.
 struct ParamChange {
   const FirmwareConfig* config = nullptr;  ///< nullptr: nothing to apply
@@ -77,8 +85,6 @@ class ParamService {
                                                  std::uint64_t min_period_ns);
 
  private:
-  [[nodiscard]] static params::GimbalSections sections(FirmwareConfig& c);
-  [[nodiscard]] static params::ConstGimbalSections sections(const FirmwareConfig& c);
   /// Every key that differs between a and b is live (two walks).
   [[nodiscard]] bool only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b);
   void count_refusal(params::ParamError e);
