@@ -4,6 +4,7 @@ add_library(gimbal_fw_app
   src/firmware.cpp
   src/firmware_config.cpp
   src/param_service.cpp
+  src/stall_error.cpp
   src/start_error.cpp
 )
 add_library(gimbal::fw_app ALIAS gimbal_fw_app)

@@ -4,7 +4,9 @@
 // many fault rules" now runs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -173,6 +175,85 @@ TEST(FaultScheduleRun, CpuStallsAreMissedDeadlinesForTheScheduler) {
   EXPECT_EQ(r.out.scheduler.overruns, 3U);
   EXPECT_EQ(r.out.scheduler.skipped_ticks, 9U);
   EXPECT_EQ(r.out.scheduler.max_consecutive_overruns, 3U);
+}
+
+/// The bias estimate and its sigma at the run's end, and the simulated truth (deg/h).
+struct BiasAtEnd {
+  est::Vec3 estimate_deg_h = est::Vec3::Zero();
+  est::Vec3 sigma_deg_h = est::Vec3::Zero();
+  Eigen::Vector2d truth_deg_h = Eigen::Vector2d::Zero();
+  std::uint64_t skipped_ticks = 0;
+  std::uint64_t gated = 0;  ///< INS fusions the gate refused
+};
+
+BiasAtEnd bias_with_stalls(double every_s, double stall_s, double duration_s) {
+  std::vector<FaultEvent> events;
+  for (double t = 1.0; every_s > 0.0 && t < duration_s; t += every_s) {
+    events.push_back({.time_s = t, .kind = FaultKind::kCpuStall, .count = 1, .stall_s = stall_s});
+  }
+  sim::SimConfig c = sim::default_config();
+  c.scenario.duration_s = duration_s;
+  c.faults.events = events;
+  BiasAtEnd r;
+  auto hook = [&r](double, const fw::Firmware& f, SimBoard& b) {
+    const est::AttitudeBiasEkf& ekf = f.estimator().ekf();
+    r.estimate_deg_h = ekf.bias_rad_s() / est::units::kDegPerHour;
+    r.sigma_deg_h = ekf.bias_sigma_rad_s() / est::units::kDegPerHour;
+    r.truth_deg_h = b.dtg_bias_rad_s() / est::units::kDegPerHour;
+  };
+  auto out = run_closed_loop_through_firmware(c, {}, {}, hook);
+  EXPECT_TRUE(out.has_value()) << out.error();
+  if (out) {
+    r.skipped_ticks = out->scheduler.skipped_ticks;
+    r.gated = out->fusion.gated;
+    EXPECT_EQ(out->final_mode, fw::Mode::kStabilize);
+  }
+  return r;
+}
+
+// A loaded Linux host (the CI smoke's 3.7 % skipped ticks at 2 kHz, 2026-12-25): a 3-ms stall
+// every 50 ms skips 5 % of the ticks. The firmware tells the estimator the attitude error each
+// stall leaves from the motion it sees (StallErrorModel), so the bias stays within the CI
+// smoke's 30 deg/h of the truth and its sigma within 2x of a run without stalls; with the
+// gimbal's worst-case acceleration (50 rad/s^2) for every stall the sigma was 5-10x.
+TEST(FaultScheduleRun, StallsOfALoadedHostKeepTheBiasEstimate) {
+  const double duration_s = 20.0;
+  const BiasAtEnd clean = bias_with_stalls(0.0, 0.0, duration_s);
+  const BiasAtEnd loaded = bias_with_stalls(0.05, 0.003, duration_s);
+  std::printf(
+      "bias at 20 s [deg/h]: clean y %.2f z %.2f (sigma %.2f %.2f); "
+      "%llu skipped ticks: y %.2f z %.2f (sigma %.2f %.2f); truth y %.2f z %.2f\n",
+      clean.estimate_deg_h.y(), clean.estimate_deg_h.z(), clean.sigma_deg_h.y(),
+      clean.sigma_deg_h.z(), static_cast<unsigned long long>(loaded.skipped_ticks),
+      loaded.estimate_deg_h.y(), loaded.estimate_deg_h.z(), loaded.sigma_deg_h.y(),
+      loaded.sigma_deg_h.z(), loaded.truth_deg_h.x(), loaded.truth_deg_h.y());
+  EXPECT_EQ(clean.skipped_ticks, 0U);
+  EXPECT_GE(loaded.skipped_ticks, 1900U);  // 5 per stall: 5 % of the 40 000 ticks
+  EXPECT_EQ(loaded.gated, 0U);
+  for (int axis = 1; axis < 3; ++axis) {
+    EXPECT_LE(std::abs(loaded.estimate_deg_h(axis) - loaded.truth_deg_h(axis - 1)), 30.0) << axis;
+    EXPECT_LE(loaded.sigma_deg_h(axis), 2.0 * clean.sigma_deg_h(axis)) << axis;
+  }
+}
+
+// Long stalls while the vehicle moves (25 ms every 0.5 s): the rates held over 25 ms leave a
+// real attitude error, which the variance the estimator is told must cover, so that no INS
+// fusion after a stall fails the gate, and the bias it ends with is within 3 sigma of the truth
+// (each stall costs information: the sigma is larger than without stalls, and honest).
+TEST(FaultScheduleRun, LongStallsLeaveNoFusionToTheGate) {
+  const BiasAtEnd r = bias_with_stalls(0.5, 0.025, 20.0);
+  std::printf(
+      "25-ms stalls every 0.5 s: %llu skipped ticks, %llu gated, bias y %.2f z %.2f "
+      "(sigma %.2f %.2f), truth y %.2f z %.2f\n",
+      static_cast<unsigned long long>(r.skipped_ticks), static_cast<unsigned long long>(r.gated),
+      r.estimate_deg_h.y(), r.estimate_deg_h.z(), r.sigma_deg_h.y(), r.sigma_deg_h.z(),
+      r.truth_deg_h.x(), r.truth_deg_h.y());
+  EXPECT_GE(r.skipped_ticks, 38U * 49U);
+  EXPECT_EQ(r.gated, 0U);
+  for (int axis = 1; axis < 3; ++axis) {
+    EXPECT_LE(std::abs(r.estimate_deg_h(axis) - r.truth_deg_h(axis - 1)), 3.0 * r.sigma_deg_h(axis))
+        << axis;
+  }
 }
 
 TEST(FaultScheduleRun, AHundredInsDropsRunWhereTheyStoppedTheRunBefore) {

@@ -56,6 +56,9 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   load_saved_params(config_, min_period_ns);
   inner_period_ns_ = kNsPerS / config_.rates.inner_hz;
   dtg_divider_ = dtg_poll_divider(config_);
+  stall_ = StallErrorModel({.accel_max_rad_s2 = config_.missed_tick_accel_rad_s2,
+                            .max_error_rad = config_.missed_tick_max_error_rad,
+                            .accel_time_constant_s = config_.missed_tick_accel_time_constant_s});
   const std::uint64_t now_ns = dev_.clock.now_ns();
 
   receiver_ = can::GimbalReceiver(config_.can_rx);
@@ -434,12 +437,11 @@ void Firmware::read_encoders(std::uint64_t now_ns) {
 }
 
 void Firmware::run_loop(std::uint64_t now_ns, std::uint64_t periods) {
+  const double dt_s = static_cast<double>(periods * inner_period_ns_) * kSPerNs;
   double missed_var_rad2 = 0.0;
   if (periods > 1U) {
     const double tau_s = static_cast<double>((periods - 1U) * inner_period_ns_) * kSPerNs;
-    const double err_rad = std::min(config_.missed_tick_accel_rad_s2 * tau_s * tau_s,
-                                    config_.missed_tick_max_error_rad);
-    missed_var_rad2 = err_rad * err_rad;
+    missed_var_rad2 = stall_.variance_rad2(tau_s, dt_s, held_q_rad_s_, held_r_rad_s_);
   }
   const ModeOutputs out = modes_.outputs();
   InnerLoopInput in;
@@ -459,6 +461,7 @@ void Firmware::run_loop(std::uint64_t now_ns, std::uint64_t periods) {
   in.cage_psi_m_rad = modes_.cage_psi_m_rad();
   in.cage_theta_m_rad = modes_.cage_theta_m_rad();
   const InnerLoopOutput o = loop_.step(in, estimator_);
+  stall_.observe(o.raw_w_m_0_m_rad_s, dt_s);
   inner_.raw_w_m_0_m_rad_s = o.raw_w_m_0_m_rad_s;
   inner_.loop_w_m_0_m_rad_s = o.loop_w_m_0_m_rad_s;
   inner_.joint_rates = o.joint_rates;

@@ -114,6 +114,11 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
   if (!std::isfinite(config.missed_tick_max_error_rad) || config.missed_tick_max_error_rad < 0.0) {
     return problem("missed_tick_max_error_rad", "must be finite and >= 0");
   }
+  if (!std::isfinite(config.missed_tick_accel_time_constant_s) ||
+      config.missed_tick_accel_time_constant_s <= 0.0 ||
+      config.missed_tick_accel_time_constant_s > 60.0) {
+    return problem("missed_tick_accel_time_constant_s", "must be in (0, 60] s");
+  }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
   }

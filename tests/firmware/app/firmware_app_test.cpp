@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "firmware_fixture.hpp"
 #include "gimbal/drivers/can/crc8.hpp"
@@ -49,6 +50,17 @@ TEST(FirmwareStart, RefusesImpossibleRatesNamingTheField) {
        "dtg.filter"},
       {"CAN budget zero", [](FirmwareConfig& c) { c.can_rx_budget_per_tick = 0; },
        "can_rx_budget_per_tick"},
+      {"stall acceleration NaN",
+       [](FirmwareConfig& c) { c.missed_tick_accel_rad_s2 = std::nan(""); },
+       "missed_tick_accel_rad_s2"},
+      {"stall time constant zero",
+       [](FirmwareConfig& c) { c.missed_tick_accel_time_constant_s = 0.0; },
+       "missed_tick_accel_time_constant_s"},
+      {"stall time constant infinite",
+       [](FirmwareConfig& c) {
+         c.missed_tick_accel_time_constant_s = std::numeric_limits<double>::infinity();
+       },
+       "missed_tick_accel_time_constant_s"},
   };
   for (const Refusal& r : cases) {
     FirmwareConfig c;

@@ -32,6 +32,7 @@
 #include "gimbal/drivers/encoder/encoder_driver.hpp"
 #include "gimbal/firmware/app/firmware_config.hpp"
 #include "gimbal/firmware/app/param_service.hpp"
+#include "gimbal/firmware/app/stall_error.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
@@ -283,6 +284,7 @@ class Firmware {
   double held_r_rad_s_ = 0.0;
   std::uint64_t last_inner_index_ = 0;
   bool have_inner_index_ = false;
+  StallErrorModel stall_{};  ///< the attitude error of a skipped deadline, for the estimator
 
   std::uint32_t estimator_step_ = 0;
   double last_nis_ = 0.0;

@@ -59,14 +59,17 @@ struct FirmwareConfig {
   /// covariance grows and the first INS sample after the silence passes the gate.
   double ins_outage_roll_rate_psd_rad2_s = 1e-3;
   /// When the scheduler skipped deadlines (an overrun), the inner loop held the last rates over
-  /// the missed time tau while the gimbal went on moving (the amplifiers hold their torque, so
-  /// it can accelerate at up to its torque limit over its inertia: 20 N m / 0.4 kg m^2 = 50
-  /// rad/s^2 for the paper's sight). The attitude error that leaves, accel * tau^2 (at most
-  /// missed_tick_max_error_rad per stall, which the next INS fusions correct), is given to the
-  /// estimator as variance on all three axes, so that a stall does not make the next fusions
-  /// fail the gate; the usual one-tick overruns add next to nothing (0.003 deg at 1 kHz).
+  /// the missed time tau while the gimbal went on moving. The attitude error that leaves is
+  /// given to the estimator as variance on all three axes (StallErrorModel, stall_error.hpp):
+  /// (a tau^2)^2 with a the sight line's RMS acceleration seen over the last
+  /// missed_tick_accel_time_constant_s or the rate change across the stall, whichever is larger,
+  /// at most missed_tick_accel_rad_s2 (the gimbal's torque limit over its inertia: 20 N m / 0.4
+  /// kg m^2 = 50 rad/s^2 for the paper's sight), and the error at most missed_tick_max_error_rad
+  /// per stall (the next INS fusions correct it). So a stall does not make the next fusions fail
+  /// the gate, and a stabilized sight's stalls do not throw away what the filter knows.
   double missed_tick_accel_rad_s2 = 50.0;
   double missed_tick_max_error_rad = 0.02;
+  double missed_tick_accel_time_constant_s = 0.5;
   double joint_rate_cutoff_hz = 20.0;         ///< encoder joint-rate low-pass (eq. 30's A' x)
   std::uint32_t can_rx_budget_per_tick = 16;  ///< frames read per inner tick at most
   bool publish_estimator_inputs = true;       ///< GMB_Est* frames at the estimator rate
