@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """What gimbal-rt-latency's PhasePlan assumes of cyclictest --secaligned=PHASE, checked on the
 real cyclictest under strace: its first absolute deadline on CLOCK_MONOTONIC is a whole second
-plus PHASE plus one interval, and the next one an interval later. Skipped (77) where cyclictest
+plus PHASE plus one interval, and the next one whole intervals later (one, unless the host kept
+cyclictest from waking in time). Skipped (77) where cyclictest
 cannot run as this user or strace cannot trace it."""
 import re
 import subprocess
@@ -32,8 +33,14 @@ expected_ns = (PHASE_US + PERIOD_US) * 1000
 if ns0 != expected_ns:
     failures.append(f"first deadline {s0}.{ns0:09d}: tv_nsec is not phase + interval "
                     f"({expected_ns})")
-if (s1 * 10**9 + ns1) - (s0 * 10**9 + ns0) != PERIOD_US * 1000:
-    failures.append(f"second deadline {s1}.{ns1:09d} is not one interval after the first")
+# The next deadline is on the same grid: a whole number of intervals later. One interval when
+# cyclictest woke in time; when the host kept it from waking (a loaded machine, seen on
+# 2026-12-25: 3 and 7 intervals) cyclictest steps its deadline on by whole intervals, which keeps
+# the phase PhasePlan relies on. How soon it woke is the host's, not cyclictest's, behaviour.
+step_ns = (s1 * 10**9 + ns1) - (s0 * 10**9 + ns0)
+if step_ns <= 0 or step_ns % (PERIOD_US * 1000) != 0:
+    failures.append(f"second deadline {s1}.{ns1:09d} is not a whole number of intervals after "
+                    f"the first")
 for f in failures:
     print("FAIL:", f)
 print("cyclictest_alignment_test:", "FAILED" if failures else "passed",
