@@ -22,6 +22,9 @@
 //               the host node, refilled after every tick (outside the measured window); a few
 //               slots are left so that the INS frames still get in
 //   2 latency   20 ms of INS latency (the estimator replays 5 steps per fusion)
+//   3 params    1 000 GMB_ParamReq per second from the host (one every second tick), cycling
+//               Get, Describe, SetLow, SetHigh with commit of a live gain (50 / 51 Hz): 250
+//               live retunes per second, the loop's worst parameter traffic (issue 16)
 // Times are wall time (std::chrono::steady_clock): host stalls are included. A stall longer
 // than a period is a real overrun of that tick (counted in `overruns`, the grid then skips as
 // on the board); `false_overruns` (an overrun in a tick that took less than a period, i.e. a
@@ -49,6 +52,7 @@
 #include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/firmware/app/firmware.hpp"
+#include "gimbal/firmware/params/param_table.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 #include "gimbal/platform/sim/sim_tick_waiter.hpp"
@@ -90,7 +94,7 @@ constexpr std::uint64_t kTicksPerBlock = 40'000;  // 20 s of scenario, then a sh
 constexpr std::chrono::milliseconds kBlockPause{50};
 constexpr std::size_t kFloodFreeSlots = 8;  // left free in the gimbal's rx queue for the INS
 
-enum class Variant : int { kNominal = 0, kFlood = 1, kLatency = 2 };
+enum class Variant : int { kNominal = 0, kFlood = 1, kLatency = 2, kParams = 3 };
 
 std::uint64_t real_now_ns() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -182,6 +186,23 @@ void report_stats(benchmark::State& state, const std::string& name, const fw::Ti
     over_5us += s.histogram[i];
   }
   state.counters[name + "_over_5us"] = static_cast<double>(over_5us);
+}
+
+/// The k-th request of the params variant (k counts the requests sent).
+can::ParamReq param_traffic(std::uint64_t k, std::uint16_t id) {
+  const double value = (k / 4) % 2 == 0 ? 50.0 : 51.0;
+  const auto set = can::param_set_requests(id, value, true);
+  switch (k % 4) {
+    case 0:
+      return can::param_request(can::ParamOp::kGet, id);
+    case 1:
+      return can::param_request(can::ParamOp::kDescribe, id,
+                                static_cast<std::uint32_t>((k / 4) % 16));
+    case 2:
+      return set[0];
+    default:
+      return set[1];
+  }
 }
 
 /// Keeps the gimbal's receive queue full (all but kFloodFreeSlots) of command frames with bad
@@ -286,6 +307,10 @@ void BM_FirmwareTasks(benchmark::State& state) {
     false_overruns = 0;
     longest_overrun_ns = 0;
     const std::uint64_t world_allocs0 = waiter.world_allocations();
+    const std::uint16_t gain_id = fw::params::find("controller.wn_elevation_hz").value();
+    const fw::ParamServiceCounters p0 = firmware->params().counters();
+    const fw::ParamLinkCounters l0 = firmware->param_link().counters();
+    std::uint64_t requests_sent = 0;
     state.ResumeTiming();
 
     for (std::uint64_t k = 0; k < kTicks; ++k) {
@@ -295,6 +320,12 @@ void BM_FirmwareTasks(benchmark::State& state) {
         // would otherwise stop the process for ~50 ms once a second.
         state.PauseTiming();
         std::this_thread::sleep_for(kBlockPause);
+        state.ResumeTiming();
+      }
+      if (variant == Variant::kParams && k % 2 == 0) {
+        state.PauseTiming();
+        (void)board->host_can().send(
+            can::to_hal(host_tx.encode_next(param_traffic(requests_sent++, gain_id))));
         state.ResumeTiming();
       }
       if (!tick()) {
@@ -344,6 +375,12 @@ void BM_FirmwareTasks(benchmark::State& state) {
     state.counters["fused"] = static_cast<double>(firmware->estimator().counters().fused - fused0);
     state.counters["replayed_steps"] =
         static_cast<double>(firmware->estimator().counters().replayed_steps - replayed0);
+    state.counters["param_requests"] =
+        static_cast<double>(firmware->param_link().counters().requests - l0.requests);
+    state.counters["param_answered"] =
+        static_cast<double>(firmware->param_link().counters().answered - l0.answered);
+    state.counters["param_applied"] =
+        static_cast<double>(firmware->params().counters().applied - p0.applied);
     state.counters["stabilize_at_end"] = firmware->mode() == fw::Mode::kStabilize ? 1.0 : 0.0;
     const bool overran_falsely = false_overruns != 0;
     const bool left = firmware->mode() != fw::Mode::kStabilize;
@@ -363,7 +400,7 @@ void BM_FirmwareTasks(benchmark::State& state) {
 
 void Args(benchmark::internal::Benchmark* b) {
   b->ArgName("variant");
-  for (int v : {0, 1, 2}) {
+  for (int v : {0, 1, 2, 3}) {
     b->Arg(v);
   }
   b->Iterations(1)->Unit(benchmark::kMillisecond);

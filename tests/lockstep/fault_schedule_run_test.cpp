@@ -256,6 +256,42 @@ TEST(FaultScheduleRun, LongStallsLeaveNoFusionToTheGate) {
   }
 }
 
+// A babbling host that passes every check: GMB_ParamReq frames (zero payload: Info) with their
+// E2E CRC and counter, at 1 000 and 8 000 per second. The firmware answers one per tick: at 1 000
+// every one; at 8 000 (4 a tick) the queue fills and the rest are dropped and counted.
+TEST(FaultScheduleRun, AProtectedFloodOfParamRequestsIsAnsweredOnePerTick) {
+  for (const double rate_hz : {1000.0, 8000.0}) {
+    sim::SimConfig c = sim::default_config();
+    c.scenario.duration_s = 1.0;
+    c.faults.events = {{.time_s = 0.25,
+                        .kind = FaultKind::kCanFlood,
+                        .duration_s = 0.5,
+                        .can_id = drivers::can::ParamReq::kId,
+                        .rate_hz = rate_hz,
+                        .e2e = 1}};
+    fw::ParamLinkCounters seen{};
+    std::uint64_t overruns = 0;
+    auto hook = [&](double, const fw::Firmware& f, SimBoard&) {
+      seen = f.param_link().counters();
+      overruns = f.scheduler().counters().overruns;
+    };
+    auto out = run_closed_loop_through_firmware(c, {}, {}, hook);
+    ASSERT_TRUE(out.has_value()) << out.error();
+    const auto sent = static_cast<std::uint64_t>(rate_hz * 0.5);
+    EXPECT_EQ(seen.requests, sent) << rate_hz;
+    EXPECT_EQ(seen.refused_frames, 0U) << rate_hz;
+    EXPECT_EQ(seen.answered + seen.dropped, sent) << rate_hz;
+    if (rate_hz <= 2000.0) {
+      EXPECT_EQ(seen.dropped, 0U);
+    } else {
+      EXPECT_GE(seen.dropped, sent / 2) << "at most one answered per 2-kHz tick";
+      EXPECT_LE(seen.answered, 1000U + fw::ParamLink::kQueueDepth);
+    }
+    EXPECT_EQ(overruns, 0U) << rate_hz;
+    EXPECT_EQ(out->final_mode, fw::Mode::kStabilize) << rate_hz;
+  }
+}
+
 TEST(FaultScheduleRun, AHundredInsDropsRunWhereTheyStoppedTheRunBefore) {
   FirmwareFaultPlan plan;
   for (int i = 0; i < 100; ++i) {

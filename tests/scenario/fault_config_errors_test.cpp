@@ -67,6 +67,9 @@ TEST(FaultConfig, WrongTypesAndIntegersOutOfRangeAreRefused) {
   EXPECT_NE(error_of(event("time_s = 1\nkind = \"can_drop\"\nid = 0x800\n"))
                 .find("faults.event[0].id (line 4): must be in [0, 2047] (got 2048)"),
             std::string::npos);
+  EXPECT_NE(error_of(event("time_s = 1\nkind = \"can_flood\"\nduration_s = 1\ne2e = 2\n"))
+                .find("faults.event[0].e2e (line 5): must be in [0, 1] (got 2)"),
+            std::string::npos);
   EXPECT_NE(error_of("faults = 3\n").find("faults (line 1): expected a table"), std::string::npos);
   EXPECT_NE(error_of("[faults]\nevent = 3\n").find("expected an array of tables"),
             std::string::npos);

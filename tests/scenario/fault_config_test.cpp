@@ -114,6 +114,7 @@ kind = "can_flood"
 id = 0x0
 rate_hz = 8000
 duration_s = 0.25
+e2e = 1
 [[faults.event]]
 time_s = 2.3
 kind = "can_bus_off"

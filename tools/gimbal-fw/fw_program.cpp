@@ -120,6 +120,10 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
       {"refused", pc.refused_unknown_id + pc.refused_wrong_type + pc.refused_out_of_range +
                       pc.refused_unsafe_mode + pc.refused_by_rules},
       {"dropped_at_apply", pc.dropped_at_apply}};
+  const fw::ParamLinkCounters& lc = f.param_link().counters();
+  j["param_requests"] = {{"requests", lc.requests}, {"refused_frames", lc.refused_frames},
+                         {"dropped", lc.dropped},   {"bad_requests", lc.bad_requests},
+                         {"answered", lc.answered}, {"saves", lc.saves}};
   return j;
 }
 
@@ -166,6 +170,13 @@ void print_report(const nlohmann::json& j) {
       pj["store_key"].get<std::string>().c_str(), pj["store_keys_loaded"].get<unsigned long long>(),
       pj["sets_accepted"].get<unsigned long long>(), pj["applied"].get<unsigned long long>(),
       pj["refused"].get<unsigned long long>());
+  const auto& rj = j["param_requests"];
+  std::printf(
+      "  GMB_ParamReq: %llu requests, %llu answered; refused frames %llu, dropped %llu, "
+      "bad requests %llu\n",
+      rj["requests"].get<unsigned long long>(), rj["answered"].get<unsigned long long>(),
+      rj["refused_frames"].get<unsigned long long>(), rj["dropped"].get<unsigned long long>(),
+      rj["bad_requests"].get<unsigned long long>());
   const auto& cj = j["can"];
   std::printf(
       "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "

@@ -64,8 +64,9 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   receiver_ = can::GimbalReceiver(config_.can_rx);
   // Hardware filters: the INS frames (0x100-0x103) and the commands (0x120-0x122; 0x123,
   // which the mask also lets through, is no message and is counted as unknown).
-  const std::array<hal::CanFilter, 2> filters = {hal::CanFilter{0x100, 0x7FC, false},
-                                                 hal::CanFilter{0x120, 0x7FC, false}};
+  const std::array<hal::CanFilter, 3> filters = {hal::CanFilter{0x100, 0x7FC, false},
+                                                 hal::CanFilter{0x120, 0x7FC, false},
+                                                 hal::CanFilter{can::ParamReq::kId, 0x7FF, false}};
   if (!dev_.can.set_filters(filters)) {
     return std::unexpected(StartError::kCanFilters);
   }
@@ -258,6 +259,7 @@ void Firmware::inner_task(const TickInfo& tick) {
   const std::uint64_t now_ns = dev_.clock.now_ns();
   read_can();
   handle_commands(now_ns);
+  answer_param_request();
   apply_params();
   read_dtg(tick);
   read_encoders(now_ns);
@@ -297,7 +299,13 @@ void Firmware::sync_counters() {
 }
 
 void Firmware::read_can() {
-  const std::size_t n = can::drain(dev_.can, receiver_, config_.can_rx_budget_per_tick);
+  const std::size_t n =
+      can::drain(dev_.can, receiver_, config_.can_rx_budget_per_tick,
+                 [this](std::uint32_t id, can::RxVerdict v) {
+                   if (id == can::ParamReq::kId) {
+                     param_link_.on_frame(v, receiver_.latest<can::ParamReq>().value);
+                   }
+                 });
   counters_.can_frames_read += n;
   if (n == config_.can_rx_budget_per_tick) {
     ++counters_.can_budget_exhausted;
@@ -667,6 +675,19 @@ void Firmware::health_task(const TickInfo& tick) {
       receiver_.reset_sequence();
     }
     ++counters_.can_recoveries;
+  }
+  if (param_link_.save_requested()) {
+    // The slowest task runs the store's write (docs/firmware/parameters.md, "On CAN").
+    telemetry_.publish_param_response(dev_.can,
+                                      param_link_.save_response(save_params().has_value()));
+  }
+}
+
+void Firmware::answer_param_request() {
+  std::array<can::ParamRsp, ParamLink::kMaxFramesPerAnswer> out{};
+  const std::size_t n = param_link_.answer(params_, mode(), out);
+  for (std::size_t i = 0; i < n; ++i) {
+    telemetry_.publish_param_response(dev_.can, out[i]);
   }
 }
 

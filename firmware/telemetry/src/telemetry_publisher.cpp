@@ -73,6 +73,10 @@ void TelemetryPublisher::publish_tune_sample(hal::CanBus& bus, bool azimuth,
   }
 }
 
+void TelemetryPublisher::publish_param_response(hal::CanBus& bus, const can::ParamRsp& r) {
+  send(bus, r);
+}
+
 void TelemetryPublisher::publish(hal::CanBus& bus, const TelemetrySnapshot& s) {
   const est::AttitudeBiasEkf& ekf = *s.ekf;
   const est::Vec3 euler = est::euler_from_C_n_b(ekf.C_n_m());

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -21,8 +22,31 @@ namespace can = gimbal::drivers::can;
 
 namespace {
 
+/// A multiplexed message (GMB_ParamReq, GMB_ParamRsp) by its DBC names: the common signals,
+/// then the operation's own, read from the encoded payload at the bits the C++ table gives.
+template <class M>
+std::string mux_values_of(const M& m) {
+  can::Payload p{};
+  (void)can::pack(m, p);
+  std::ostringstream os;
+  for (std::size_t i = 0; i < M::kCommonSignals; ++i) {
+    const can::SignalSpec& s = M::kSignals[i];
+    os << (i == 0 ? "" : ";") << s.name << '=' << can::read_bits(p, s.start_bit, s.length);
+  }
+  const std::uint64_t op = can::read_bits(p, M::kSignals[0].start_bit, M::kSignals[0].length);
+  for (const can::MuxSignal& s : M::kMuxSignals) {
+    if (s.op == op) {
+      os << ';' << s.name << '=' << can::read_bits(p, s.start_bit, s.length);
+    }
+  }
+  return os.str();
+}
+
 template <class M>
 std::string values_of(M m) {
+  if constexpr (requires { M::kMuxSignals; }) {
+    return mux_values_of(m);
+  }
   std::ostringstream os;
   os.precision(12);
   bool first = true;
@@ -53,6 +77,15 @@ void write_candump(std::ostream& log, std::uint64_t t_us, const can::RawFrame& f
   log << '\n';
 }
 
+/// A multiplexed message is encoded under each value of its multiplexor.
+template <class M>
+constexpr std::size_t op_count() {
+  if constexpr (requires { M::kMuxSignals; }) {
+    return static_cast<std::size_t>(M::kSignals[0].max) + 1;
+  }
+  return 1;
+}
+
 template <class... M>
 void encode_all(can::MessageList<M...>, std::ostream& log) {
   std::uint64_t t_us = 1'000'000;
@@ -60,8 +93,12 @@ void encode_all(can::MessageList<M...>, std::ostream& log) {
   const double fracs[] = {0.0, 0.013, 0.25, 0.5, 0.618, 0.9, 0.999, 1.0};
   (
       [&] {
-        for (double frac : fracs) {
-          const M m = can::test::make_at<M>(frac);
+        for (std::size_t i = 0; i < std::size(fracs) * op_count<M>(); ++i) {
+          const double frac = fracs[i % std::size(fracs)];
+          M m = can::test::make_at<M>(frac);
+          if constexpr (requires { M::kMuxSignals; }) {
+            m.op = static_cast<std::uint32_t>(i / std::size(fracs));  // every operation
+          }
           const can::RawFrame f = can::encode(m, counter);
           counter = static_cast<std::uint8_t>((counter + 1U) % can::kCounterModulo);
           write_candump(log, t_us, f);

@@ -68,8 +68,15 @@ def parse_values(text):
     return out
 
 
-def payload_signals(frame):
-    return [s for s in frame.signals if s.name not in E2E]
+def payload_signals(frame, mux=None):
+    """The frame's signals but the E2E ones; of a multiplexed frame, those of mux (the
+    multiplexor and the common ones with them)."""
+    return [s for s in frame.signals if s.name not in E2E
+            and (mux is None or s.is_multiplexer or s.mux_val is None or s.mux_val == mux)]
+
+
+def multiplexor(frame):
+    return next((s for s in frame.signals if s.is_multiplexer), None)
 
 
 def cxx_to_canmatrix(db, vectors, tmp):
@@ -80,6 +87,7 @@ def cxx_to_canmatrix(db, vectors, tmp):
     if len(messages) != len(lines):
         fail("encode: %d frames in the log, %d value lines" % (len(messages), len(lines)))
     seen = set()
+    muxes_seen = {}
     checked = 0
     for msg, line in zip(messages, lines):
         id_hex, name, values = line.split(" ", 2)
@@ -99,11 +107,15 @@ def cxx_to_canmatrix(db, vectors, tmp):
                 name, int(decoded["Crc"].raw_value), crc8_p11(msg.arbitration_id, msg.data)))
         if not 0 <= int(decoded["Counter"].raw_value) <= 14:
             fail("encode: %s counter %s" % (name, decoded["Counter"].raw_value))
-        dbc_names = {s.name for s in payload_signals(frame)}
+        mux_sig = multiplexor(frame)
+        mux = int(decoded[mux_sig.name].raw_value) if mux_sig is not None else None
+        if mux is not None:
+            muxes_seen.setdefault(frame.name, set()).add(mux)
+        dbc_names = {s.name for s in payload_signals(frame, mux)}
         if dbc_names != set(expected):
             fail("encode: %s signals differ: DBC only %s, C++ only %s" % (
                 name, sorted(dbc_names - set(expected)), sorted(set(expected) - dbc_names)))
-        for sig in payload_signals(frame):
+        for sig in payload_signals(frame, mux):
             if sig.name not in expected:
                 continue
             got = float(decoded[sig.name].phys_value)
@@ -115,6 +127,12 @@ def cxx_to_canmatrix(db, vectors, tmp):
     missing = {f.name for f in db.frames} - seen
     if missing:
         fail("encode: DBC messages the C++ codec did not encode: %s" % sorted(missing))
+    for frame in db.frames:
+        if frame.is_multiplexed:
+            want = {s.mux_val for s in frame.signals if s.mux_val is not None}
+            if not want <= muxes_seen.get(frame.name, set()):
+                fail("encode: %s operations with signals the C++ codec did not encode: %s" % (
+                    frame.name, sorted(want - muxes_seen.get(frame.name, set()))))
     print("C++ -> canmatrix: %d frames, %d signal values compared" % (len(messages), checked))
 
 
@@ -133,8 +151,15 @@ def canmatrix_to_cxx(db, vectors, tmp):
     t = 1.0
     counter = 0
     for frame in db.frames:
+        mux_sig = multiplexor(frame)
         for k in range(24):
-            phys = {s.name: random_phys(s, rng) for s in payload_signals(frame)}
+            mux = None
+            if mux_sig is not None:  # every operation in turn, then random ones
+                ops = sorted({s.mux_val for s in frame.signals if s.mux_val is not None})
+                mux = ops[k] if k < len(ops) else int(random_phys(mux_sig, rng))
+            phys = {s.name: random_phys(s, rng) for s in payload_signals(frame, mux)}
+            if mux_sig is not None:
+                phys[mux_sig.name] = decimal.Decimal(mux)
             raw = {name: frame.signal_by_name(name).phys2raw(v) for name, v in phys.items()}
             raw["Crc"] = 0
             raw["Counter"] = counter
@@ -146,7 +171,7 @@ def canmatrix_to_cxx(db, vectors, tmp):
                 data[1 + rng.randrange(7)] ^= 1 << rng.randrange(8)
                 crc_ok = False
             if k == 23:  # a raw value outside a ranged signal, with a valid CRC
-                ranged = [s for s in payload_signals(frame)
+                ranged = [s for s in payload_signals(frame, mux)
                           if float(s.max) < (2 ** (s.size - (1 if s.is_signed else 0)) - 1) * float(s.factor) - 1e-9]
                 if not ranged:
                     continue

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <vector>
 
 #include "gimbal/drivers/can/can_port.hpp"
 #include "gimbal/drivers/can/codec.hpp"
@@ -22,6 +23,8 @@ struct FirmwareOnBoard {
   std::unique_ptr<Firmware> firmware;
   drivers::can::HostTransmitter host_tx;
   drivers::can::HostReceiver host_rx;
+  /// Every GMB_ParamRsp the host received, in order (a Get answers with two in one tick).
+  std::vector<drivers::can::ParamRsp> param_responses;
 
   explicit FirmwareOnBoard(sim::SimConfig config = sim::default_config(),
                            void (*edit)(FirmwareConfig&) = nullptr, hal::NvSlots* store = nullptr) {
@@ -51,7 +54,12 @@ struct FirmwareOnBoard {
     if (!board->started() && board->torque().enabled()) {
       board->start_scenario(board->clock().time_ns());
     }
-    (void)drivers::can::drain(board->host_can(), host_rx, 4096);
+    (void)drivers::can::drain(
+        board->host_can(), host_rx, 4096, [this](std::uint32_t id, drivers::can::RxVerdict v) {
+          if (id == drivers::can::ParamRsp::kId && drivers::can::is_accepted(v)) {
+            param_responses.push_back(host_rx.latest<drivers::can::ParamRsp>().value);
+          }
+        });
   }
   void run_ticks(std::uint64_t n) {
     for (std::uint64_t i = 0; i < n; ++i) {

@@ -1,5 +1,7 @@
 #include "gimbal/sim/can/sim_can_bus.hpp"
 
+#include "gimbal/drivers/can/crc8.hpp"
+
 namespace gimbal::sim::can {
 
 // ---- SimCanWire ----
@@ -141,6 +143,11 @@ bool SimCanWire::next_due(std::uint64_t now, InFlight& out) {
                                  .dlc = fs.flood.dlc,
                                  .data = fs.flood.data},
                    fs.next_ns, nullptr};
+    if (fs.flood.e2e) {
+      drivers::can::e2e_p11_protect(static_cast<std::uint16_t>(fs.flood.id), fs.counter,
+                                    out.frame.data);
+      fs.counter = static_cast<std::uint8_t>((fs.counter + 1U) % drivers::can::kCounterModulo);
+    }
     fs.next_ns += fs.flood.period_ns;
     ++counters_.flood_frames;
     return true;

@@ -217,7 +217,8 @@ std::expected<void, std::string> FaultInjector::start(std::size_t i) {
       const sim::can::Flood flood{.id = e.can_id,
                                   .period_ns = std::max<std::uint64_t>(1, ns_of(1.0 / e.rate_hz)),
                                   .start_ns = clock_ns_of(e.time_s),
-                                  .until_ns = clock_ns_of(e.time_s + e.duration_s)};
+                                  .until_ns = clock_ns_of(e.time_s + e.duration_s),
+                                  .e2e = e.e2e != 0};
       if (!board_->wire().start_flood(flood)) {
         return std::unexpected(refused(i, "the CAN wire refused the flood"));
       }

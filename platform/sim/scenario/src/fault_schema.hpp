@@ -30,6 +30,7 @@ enum FaultKey : std::uint32_t {
   kKeyRate = 1U << 12U,
   kKeyAge = 1U << 13U,
   kKeyStall = 1U << 14U,
+  kKeyE2e = 1U << 15U,
 };
 
 struct FaultKindSpec {
@@ -70,8 +71,8 @@ inline constexpr std::array<FaultKindSpec, kFaultKindCount> kFaultKinds = {{
     {FaultKind::kCanCorrupt, "can_corrupt", FaultTarget::kCan, false,
      kCanMatch | kKeyByte | kKeyXor, kKeyId},
     {FaultKind::kCanDuplicate, "can_duplicate", FaultTarget::kCan, false, kCanMatch, kKeyId},
-    {FaultKind::kCanFlood, "can_flood", FaultTarget::kCan, true, kKeyId | kKeyRate | kKeyDuration,
-     kKeyRate | kKeyDuration},
+    {FaultKind::kCanFlood, "can_flood", FaultTarget::kCan, true,
+     kKeyId | kKeyRate | kKeyDuration | kKeyE2e, kKeyRate | kKeyDuration},
     {FaultKind::kCanBusOff, "can_bus_off", FaultTarget::kCan, false, kKeyDuration, 0},
     {FaultKind::kInsSilence, "ins_silence", FaultTarget::kIns, true, kKeyDuration, kKeyDuration},
     {FaultKind::kInsStale, "ins_stale", FaultTarget::kIns, true, kKeyDuration | kKeyAge,
@@ -119,7 +120,7 @@ struct FaultIntegerKey {
   void (*set)(FaultEvent&, std::int64_t);
 };
 
-inline constexpr std::array<FaultIntegerKey, 6> kFaultIntegers = {{
+inline constexpr std::array<FaultIntegerKey, 7> kFaultIntegers = {{
     {kKeyCount, "count", 1, 1'000'000, [](const FaultEvent& e) -> std::int64_t { return e.count; },
      [](FaultEvent& e, std::int64_t v) { e.count = static_cast<std::uint32_t>(v); }},
     {kKeyPulses, "pulses", 1, 10'000, [](const FaultEvent& e) -> std::int64_t { return e.pulses; },
@@ -133,6 +134,8 @@ inline constexpr std::array<FaultIntegerKey, 6> kFaultIntegers = {{
      [](FaultEvent& e, std::int64_t v) { e.byte_index = static_cast<std::uint8_t>(v); }},
     {kKeyXor, "xor", 1, 0xFF, [](const FaultEvent& e) -> std::int64_t { return e.xor_mask; },
      [](FaultEvent& e, std::int64_t v) { e.xor_mask = static_cast<std::uint8_t>(v); }},
+    {kKeyE2e, "e2e", 0, 1, [](const FaultEvent& e) -> std::int64_t { return e.e2e; },
+     [](FaultEvent& e, std::int64_t v) { e.e2e = static_cast<std::uint8_t>(v); }},
 }};
 
 inline constexpr std::array<std::string_view, 3> kJointNames = {"base", "azimuth", "elevation"};

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "gimbal/drivers/can/codec.hpp"
+#include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/hal/can_bus.hpp"
 
@@ -24,8 +25,10 @@ namespace gimbal::drivers::can {
   return out;
 }
 
-template <class Rx>
-std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames) {
+/// on_frame(id, verdict) after each frame, for a message that is not only "the latest value"
+/// (the parameter requests, which are queued).
+template <class Rx, class OnFrame>
+std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames, OnFrame&& on_frame) {
   std::size_t n = 0;
   while (n < max_frames) {
     auto frame = bus.receive();
@@ -33,10 +36,16 @@ std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames) {
       break;
     }
     ++n;
-    (void)rx.receive(frame->id, frame->extended, frame->data.data(), frame->dlc,
-                     frame->rx_time_ns / est::units::kNsPerUs);
+    const RxVerdict v = rx.receive(frame->id, frame->extended, frame->data.data(), frame->dlc,
+                                   frame->rx_time_ns / est::units::kNsPerUs);
+    on_frame(frame->extended ? 0U : frame->id, v);
   }
   return n;
+}
+
+template <class Rx>
+std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames) {
+  return drain(bus, rx, max_frames, [](std::uint32_t, RxVerdict) {});
 }
 
 }  // namespace gimbal::drivers::can

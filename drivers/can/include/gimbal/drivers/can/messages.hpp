@@ -13,6 +13,7 @@
 #include "gimbal/drivers/can/command_messages.hpp"
 #include "gimbal/drivers/can/estimator_messages.hpp"
 #include "gimbal/drivers/can/ins_messages.hpp"
+#include "gimbal/drivers/can/param_messages.hpp"
 #include "gimbal/drivers/can/telemetry_messages.hpp"
 #include "gimbal/drivers/can/tune_messages.hpp"
 
@@ -24,14 +25,15 @@ struct MessageList {
 };
 
 /// What the gimbal receives, what the host (and a recorder) receives, and everything.
-using GimbalRxMessages =
-    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune>;
+using GimbalRxMessages = MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode,
+                                     CmdCage, CmdTune, ParamReq>;
 using HostRxMessages = MessageList<EstDtg, EstEncoders, EstTime, EstIns, TuneSampleAz, TuneSampleEl,
-                                   TlmAttitude, TlmBias, TlmBiasStd, TlmJoints, TlmJointRates,
-                                   TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
-using AllMessages = MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage,
-                                CmdTune, EstDtg, EstEncoders, EstTime, EstIns, TuneSampleAz,
-                                TuneSampleEl, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
-                                TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
+                                   ParamRsp, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints,
+                                   TlmJointRates, TlmStatus, TlmFaults, TlmTiming, TlmTimingMean>;
+using AllMessages =
+    MessageList<InsAttitude1, InsAttitude2, InsRates1, InsRates2, CmdMode, CmdCage, CmdTune,
+                ParamReq, EstDtg, EstEncoders, EstTime, EstIns, TuneSampleAz, TuneSampleEl,
+                ParamRsp, TlmAttitude, TlmBias, TlmBiasStd, TlmJoints, TlmJointRates, TlmStatus,
+                TlmFaults, TlmTiming, TlmTimingMean>;
 
 }  // namespace gimbal::drivers::can

@@ -31,6 +31,7 @@
 #include "gimbal/drivers/dtg/dtg_driver.hpp"
 #include "gimbal/drivers/encoder/encoder_driver.hpp"
 #include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/app/param_link.hpp"
 #include "gimbal/firmware/app/param_service.hpp"
 #include "gimbal/firmware/app/stall_error.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
@@ -188,6 +189,7 @@ class Firmware {
   /// The parameter service (param_service.hpp): sets are checked in the current mode and
   /// applied at the start of the next inner tick.
   [[nodiscard]] const ParamService& params() const { return params_; }
+  [[nodiscard]] const ParamLink& param_link() const { return param_link_; }
   [[nodiscard]] gimbal::Result<void, params::ParamError> set_param(std::uint16_t id, double value,
                                                                    bool commit) {
     return params_.set(id, value, mode(), commit);
@@ -229,6 +231,8 @@ class Firmware {
   void read_can();
   /// A committed parameter change into the parts that use it (a task boundary).
   void apply_params();
+  /// One GMB_ParamReq of the queue answered (ParamLink), before apply_params().
+  void answer_param_request();
   /// The saved set over config (start()); sets store_status_.
   void load_saved_params(FirmwareConfig& config, std::uint64_t min_period_ns);
   void handle_commands(std::uint64_t now_ns);
@@ -266,6 +270,7 @@ class Firmware {
   HealthMonitor health_;
   Scheduler scheduler_;
   ParamService params_;
+  ParamLink param_link_;
   std::array<std::uint8_t, kStoreSlotBytes> store_scratch_{};  ///< the store's scratch
   std::array<std::uint8_t, kStoreSlotBytes> store_payload_{};
   StoreStatus store_status_ = StoreStatus::kNoStore;

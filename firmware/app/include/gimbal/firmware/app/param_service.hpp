@@ -68,6 +68,8 @@ class ParamService {
   /// Stages value for id; with commit, everything staged is applied at the next boundary.
   [[nodiscard]] gimbal::Result<void, params::ParamError> set(std::uint16_t id, double value,
                                                              drivers::can::Mode mode, bool commit);
+  /// What is staged is applied at the next boundary (a group set without commit, then this).
+  void commit() { committed_ = true; }
   /// Stages every default (a commit).
   [[nodiscard]] gimbal::Result<void, params::ParamError> revert(drivers::can::Mode mode);
 

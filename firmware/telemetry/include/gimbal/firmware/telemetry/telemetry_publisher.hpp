@@ -74,6 +74,8 @@ class TelemetryPublisher {
   /// tick_index: the inner tick's index on the scheduler's grid (skipped ticks count).
   void publish_tune_sample(hal::CanBus& bus, bool azimuth, const drivers::can::TuneSample& s,
                            std::uint64_t tick_index);
+  /// A parameter service response (GMB_ParamRsp), with its own rolling counter.
+  void publish_param_response(hal::CanBus& bus, const drivers::can::ParamRsp& r);
   [[nodiscard]] const TelemetryCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = TelemetryCounters{}; }
 

@@ -79,6 +79,7 @@ struct FaultEvent {
   std::uint8_t byte_index = 2;
   std::uint8_t xor_mask = 0x01;
   double rate_hz = 5000.0;  ///< flood frames per second
+  std::uint8_t e2e = 0;     ///< flood: 1 = each frame E2E-protected with a rolling counter
   double age_s = 0.02;      ///< INS time-tag lag
   double stall_s = 0.001;   ///< CPU stall per tick
   bool operator==(const FaultEvent&) const = default;

@@ -67,6 +67,9 @@ struct Flood {
   std::uint64_t until_ns = 0;           ///< no frame at or after this clock time
   std::uint8_t dlc = 8;
   std::array<std::uint8_t, 8> data{};
+  /// Each frame E2E-protected (profile 11, Data ID = id) with a rolling counter: a babbling
+  /// node that passes the receiver's checks (data's bytes 2..7 are the payload).
+  bool e2e = false;
 };
 
 class SimCanNode;
@@ -125,6 +128,7 @@ class SimCanWire {
   struct FloodState {
     Flood flood;
     std::uint64_t next_ns = 0;
+    std::uint8_t counter = 0;  ///< the next E2E counter (e2e floods)
   };
   std::array<FloodState, kMaxFloods> floods_{};
   std::size_t flood_count_ = 0;
