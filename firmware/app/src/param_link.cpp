@@ -154,6 +154,7 @@ std::size_t ParamLink::answer(ParamService& service, can::Mode mode,
     case can::ParamOp::kSave:
       ++counters_.saves;
       save_requested_ = true;
+      dropped_since_answer_ = dropped_since_answer_ || out[0].dropped;  // said by its answer
       --counters_.answered;  // answered by save_response()
       return 0;
     case can::ParamOp::kRefused:

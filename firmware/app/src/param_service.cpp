@@ -71,6 +71,13 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
     count_refusal(info.error());
     return std::unexpected(info.error());
   }
+  // A set that changes nothing is safe in any mode (a whole dump loaded back in STABILIZE).
+  const auto current = params::get(param_sections(staged_), id);
+  if (current && *current == value) {
+    committed_ = committed_ || commit;
+    ++counters_.sets_accepted;
+    return {};
+  }
   if (!param_change_allowed(info->live, mode)) {
     count_refusal(ParamError::kUnsafeMode);
     return std::unexpected(ParamError::kUnsafeMode);

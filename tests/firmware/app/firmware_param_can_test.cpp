@@ -164,6 +164,7 @@ TEST(FirmwareParamCan, EachRefusalIsAnsweredWithItsReasonAndCounted) {
             status(ParamError::kOutOfRange));
   EXPECT_EQ(set_over_can(f, param_id("plant.m_m_kg"), 15.0, true).status,
             status(ParamError::kUnsafeMode));
+
   // A SetHigh without its SetLow.
   const auto reqs = can::param_set_requests(param_id("controller.xi"), 0.9, true);
   EXPECT_EQ(ask_one(f, reqs[1]).status, status(ParamError::kBadRequest));
@@ -178,6 +179,23 @@ TEST(FirmwareParamCan, EachRefusalIsAnsweredWithItsReasonAndCounted) {
   EXPECT_EQ(f.firmware->param_link().counters().bad_requests, 2U);
   EXPECT_EQ(f.firmware->params().counters().applied, 0U);
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+}
+
+TEST(FirmwareParamCan, InCageAKeyThatIsNotLiveIsSetAndAWrongTypeRefused) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  can::CmdMode cage;
+  cage.mode_req = static_cast<std::uint32_t>(Mode::kCage);
+  for (int i = 0; i < 4 && f.firmware->mode() != Mode::kCage; ++i) {
+    f.send_from_host(cage);
+    f.run_ticks(kCanTicksPerS / 20);
+  }
+  ASSERT_EQ(f.firmware->mode(), Mode::kCage);
+  EXPECT_EQ(set_over_can(f, param_id("controller.notch_azimuth.count"), 1.5, true).status,
+            static_cast<std::uint32_t>(ParamError::kWrongType));
+  EXPECT_EQ(f.firmware->params().counters().refused_wrong_type, 1U);
+  EXPECT_EQ(set_over_can(f, param_id("plant.m_m_kg"), 15.0, true).status, 0U);
+  EXPECT_EQ(f.firmware->config().model.m_m_kg, 15.0);
 }
 
 TEST(FirmwareParamCan, AFrameWithABadCrcIsAnsweredRefusedAndNeverActedOn) {

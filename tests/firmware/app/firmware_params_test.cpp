@@ -61,6 +61,11 @@ TEST(FirmwareParams, AKeyThatIsNotLiveWaitsForCageOrSafe) {
   EXPECT_EQ(refused.error(), ParamError::kUnsafeMode);
   EXPECT_EQ(f.firmware->params().counters().refused_unsafe_mode, 1U);
   EXPECT_EQ(f.firmware->params().get(mass).value(), 14.0);
+  // The value it has is no change: accepted in STABILIZE (a whole dump loaded back).
+  EXPECT_TRUE(f.firmware->set_param(mass, 14.0, true));
+  EXPECT_EQ(f.firmware->params().counters().refused_unsafe_mode, 1U);
+  f.tick();
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
 
   param_test_command_mode(f, Mode::kCage);
   ASSERT_EQ(f.firmware->mode(), Mode::kCage);
