@@ -24,9 +24,16 @@ using fw::testing::FirmwareOnBoard;
 class BoardTransport final : public ParamTransport {
  public:
   explicit BoardTransport(FirmwareOnBoard& f) : f_(f) {}
-  bool send(const can::ParamReq& r) override {
-    f_.send_from_host(r);
-    return true;
+  std::optional<std::uint8_t> send(const can::ParamReq& r) override {
+    can::RawFrame raw = f_.host_tx.encode_next(r);
+    if (corrupt_next > 0) {
+      --corrupt_next;
+      raw.data[0] ^= 0x5AU;  // the CRC: the firmware's receiver refuses the frame
+    }
+    if (!f_.board->host_can().send(can::to_hal(raw)).has_value()) {
+      return std::nullopt;
+    }
+    return can::e2e_p11_counter(raw.data);
   }
   std::optional<can::ParamRsp> receive() override {
     for (int i = 0; i < 400; ++i) {
@@ -43,6 +50,7 @@ class BoardTransport final : public ParamTransport {
     return std::nullopt;
   }
   int drop_next = 0;
+  int corrupt_next = 0;
 
  private:
   FirmwareOnBoard& f_;
@@ -112,6 +120,26 @@ TEST(ParamClient, ALostAnswerIsAskedAgain) {
   b.transport.drop_next = 1;  // a SetLow's answer: sent again, and the set completes
   ASSERT_TRUE(b.client.set(id, 0.85, true).has_value());
   EXPECT_EQ(b.f.firmware->config().controller.xi, 0.85);
+}
+
+TEST(ParamClient, ItsOwnRefusedFrameIsSentAgainAndAnothersRefusalPassedOver) {
+  ClientOnBoard b;
+  const auto id = fw::params::find("controller.xi").value();
+  b.transport.corrupt_next = 1;
+  std::uint64_t before = b.client.sent();
+  ASSERT_TRUE(b.client.get(id).has_value());
+  EXPECT_EQ(b.client.sent() - before, 2U);  // refused (its counter echoed), then answered
+  EXPECT_EQ(b.f.firmware->param_link().counters().refused_frames, 1U);
+  // Another sender's bad frame, refused and answered Refused with its counter, just before
+  // ours: passed over, our request is not sent twice.
+  b.f.run_ticks(fw::ParamLink::kRefusedAnswerTicks);
+  can::RawFrame other = b.f.host_tx.encode_next(can::param_request(can::ParamOp::kInfo));
+  other.data[0] ^= 0x5AU;
+  ASSERT_TRUE(b.f.board->host_can().send(can::to_hal(other)).has_value());
+  before = b.client.sent();
+  ASSERT_TRUE(b.client.info().has_value());
+  EXPECT_EQ(b.client.sent() - before, 1U);
+  EXPECT_EQ(b.f.firmware->param_link().counters().refused_frames, 2U);
 }
 
 TEST(ParamClient, ADumpLoadsBackAndALoadIsAppliedTogether) {

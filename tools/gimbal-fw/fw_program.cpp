@@ -121,9 +121,13 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
                       pc.refused_unsafe_mode + pc.refused_by_rules},
       {"dropped_at_apply", pc.dropped_at_apply}};
   const fw::ParamLinkCounters& lc = f.param_link().counters();
-  j["param_requests"] = {{"requests", lc.requests}, {"refused_frames", lc.refused_frames},
-                         {"dropped", lc.dropped},   {"bad_requests", lc.bad_requests},
-                         {"answered", lc.answered}, {"saves", lc.saves}};
+  j["param_requests"] = {{"requests", lc.requests},
+                         {"refused_frames", lc.refused_frames},
+                         {"dropped", lc.dropped},
+                         {"bad_requests", lc.bad_requests},
+                         {"answered", lc.answered},
+                         {"saves", lc.saves},
+                         {"refusals_unanswered", lc.refusals_unanswered}};
   return j;
 }
 
@@ -172,10 +176,11 @@ void print_report(const nlohmann::json& j) {
       pj["refused"].get<unsigned long long>());
   const auto& rj = j["param_requests"];
   std::printf(
-      "  GMB_ParamReq: %llu requests, %llu answered; refused frames %llu, dropped %llu, "
-      "bad requests %llu\n",
+      "  GMB_ParamReq: %llu requests, %llu answered; refused frames %llu (%llu not answered), "
+      "dropped %llu, bad requests %llu\n",
       rj["requests"].get<unsigned long long>(), rj["answered"].get<unsigned long long>(),
-      rj["refused_frames"].get<unsigned long long>(), rj["dropped"].get<unsigned long long>(),
+      rj["refused_frames"].get<unsigned long long>(),
+      rj["refusals_unanswered"].get<unsigned long long>(), rj["dropped"].get<unsigned long long>(),
       rj["bad_requests"].get<unsigned long long>());
   const auto& cj = j["can"];
   std::printf(

@@ -38,7 +38,8 @@ std::expected<can::ParamRsp, ClientError> ParamClient::ask(const can::ParamReq& 
                                                            bool second_half) {
   for (int attempt = 0; attempt < attempts_; ++attempt) {
     ++sent_;
-    if (!transport_.send(r)) {
+    const std::optional<std::uint8_t> counter = transport_.send(r);
+    if (!counter) {
       continue;
     }
     // Answers to earlier requests (a late one after a timeout) are passed over.
@@ -48,7 +49,10 @@ std::expected<can::ParamRsp, ClientError> ParamClient::ask(const can::ParamReq& 
         break;  // timed out: ask again
       }
       if (rsp->op == static_cast<std::uint32_t>(ParamOp::kRefused)) {
-        break;  // the frame was refused (CRC, counter): ask again
+        if (rsp->word == *counter) {
+          break;  // this frame was refused (CRC, counter): ask again
+        }
+        continue;  // another frame's refusal
       }
       if (rsp->op != r.op || (has_id && rsp->id != r.id)) {
         continue;

@@ -5,9 +5,10 @@
 // simulated board in the tests).
 //
 // - A request is sent with the next E2E counter and waits for its answer (the same operation
-//   and id, or Refused) up to the transport's timeout; a Refused answer (the firmware's
-//   receiver refused the frame: the first frame of a new sender can be a counter jump) or no
-//   answer is asked again, at most `attempts` times in all.
+//   and id) up to the transport's timeout. A Refused answer with that counter (the firmware's
+//   receiver refused this frame: the first frame of a new sender can be a counter jump) or no
+//   answer is asked again, at most `attempts` times in all; a Refused answer with another
+//   counter is someone else's and is passed over.
 // - A set is SetLow then SetHigh; a SetHigh refused as BadRequest (its SetLow lost) is sent
 //   again from its SetLow.
 #include <cstdint>
@@ -24,8 +25,9 @@ namespace gimbal::tools::param {
 class ParamTransport {
  public:
   virtual ~ParamTransport() = default;
-  /// Sends the request (the transport adds the E2E counter and CRC); false when the bus refused.
-  [[nodiscard]] virtual bool send(const drivers::can::ParamReq& r) = 0;
+  /// Sends the request (the transport adds the E2E counter and CRC): the counter it used, or
+  /// nothing when the bus refused the frame.
+  [[nodiscard]] virtual std::optional<std::uint8_t> send(const drivers::can::ParamReq& r) = 0;
   /// The next GMB_ParamRsp that passed the receiver's checks, or nothing within the timeout.
   [[nodiscard]] virtual std::optional<drivers::can::ParamRsp> receive() = 0;
 };

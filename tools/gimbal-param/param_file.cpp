@@ -12,7 +12,7 @@ std::string format_value(std::uint8_t type, double value) {
   if (type == 1) {
     return value != 0.0 ? "true" : "false";
   }
-  if (type == 2 && std::isfinite(value)) {
+  if (type == 2 && std::abs(value) < 9.0e18) {  // a long long holds it (else as a real)
     return fmt::format("{}", static_cast<long long>(value));
   }
   if (std::isnan(value)) {

@@ -27,13 +27,20 @@ std::optional<std::string> SocketCanTransport::open() {
   return std::nullopt;
 }
 
-bool SocketCanTransport::send(const can::ParamReq& r) {
-  return bus_.send(can::to_hal(tx_.encode_next(r))).has_value();
+std::optional<std::uint8_t> SocketCanTransport::send(const can::ParamReq& r) {
+  const can::RawFrame f = tx_.encode_next(r);
+  if (!bus_.send(can::to_hal(f)).has_value()) {
+    return std::nullopt;
+  }
+  return can::e2e_p11_counter(f.data);
 }
 
 std::optional<can::ParamRsp> SocketCanTransport::receive() {
   const std::uint64_t until = lx::monotonic_ns() + timeout_ns_;
   while (true) {
+    if (lx::monotonic_ns() >= until) {
+      return std::nullopt;  // also under a stream of frames that fail the checks
+    }
     auto frame = bus_.receive();
     if (frame.has_value()) {
       const can::RxVerdict v = rx_.receive(frame->id, frame->extended, frame->data.data(),
@@ -42,9 +49,6 @@ std::optional<can::ParamRsp> SocketCanTransport::receive() {
         return rx_.latest<can::ParamRsp>().value;
       }
       continue;
-    }
-    if (lx::monotonic_ns() >= until) {
-      return std::nullopt;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }

@@ -17,7 +17,7 @@ class SocketCanTransport final : public ParamTransport {
   SocketCanTransport(const std::string& interface, std::uint64_t timeout_ns);
   /// Opens the socket and sets the filter; the error names the interface.
   [[nodiscard]] std::optional<std::string> open();
-  [[nodiscard]] bool send(const drivers::can::ParamReq& r) override;
+  [[nodiscard]] std::optional<std::uint8_t> send(const drivers::can::ParamReq& r) override;
   [[nodiscard]] std::optional<drivers::can::ParamRsp> receive() override;
 
  private:

@@ -301,9 +301,9 @@ void Firmware::sync_counters() {
 void Firmware::read_can() {
   const std::size_t n =
       can::drain(dev_.can, receiver_, config_.can_rx_budget_per_tick,
-                 [this](std::uint32_t id, can::RxVerdict v) {
-                   if (id == can::ParamReq::kId) {
-                     param_link_.on_frame(v, receiver_.latest<can::ParamReq>().value);
+                 [this](const hal::CanFrame& f, can::RxVerdict v) {
+                   if (f.id == can::ParamReq::kId && !f.extended) {
+                     param_link_.on_frame(v, receiver_.latest<can::ParamReq>().value, f);
                    }
                  });
   counters_.can_frames_read += n;
@@ -677,9 +677,12 @@ void Firmware::health_task(const TickInfo& tick) {
     ++counters_.can_recoveries;
   }
   if (param_link_.save_requested()) {
-    // The slowest task runs the store's write (docs/firmware/parameters.md, "On CAN").
-    telemetry_.publish_param_response(dev_.can,
-                                      param_link_.save_response(save_params().has_value()));
+    // The slowest task runs the store's write (docs/firmware/parameters.md, "On CAN"); one
+    // write answers every Save that waited for it.
+    const bool saved = save_params().has_value();
+    while (param_link_.save_requested()) {
+      telemetry_.publish_param_response(dev_.can, param_link_.save_response(saved));
+    }
   }
 }
 

@@ -1,17 +1,27 @@
 #include "gimbal/firmware/app/param_link.hpp"
 
 #include <bit>
+#include <limits>
 
 namespace gimbal::fw {
 
 namespace can = drivers::can;
 using params::ParamError;
 
+static_assert(params::kMaxParams <= 255, "GMB_ParamRsp's InfoCount and the ids are 8 bits");
+
 namespace {
 
 constexpr std::uint32_t status_of(ParamError e) { return static_cast<std::uint32_t>(e); }
 
-std::uint32_t float_bits(double v) { return std::bit_cast<std::uint32_t>(static_cast<float>(v)); }
+/// A double as float32 bits; beyond float's range it is +-inf (a cast would be undefined).
+std::uint32_t float_bits(double v) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  const float f = v > kMax    ? std::numeric_limits<float>::infinity()
+                  : v < -kMax ? -std::numeric_limits<float>::infinity()
+                              : static_cast<float>(v);
+  return std::bit_cast<std::uint32_t>(f);
+}
 
 }  // namespace
 
@@ -25,13 +35,15 @@ void ParamLink::push(const Entry& e) {
   ++size_;
 }
 
-void ParamLink::on_frame(can::RxVerdict v, const can::ParamReq& req) {
+void ParamLink::on_frame(can::RxVerdict v, const can::ParamReq& req, const hal::CanFrame& frame) {
   if (can::is_accepted(v)) {
     ++counters_.requests;
     push({.req = req, .refused = false});
   } else {
     ++counters_.refused_frames;
-    push({.req = {}, .refused = true});
+    const std::uint32_t counter =
+        frame.dlc >= 2 ? static_cast<std::uint32_t>(frame.data[1] & 0x0FU) : kNoCounter;
+    push({.req = {}, .refused = true, .counter = counter});
   }
 }
 
@@ -106,19 +118,30 @@ std::uint32_t ParamLink::set_high(ParamService& service, can::Mode mode, const c
 
 std::size_t ParamLink::answer(ParamService& service, can::Mode mode,
                               std::span<can::ParamRsp, kMaxFramesPerAnswer> out) {
+  if (ticks_since_refusal_answer_ < kRefusedAnswerTicks) {
+    ++ticks_since_refusal_answer_;
+  }
   if (size_ == 0) {
     return 0;
   }
   const Entry e = queue_[head_];
   head_ = (head_ + 1) % kQueueDepth;
   --size_;
-  ++counters_.answered;
   const can::ParamReq& r = e.req;
   if (e.refused) {
+    if (ticks_since_refusal_answer_ < kRefusedAnswerTicks) {
+      ++counters_.refusals_unanswered;
+      dropped_since_answer_ = true;  // said by the next answer
+      return 0;
+    }
+    ticks_since_refusal_answer_ = 0;
+    ++counters_.answered;
     out[0] = response(can::ParamOp::kRefused, 0);
     out[0].status = status_of(ParamError::kBadRequest);
+    out[0].word = e.counter;
     return 1;
   }
+  ++counters_.answered;
   const auto op = static_cast<can::ParamOp>(r.op);
   out[0] = response(op, r.id);
   switch (op) {
@@ -153,7 +176,7 @@ std::size_t ParamLink::answer(ParamService& service, can::Mode mode,
     }
     case can::ParamOp::kSave:
       ++counters_.saves;
-      save_requested_ = true;
+      ++saves_pending_;
       dropped_since_answer_ = dropped_since_answer_ || out[0].dropped;  // said by its answer
       --counters_.answered;  // answered by save_response()
       return 0;
@@ -166,7 +189,7 @@ std::size_t ParamLink::answer(ParamService& service, can::Mode mode,
 }
 
 can::ParamRsp ParamLink::save_response(bool saved) {
-  save_requested_ = false;
+  saves_pending_ = saves_pending_ > 0 ? saves_pending_ - 1 : 0;
   ++counters_.answered;
   can::ParamRsp r = response(can::ParamOp::kSave, 0);
   r.status = saved ? 0U : status_of(ParamError::kStoreFailed);

@@ -25,6 +25,7 @@ void ParamService::start(const FirmwareConfig& defaults, const FirmwareConfig& r
                          std::uint64_t min_period_ns) {
   defaults_ = defaults;
   staged_ = running;
+  running_ = running;
   min_period_ns_ = min_period_ns;
   committed_ = false;
   params::live_marks(live_);
@@ -71,9 +72,11 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
     count_refusal(info.error());
     return std::unexpected(info.error());
   }
-  // A set that changes nothing is safe in any mode (a whole dump loaded back in STABILIZE).
-  const auto current = params::get(param_sections(staged_), id);
-  if (current && *current == value) {
+  // A set that changes nothing, staged or running, is safe in any mode (a whole dump loaded
+  // back in STABILIZE). A value staged in CAGE and not yet applied is a change.
+  const auto staged = params::get(param_sections(staged_), id);
+  const auto running = params::get(param_sections(running_), id);
+  if (staged && running && *staged == value && *running == value) {
     committed_ = committed_ || commit;
     ++counters_.sets_accepted;
     return {};
@@ -129,9 +132,11 @@ ParamChange ParamService::take(const FirmwareConfig& running, Mode mode) {
   if (!param_change_allowed(only_live, mode)) {
     ++counters_.dropped_at_apply;
     staged_ = running;
+    running_ = running;
     return {};
   }
   ++counters_.applied;
+  running_ = staged_;
   return {.config = &staged_, .only_live = only_live};
 }
 

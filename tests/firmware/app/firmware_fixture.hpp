@@ -55,8 +55,9 @@ struct FirmwareOnBoard {
       board->start_scenario(board->clock().time_ns());
     }
     (void)drivers::can::drain(
-        board->host_can(), host_rx, 4096, [this](std::uint32_t id, drivers::can::RxVerdict v) {
-          if (id == drivers::can::ParamRsp::kId && drivers::can::is_accepted(v)) {
+        board->host_can(), host_rx, 4096,
+        [this](const hal::CanFrame& f, drivers::can::RxVerdict v) {
+          if (f.id == drivers::can::ParamRsp::kId && drivers::can::is_accepted(v)) {
             param_responses.push_back(host_rx.latest<drivers::can::ParamRsp>().value);
           }
         });

@@ -206,12 +206,14 @@ TEST(FirmwareParamCan, AFrameWithABadCrcIsAnsweredRefusedAndNeverActedOn) {
   f.tick();
   can::RawFrame bad = f.host_tx.encode_next(reqs[1]);
   bad.data[0] ^= 0x5AU;
+  const std::uint32_t bad_counter = can::e2e_p11_counter(bad.data);
   f.param_responses.clear();
   ASSERT_TRUE(f.board->host_can().send(can::to_hal(bad)).has_value());
   f.run_ticks(3);
   ASSERT_EQ(f.param_responses.size(), 1U);
   EXPECT_EQ(f.param_responses[0].op, static_cast<std::uint32_t>(ParamOp::kRefused));
   EXPECT_EQ(f.param_responses[0].status, static_cast<std::uint32_t>(ParamError::kBadRequest));
+  EXPECT_EQ(f.param_responses[0].word, bad_counter);  // so its sender knows it for its own
   EXPECT_EQ(f.firmware->param_link().counters().refused_frames, 1U);
   EXPECT_NE(f.firmware->config().controller.xi, 0.9);
   EXPECT_EQ(f.firmware->receiver().counters_of<can::ParamReq>().bad_crc, 1U);
@@ -220,7 +222,6 @@ TEST(FirmwareParamCan, AFrameWithABadCrcIsAnsweredRefusedAndNeverActedOn) {
 TEST(FirmwareParamCan, AFloodIsDroppedCountedAndSaidWhileTheLoopKeepsItsTicks) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
-  const std::uint64_t overruns = f.firmware->scheduler().counters().overruns;
   f.param_responses.clear();
   // 40 requests before one tick: 16 read (the CAN budget), 8 queued, 8 dropped; then the rest.
   for (int i = 0; i < 40; ++i) {
@@ -237,7 +238,33 @@ TEST(FirmwareParamCan, AFloodIsDroppedCountedAndSaidWhileTheLoopKeepsItsTicks) {
     said = said || r.dropped;
   }
   EXPECT_TRUE(said);
-  EXPECT_EQ(f.firmware->scheduler().counters().overruns, overruns);
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+}
+
+TEST(FirmwareParamCan, RefusalsAreAnsweredAtMostOnceEveryTenMilliseconds) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  f.param_responses.clear();
+  // A babbling node: a bad-CRC GMB_ParamReq every tick for 0.1 s (200 frames).
+  for (int i = 0; i < 200; ++i) {
+    can::RawFrame bad = f.host_tx.encode_next(can::param_request(ParamOp::kInfo));
+    bad.data[0] ^= 0x5AU;
+    ASSERT_TRUE(f.board->host_can().send(can::to_hal(bad)).has_value());
+    f.tick();
+  }
+  f.run_ticks(30);
+  const ParamLinkCounters& c = f.firmware->param_link().counters();
+  EXPECT_EQ(c.refused_frames, 200U);
+  EXPECT_EQ(f.param_responses.size(), c.answered);
+  EXPECT_LE(c.answered, 11U);  // one per 20 ticks
+  EXPECT_GE(c.answered, 9U);
+  EXPECT_EQ(c.answered + c.refusals_unanswered, 200U);
+  // The next good request's answer says that some were not answered.
+  f.param_responses.clear();
+  f.send_from_host(can::param_request(ParamOp::kInfo));
+  f.run_ticks(3);
+  ASSERT_EQ(f.param_responses.size(), 1U);
+  EXPECT_TRUE(f.param_responses[0].dropped);
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
 }
 

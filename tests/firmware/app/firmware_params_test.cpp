@@ -66,6 +66,7 @@ TEST(FirmwareParams, AKeyThatIsNotLiveWaitsForCageOrSafe) {
   EXPECT_EQ(f.firmware->params().counters().refused_unsafe_mode, 1U);
   f.tick();
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+  EXPECT_EQ(f.firmware->params().counters().dropped_at_apply, 0U);
 
   param_test_command_mode(f, Mode::kCage);
   ASSERT_EQ(f.firmware->mode(), Mode::kCage);
@@ -74,6 +75,13 @@ TEST(FirmwareParams, AKeyThatIsNotLiveWaitsForCageOrSafe) {
   EXPECT_EQ(f.firmware->config().model.m_m_kg, 15.0);
   f.run_ticks(kParamTicksPerS);
   EXPECT_EQ(f.firmware->mode(), Mode::kCage);
+  // Staged in CAGE, not applied: in STABILIZE the same value is a change, not "no change".
+  ASSERT_TRUE(f.firmware->set_param(mass, 16.0, false));
+  param_test_command_mode(f, Mode::kStabilize);
+  ASSERT_EQ(f.firmware->mode(), Mode::kStabilize);
+  const auto again = f.firmware->set_param(mass, 16.0, true);
+  ASSERT_FALSE(again);
+  EXPECT_EQ(again.error(), ParamError::kUnsafeMode);
 }
 
 TEST(FirmwareParams, AGroupIsAppliedTogetherAtItsCommit) {

@@ -25,7 +25,7 @@ namespace gimbal::drivers::can {
   return out;
 }
 
-/// on_frame(id, verdict) after each frame, for a message that is not only "the latest value"
+/// on_frame(frame, verdict) after each frame, for a message that is not only "the latest value"
 /// (the parameter requests, which are queued).
 template <class Rx, class OnFrame>
 std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames, OnFrame&& on_frame) {
@@ -38,14 +38,14 @@ std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames, OnFrame&& on
     ++n;
     const RxVerdict v = rx.receive(frame->id, frame->extended, frame->data.data(), frame->dlc,
                                    frame->rx_time_ns / est::units::kNsPerUs);
-    on_frame(frame->extended ? 0U : frame->id, v);
+    on_frame(*frame, v);
   }
   return n;
 }
 
 template <class Rx>
 std::size_t drain(hal::CanBus& bus, Rx& rx, std::size_t max_frames) {
-  return drain(bus, rx, max_frames, [](std::uint32_t, RxVerdict) {});
+  return drain(bus, rx, max_frames, [](const hal::CanFrame&, RxVerdict) {});
 }
 
 }  // namespace gimbal::drivers::can

@@ -89,11 +89,12 @@ struct ParamRsp {
       spec::integer("RspId", 24, 8, 255.0), spec::integer("RspWord", 32, 32, 4294967295.0)};
   static constexpr std::size_t kCommonSignals = 3;
   static constexpr std::array kMuxSignals{
-      MuxSignal{"InfoCount", 0, 24, 8}, MuxSignal{"InfoHash", 0, 32, 32},
-      MuxSignal{"DescPart", 1, 20, 4},  MuxSignal{"DescId", 1, 24, 8},
-      MuxSignal{"DescWord", 1, 32, 32}, MuxSignal{"GetHalf", 2, 20, 1},
-      MuxSignal{"GetId", 2, 24, 8},     MuxSignal{"GetWord", 2, 32, 32},
-      MuxSignal{"SetLoId", 3, 24, 8},   MuxSignal{"SetHiId", 4, 24, 8}};
+      MuxSignal{"InfoCount", 0, 24, 8},       MuxSignal{"InfoHash", 0, 32, 32},
+      MuxSignal{"DescPart", 1, 20, 4},        MuxSignal{"DescId", 1, 24, 8},
+      MuxSignal{"DescWord", 1, 32, 32},       MuxSignal{"GetHalf", 2, 20, 1},
+      MuxSignal{"GetId", 2, 24, 8},           MuxSignal{"GetWord", 2, 32, 32},
+      MuxSignal{"SetLoId", 3, 24, 8},         MuxSignal{"SetHiId", 4, 24, 8},
+      MuxSignal{"RefusedCounter", 15, 32, 32}};
   std::uint32_t op = 0;      ///< ParamOp: the request's (kRefused for a refused frame)
   std::uint32_t status = 0;  ///< 0 done, else params::ParamError
   bool dropped = false;      ///< requests were dropped (a flood) since the last response

@@ -7,12 +7,12 @@
 // - A set is checked by the config file's rules: the key's type and range (the schema's), then
 //   the whole config it makes (the cross-key rules, gimbal_rules.hpp, and fw::validate()).
 // - A key the schema marks live may change in any mode; any other only in CAGE or SAFE (and
-//   the mode is checked again when the change is applied). A set to the value it has is no
-//   change, accepted in any mode (a whole dump loaded back).
+//   the mode is checked again when the change is applied). A set to the value it has, staged and
+//   running, is no change, accepted in any mode (a whole dump loaded back).
 // - Sets are staged until one with commit: the staged ones are then applied together, so a
 //   group (an axis's wn and xi, say) never runs half-changed.
 // - Defaults: the config the firmware started with; revert stages them all (a commit).
-// Portable: three FirmwareConfig copies, no heap.
+// Portable: four FirmwareConfig copies, no heap.
 #pragma once
 
 #include <array>
@@ -94,6 +94,7 @@ class ParamService {
 
   FirmwareConfig defaults_{};
   FirmwareConfig staged_{};
+  FirmwareConfig running_{};  ///< what the firmware runs (the last change taken)
   FirmwareConfig candidate_{};
   std::uint64_t min_period_ns_ = 1;
   bool committed_ = false;
