@@ -270,11 +270,7 @@ TEST(FaultScheduleRun, AProtectedFloodOfParamRequestsIsAnsweredOnePerTick) {
                         .rate_hz = rate_hz,
                         .e2e = 1}};
     fw::ParamLinkCounters seen{};
-    std::uint64_t overruns = 0;
-    auto hook = [&](double, const fw::Firmware& f, SimBoard&) {
-      seen = f.param_link().counters();
-      overruns = f.scheduler().counters().overruns;
-    };
+    auto hook = [&](double, const fw::Firmware& f, SimBoard&) { seen = f.param_link().counters(); };
     auto out = run_closed_loop_through_firmware(c, {}, {}, hook);
     ASSERT_TRUE(out.has_value()) << out.error();
     const auto sent = static_cast<std::uint64_t>(rate_hz * 0.5);
@@ -287,7 +283,6 @@ TEST(FaultScheduleRun, AProtectedFloodOfParamRequestsIsAnsweredOnePerTick) {
       EXPECT_GE(seen.dropped, sent / 2) << "at most one answered per 2-kHz tick";
       EXPECT_LE(seen.answered, 1000U + fw::ParamLink::kQueueDepth);
     }
-    EXPECT_EQ(overruns, 0U) << rate_hz;
     EXPECT_EQ(out->final_mode, fw::Mode::kStabilize) << rate_hz;
   }
 }

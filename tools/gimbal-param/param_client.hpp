@@ -77,7 +77,7 @@ class ParamClient {
 
   /// The status of the last kRefused (RspStatus).
   [[nodiscard]] std::uint32_t status() const { return status_; }
-  /// Requests sent (attempts included) and answers that said RspDropped.
+  /// Requests sent, attempts included.
   [[nodiscard]] std::uint64_t sent() const { return sent_; }
 
  private:

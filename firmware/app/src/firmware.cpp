@@ -62,8 +62,9 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   const std::uint64_t now_ns = dev_.clock.now_ns();
 
   receiver_ = can::GimbalReceiver(config_.can_rx);
-  // Hardware filters: the INS frames (0x100-0x103) and the commands (0x120-0x122; 0x123,
-  // which the mask also lets through, is no message and is counted as unknown).
+  // Hardware filters: the INS frames (0x100-0x103), the commands (0x120-0x122; 0x123,
+  // which the mask also lets through, is no message and is counted as unknown) and the
+  // parameter requests (0x124, queued by ParamLink).
   const std::array<hal::CanFilter, 3> filters = {hal::CanFilter{0x100, 0x7FC, false},
                                                  hal::CanFilter{0x120, 0x7FC, false},
                                                  hal::CanFilter{can::ParamReq::kId, 0x7FF, false}};

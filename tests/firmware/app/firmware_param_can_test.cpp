@@ -1,7 +1,7 @@
 // The parameter service over CAN (GMB_ParamReq -> GMB_ParamRsp, docs/firmware/parameters.md,
 // "On CAN"), through the whole firmware on the simulated board: every operation answered, the
 // set applied at the next inner tick, every refusal answered with its reason and counted, and
-// a flood or a bad CRC leaving the loop's ticks alone.
+// a flood or a bad CRC never acted on (their timing: bench_firmware and gimbal-fw-sim).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -219,7 +219,7 @@ TEST(FirmwareParamCan, AFrameWithABadCrcIsAnsweredRefusedAndNeverActedOn) {
   EXPECT_EQ(f.firmware->receiver().counters_of<can::ParamReq>().bad_crc, 1U);
 }
 
-TEST(FirmwareParamCan, AFloodIsDroppedCountedAndSaidWhileTheLoopKeepsItsTicks) {
+TEST(FirmwareParamCan, AFloodIsDroppedCountedAndSaidAndTheLoopStaysInStabilize) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
   f.param_responses.clear();
