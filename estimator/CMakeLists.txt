@@ -1,5 +1,6 @@
 add_library(gimbal_estimator
   src/ekf.cpp
+  src/warm_start.cpp
 )
 add_library(gimbal::estimator ALIAS gimbal_estimator)
 target_include_directories(gimbal_estimator PUBLIC include)

@@ -31,7 +31,10 @@ EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
       !all_finite_positive(config.attitude_prior_rad) ||
       !all_finite_nonneg(config.ins_euler_sigma_rad) ||
       !all_finite_nonneg(config.encoder_sigma_rad) || !std::isfinite(config.innovation_gate_nis) ||
-      config.innovation_gate_nis < 0.0) {
+      config.innovation_gate_nis < 0.0 ||
+      !all_finite_nonneg(config.warm_start.repeatability_rad_s) ||
+      !all_finite_nonneg(config.warm_start.temperature_rad_s_per_k) ||
+      !(std::isfinite(config.warm_start.max_age_s) && config.warm_start.max_age_s > 0.0)) {
     return EkfStatus::kBadConfig;
   }
   config_ = config;
@@ -59,18 +62,26 @@ EkfStatus AttitudeBiasEkf::retune(const EkfConfig& config) {
 }
 
 EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s) {
+  return initialize(z, b0_rad_s, config_.bias_prior_rad_s);
+}
+
+EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s,
+                                      const Vec3& bias_sigma_rad_s) {
   if (!configured_) {
     return EkfStatus::kBadConfig;
   }
   const Mat3 c = measured_C_n_m(z);
-  if (!c.allFinite() || !b0_rad_s.allFinite()) {
+  if (!c.allFinite() || !b0_rad_s.allFinite() || !bias_sigma_rad_s.allFinite() ||
+      !(bias_sigma_rad_s.minCoeff() > 0.0)) {
     return EkfStatus::kBadInput;
   }
   c_n_m_ = c;
   b_rad_s_ = b0_rad_s;
   p_.setZero();
   p_.topLeftCorner<3, 3>() = config_.attitude_prior_rad.cwiseAbs2().asDiagonal();
-  p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+  p_.bottomRightCorner<3, 3>() = bias_sigma_rad_s.cwiseAbs2().asDiagonal();
+  prior_mean_rad_s_ = b0_rad_s;
+  prior_moved_var_rad2_s2_.setZero();
   initialized_ = true;
   return EkfStatus::kOk;
 }
@@ -150,6 +161,8 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   }
   c_n_m_ = c_next;
   b_rad_s_ = phi.cwiseProduct(b_rad_s_);
+  prior_mean_rad_s_ = phi.cwiseProduct(prior_mean_rad_s_);
+  prior_moved_var_rad2_s2_ = phi.cwiseAbs2().cwiseProduct(prior_moved_var_rad2_s2_);
   p_ = p_next;
   return EkfStatus::kOk;
 }
@@ -219,6 +232,9 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   }
   c_n_m_ = c_next;
   b_rad_s_ += dx.tail<3>();
+  // The bias moved by K_b nu, whose covariance under the model is K_b S K_b^T.
+  const Eigen::Matrix<double, 3, 3> k_b = k.bottomRows<3>();
+  prior_moved_var_rad2_s2_ += (k_b * s * k_b.transpose()).diagonal();
   p_ = p;
   r.accepted = true;
   return r;
@@ -226,9 +242,33 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
 
 void AttitudeBiasEkf::reset_bias() {
   b_rad_s_.setZero();
+  prior_mean_rad_s_.setZero();
+  prior_moved_var_rad2_s2_.setZero();
   p_.topRightCorner<3, 3>().setZero();
   p_.bottomLeftCorner<3, 3>().setZero();
   p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+}
+
+void AttitudeBiasEkf::restart_bias_cold() {
+  // The attitude kept, its covariance back to the prior: it has been corrected with the
+  // wrong bias since the start, and its error is correlated with the bias error in a way the
+  // filter's covariance does not know.
+  b_rad_s_.setZero();
+  p_.setZero();
+  p_.topLeftCorner<3, 3>() = config_.attitude_prior_rad.cwiseAbs2().asDiagonal();
+  p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+  prior_mean_rad_s_.setZero();
+  prior_moved_var_rad2_s2_.setZero();
+}
+
+Vec3 AttitudeBiasEkf::bias_prior_consistency() const {
+  Vec3 z = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (prior_moved_var_rad2_s2_(i) > 0.0) {
+      z(i) = (b_rad_s_(i) - prior_mean_rad_s_(i)) / std::sqrt(prior_moved_var_rad2_s2_(i));
+    }
+  }
+  return z;
 }
 
 bool AttitudeBiasEkf::covariance_healthy() const {

@@ -78,7 +78,14 @@ est::EkfStatus FusionEstimator::align(std::uint64_t t_ns, const InsAttitude& ins
   if (!finite(ins) || !finite(enc)) {
     return est::EkfStatus::kBadInput;
   }
-  const est::EkfStatus st = ekf_.initialize(measurement(ins, enc));
+  const est::EkfStatus st =
+      have_warm_prior_
+          ? ekf_.initialize(measurement(ins, enc), warm_prior_.bias_rad_s, warm_prior_.sigma_rad_s)
+          : ekf_.initialize(measurement(ins, enc));
+  const bool warm = have_warm_prior_ && st == est::EkfStatus::kOk;
+  warm_check_left_ = warm ? kWarmCheckMaxUpdates : 0U;
+  counters_.warm_priors += warm ? 1U : 0U;
+  have_warm_prior_ = false;
   if (st != est::EkfStatus::kOk) {
     return st;
   }
@@ -139,7 +146,38 @@ bool FusionEstimator::is_after_gap(std::uint64_t validity_ns) const {
          validity_ns - last_fused_validity_ns_ > config_.gap_ns;
 }
 
+void FusionEstimator::warm_check(const FuseOutcome& out) {
+  if (warm_check_left_ == 0 || out.verdict != FuseVerdict::kFused) {
+    return;
+  }
+  --warm_check_left_;
+  const est::Vec3 z = ekf_.bias_prior_consistency();
+  const est::Vec3 var = ekf_.covariance().diagonal().tail<3>();
+  bool outweighed = true;
+  for (int i = 0; i < 3; ++i) {
+    if (!warm_prior_.warm[i]) {
+      continue;
+    }
+    if (!(std::abs(z(i)) <= kWarmCheckSigmas)) {
+      // The history's snapshots too: a replay from one must not bring the prior back.
+      ekf_.restart_bias_cold();
+      for (std::size_t k = 0; k < history_.size(); ++k) {
+        step(k).start.restart_bias_cold();
+      }
+      ++counters_.warm_prior_rejected;
+      warm_check_left_ = 0;
+      return;
+    }
+    const double prior_var = warm_prior_.sigma_rad_s(i) * warm_prior_.sigma_rad_s(i);
+    outweighed = outweighed && var(i) < kWarmCheckDoneFraction * prior_var;
+  }
+  if (outweighed) {
+    warm_check_left_ = 0;
+  }
+}
+
 void FusionEstimator::count(FuseOutcome& out) {
+  warm_check(out);
   switch (out.verdict) {
     case FuseVerdict::kFused:
       ++counters_.fused;

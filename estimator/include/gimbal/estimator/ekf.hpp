@@ -69,6 +69,10 @@ class AttitudeBiasEkf {
   /// Initial attitude from one measurement (eq. 22), bias b0, covariance from the priors.
   [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z,
                                      const Vec3& b0_rad_s = Vec3::Zero());
+  /// The same, with the bias's prior standard deviations given (a warm start,
+  /// warm_start.hpp): finite and > 0, else kBadInput.
+  [[nodiscard]] EkfStatus initialize(const AttitudeMeasurement& z, const Vec3& b0_rad_s,
+                                     const Vec3& bias_sigma_rad_s);
   /// DCM step (12)-(13) with the bias-corrected increment and the covariance step. kBadInput
   /// (a non-finite input, dt <= 0, or a result that is not finite) and kSingularGeometry
   /// (|cos(inc.theta_m_rad)| < kMinCosElevation) leave the state as it was.
@@ -83,6 +87,18 @@ class AttitudeBiasEkf {
   [[nodiscard]] UpdateResult update_attitude_only(const AttitudeMeasurement& z);
   /// Forget the bias estimate (operator "bias reset"): b_hat = 0, bias covariance = prior.
   void reset_bias();
+
+  /// How far the bias estimate has moved from its prior, per axis, in standard deviations of
+  /// the movement the filter's own model predicts (docs/estimator.md, "Warm start"): since
+  /// initialize() or reset_bias(), b_hat - m with m the prior mean carried by the bias model,
+  /// against the variance sum over the updates of (K S K^T)_bb, each carried the same way.
+  /// If the prior is right, each axis is a standard normal; a prior off by e reads about
+  /// sqrt(1 - P_bb/P_bb,0) e / sigma_0. 0 on an axis no update has moved yet.
+  [[nodiscard]] Vec3 bias_prior_consistency() const;
+  /// A cold start from here (what a warm start falls back on when the updates contradict its
+  /// prior; docs/estimator.md, "Warm start"): the bias 0 with the cold prior, the attitude kept
+  /// with its prior covariance, no cross-covariance, as initialize() leaves them.
+  void restart_bias_cold();
 
   /// Raw rate vector minus the effective bias T b_hat (what the inner loop should use).
   [[nodiscard]] Vec3 corrected_rate(const Vec3& raw_w_m_0_m_rad_s, double theta_m_rad) const;
@@ -104,8 +120,10 @@ class AttitudeBiasEkf {
   Vec3 b_rad_s_ = Vec3::Zero();
   Mat6 p_ = Mat6::Identity();
   Vec3 w_ie_n_rad_s_ = Vec3::Zero();
-  Vec3 q_n_ = Vec3::Zero();  ///< white rate noise PSD per axis
-  Vec3 q_b_ = Vec3::Zero();  ///< bias driving noise PSD per axis
+  Vec3 q_n_ = Vec3::Zero();                      ///< white rate noise PSD per axis
+  Vec3 q_b_ = Vec3::Zero();                      ///< bias driving noise PSD per axis
+  Vec3 prior_mean_rad_s_ = Vec3::Zero();         ///< m of bias_prior_consistency()
+  Vec3 prior_moved_var_rad2_s2_ = Vec3::Zero();  ///< its predicted variance of b_hat - m
   [[nodiscard]] UpdateResult update_impl(const AttitudeMeasurement& z, bool estimate_bias);
 
   bool configured_ = false;

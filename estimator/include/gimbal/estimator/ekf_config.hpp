@@ -12,6 +12,18 @@
 
 namespace gimbal::est {
 
+/// The bias warm start's model (warm_start.hpp; docs/estimator.md, "Warm start"), per axis,
+/// 1 sigma.
+struct WarmStartModel {
+  /// How far a bias moves from one power-on to the next (a DTG's turn-on repeatability).
+  Eigen::Vector3d repeatability_rad_s = Eigen::Vector3d::Constant(5.0 * units::kDegPerHour);
+  /// How far it may move per kelvin of DTG temperature change.
+  Eigen::Vector3d temperature_rad_s_per_k = Eigen::Vector3d::Constant(1.0 * units::kDegPerHour);
+  /// A save older than this is not used (30 days).
+  double max_age_s = 30.0 * 24.0 * 3600.0;
+  bool operator==(const WarmStartModel&) const = default;
+};
+
 struct EkfConfig {
   double rate_hz = 200.0;  ///< propagation rate of the estimator task
   /// Earth rate removed from the propagation (eq. 13) at this latitude; transport rate zero.
@@ -45,6 +57,7 @@ struct EkfConfig {
   bool model_roll_coupling = true;
   /// Innovation gate on the normalised innovation squared (3 dof); 0 disables it.
   double innovation_gate_nis = 30.0;
+  WarmStartModel warm_start{};
   bool operator==(const EkfConfig&) const = default;
 };
 

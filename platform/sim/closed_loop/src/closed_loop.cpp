@@ -64,6 +64,9 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   if (!estimator->configure({.ekf = config.estimator, .fusion = fusion_config})) {
     return std::unexpected("estimator: configuration refused");
   }
+  if (options.warm_prior) {
+    estimator->set_warm_prior(*options.warm_prior);
+  }
   const est::AttitudeBiasEkf& ekf = estimator->ekf();
 
   sim::plant::GimbalState state{sc.initial_psi_m_rad, sc.initial_theta_m_rad,
@@ -173,6 +176,7 @@ std::expected<RunOutput, std::string> run_closed_loop(const sim::SimConfig& conf
   }
 
   figures.finish(s, total_steps, T);
+  s.warm_prior_rejected = estimator->fusion().counters().warm_prior_rejected;
   if (options.record_inner_truth) {
     out.inner_truth = figures.inner_rates();
   }

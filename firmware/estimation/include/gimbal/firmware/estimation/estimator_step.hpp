@@ -102,6 +102,8 @@ class EstimatorStep {
   /// Aligned, and no ALIGN pending: the attitude is the filter's.
   [[nodiscard]] bool aligned() const { return fusion_.aligned() && !align_requested_; }
   void reset_bias() { fusion_.reset_bias(); }
+  /// The warm start's prior for the first alignment (FusionEstimator::set_warm_prior).
+  void set_warm_prior(const est::BiasPrior& prior) { fusion_.set_warm_prior(prior); }
 
   [[nodiscard]] const FusionEstimator& fusion() const { return fusion_; }
   [[nodiscard]] const est::AttitudeBiasEkf& ekf() const { return fusion_.ekf(); }

@@ -41,6 +41,7 @@
 #include <expected>
 
 #include "gimbal/estimator/ekf.hpp"
+#include "gimbal/estimator/warm_start.hpp"
 #include "gimbal/firmware/containers/fixed_ring.hpp"
 #include "gimbal/hal/result.hpp"
 
@@ -100,7 +101,19 @@ struct FusionCounters {
   std::uint64_t after_gap = 0;
   std::uint64_t replayed_steps = 0;
   std::uint64_t deferred = 0;
+  std::uint64_t warm_priors = 0;          ///< alignments that started from a warm prior
+  std::uint64_t warm_prior_rejected = 0;  ///< of those, priors the updates contradicted
 };
+
+/// After a warm start, the prior is checked at every update (est::AttitudeBiasEkf::
+/// bias_prior_consistency): a warm axis whose estimate has moved from the prior by more than
+/// kWarmCheckSigmas standard deviations of the movement the model predicts contradicts the
+/// save, and the bias starts again from the cold prior (every axis: one save, one verdict).
+/// The check ends when every warm axis's variance is below kWarmCheckDoneFraction of its
+/// prior's (the updates then outweigh the prior) or after kWarmCheckMaxUpdates updates.
+inline constexpr double kWarmCheckSigmas = 4.0;
+inline constexpr double kWarmCheckDoneFraction = 0.25;
+inline constexpr std::uint32_t kWarmCheckMaxUpdates = 12000;
 
 class FusionEstimator {
  public:
@@ -114,6 +127,12 @@ class FusionEstimator {
   /// time; clears the history.
   [[nodiscard]] est::EkfStatus align(std::uint64_t t_ns, const InsAttitude& ins,
                                      const est::JointAngles& enc);
+  /// The bias prior of the next align() (a warm start, est::warm_start_prior): used once, by
+  /// the first alignment after it is set; later alignments start cold.
+  void set_warm_prior(const est::BiasPrior& prior) {
+    warm_prior_ = prior;
+    have_warm_prior_ = true;
+  }
   /// One estimator period ending at t_ns (> last_step_ns()): the raw-rate increment over it and
   /// the encoder angles at t_ns. Stores the step in the history, then fuses the deferred
   /// measurements it now covers (their outcomes: last_deferred_outcome(), counters()).
@@ -138,6 +157,10 @@ class FusionEstimator {
   [[nodiscard]] const FuseOutcome& last_deferred_outcome() const { return last_deferred_; }
 
  private:
+  est::BiasPrior warm_prior_{};
+  bool have_warm_prior_ = false;
+  std::uint32_t warm_check_left_ = 0;  ///< updates the check may still run; 0: not checking
+  void warm_check(const FuseOutcome& out);
   struct StoredFusion {
     std::uint64_t validity_ns = 0;
     InsAttitude ins{};

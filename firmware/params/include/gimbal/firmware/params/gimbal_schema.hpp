@@ -118,6 +118,11 @@ void visit_estimator(V& v, E& e) {
   v.live([&] {
     v.number("innovation_gate_nis", e.innovation_gate_nis, kOne,
              at_most(kNonNegative, kMaxNisGate));
+    // The bias warm start's model (docs/estimator.md, "Warm start"): read at the next start.
+    v.vector("warm_start_repeatability_deg_h", e.warm_start.repeatability_rad_s, kDegH, kBiasSigma);
+    v.vector("warm_start_temperature_deg_h_per_k", e.warm_start.temperature_rad_s_per_k, kDegH,
+             kBiasSigma);
+    v.number("warm_start_max_age_s", e.warm_start.max_age_s, kOne, kTau);
   });
 }
 

@@ -25,9 +25,11 @@
 #include <expected>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "gimbal/estimator/warm_start.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::sim::closed_loop {
@@ -89,6 +91,8 @@ struct RunSummary {
   std::uint64_t saturated_steps = 0;
   std::uint64_t updates_accepted = 0;
   std::uint64_t updates_rejected = 0;
+  /// A warm start's prior the updates contradicted (RunOptions::warm_prior; 0 or 1).
+  std::uint64_t warm_prior_rejected = 0;
   /// Largest |log(C_hat C_true^T)| of the estimator once it is initialized (deg).
   double attitude_error_max_deg = 0.0;
   /// Largest |theta_m| of the true elevation joint, and the first time it reached 90 deg
@@ -117,6 +121,8 @@ struct RunOutput {
 struct RunOptions {
   bool record_series = false;
   bool record_inner_truth = false;  ///< RunOutput::inner_truth
+  /// A warm start: the estimator's first alignment starts from this bias prior.
+  std::optional<est::BiasPrior> warm_prior;
   /// Called now and then with the fraction done (0..1); may be empty.
   std::function<void(double)> progress;
 };
