@@ -24,7 +24,7 @@ struct Fd {
 }  // namespace
 
 std::string FileSlots::slot_path(std::size_t slot) const {
-  return dir_ + "/slot" + std::to_string(slot) + ".bin";
+  return dir_ + "/" + name_ + std::to_string(slot) + ".bin";
 }
 
 hal::Status FileSlots::fail() {
@@ -66,7 +66,7 @@ gimbal::Result<std::size_t, hal::Error> FileSlots::DoRead(std::size_t slot,
 }
 
 hal::Status FileSlots::DoWrite(std::size_t slot, std::span<const std::uint8_t> data) {
-  const std::string tmp = dir_ + "/slot" + std::to_string(slot) + ".tmp";
+  const std::string tmp = dir_ + "/" + name_ + std::to_string(slot) + ".tmp";
   {
     Fd f(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
     if (f.fd < 0) {
