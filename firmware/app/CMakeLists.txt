@@ -3,6 +3,7 @@
 add_library(gimbal_fw_app
   src/firmware.cpp
   src/firmware_config.cpp
+  src/firmware_store.cpp
   src/param_link.cpp
   src/param_service.cpp
   src/stall_error.cpp

@@ -13,6 +13,7 @@
 #include "fw_program.hpp"
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
+#include "gimbal/platform/linux/wall_clock.hpp"
 #include "service.hpp"
 
 namespace gimbal::app {
@@ -41,12 +42,17 @@ int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
   }
   rec.comment("gimbal: source=gimbal-fw platform=linux clock=monotonic_us");
   std::optional<lx::FileSlots> store = open_param_store(o);
+  std::optional<lx::FileSlots> bias_store = open_bias_store(o);
+  lx::RealtimeWallClock wall_clock;
   fw::Firmware f({.dtg_spi = spi,
                   .encoder_edges = gpio,
                   .can = **can,
                   .torque = pwm,
                   .clock = clock,
-                  .store = store ? &*store : nullptr});
+                  .store = store ? &*store : nullptr,
+                  .bias_store = bias_store ? &*bias_store : nullptr,
+                  .wall_clock = &wall_clock,
+                  .store_writer = true});
   const fw::FirmwareConfig fc = hostcfg::firmware_config_for_board(hc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
     return rc;
@@ -56,10 +62,13 @@ int run_linux(const Options& o, const hostcfg::HostConfig& hc) {
   service.ready("linux", fc);
   std::uint64_t ticks = 0;
   std::uint64_t exit_ns = 0;
+  StoreWriter writer(f);
   const int rc =
       run_loop(f, waiter, clock, end, ticks, exit_ns, [&] { service.after_tick(f, clock); });
   service.stopping();
+  writer.stop();
   (void)pwm.enable(false);
+  save_bias_at_end(o, f);
   const int rc_save = save_params_at_end(o, f);
   const int rc2 = finish(o, f, ticks, exit_ns, rec, std::nullopt);
   return rc != 0 ? rc : (rc2 != 0 ? rc2 : rc_save);

@@ -128,6 +128,17 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
                          {"answered", lc.answered},
                          {"saves", lc.saves},
                          {"refusals_unanswered", lc.refusals_unanswered}};
+  const fw::WarmStartCounters& wc = f.warm_start();
+  const est::Vec3 bias_sigma = f.estimator().ekf().bias_sigma_rad_s() / est::units::kDegPerHour;
+  j["warm_start"] = {{"bias_store", fw::to_string(f.bias_store_status())},
+                     {"prior_used", wc.prior_used},
+                     {"warm_axes", wc.warm_axes},
+                     {"prior_rejected", f.estimator().counters().warm_prior_rejected},
+                     {"no_time", wc.no_time},
+                     {"missed", wc.missed},
+                     {"saves", wc.saves},
+                     {"save_failures", wc.save_failures},
+                     {"bias_sigma_deg_h", {bias_sigma.x(), bias_sigma.y(), bias_sigma.z()}}};
   return j;
 }
 
@@ -182,6 +193,17 @@ void print_report(const nlohmann::json& j) {
       rj["refused_frames"].get<unsigned long long>(),
       rj["refusals_unanswered"].get<unsigned long long>(), rj["dropped"].get<unsigned long long>(),
       rj["bad_requests"].get<unsigned long long>());
+  const auto& wj = j["warm_start"];
+  std::printf(
+      "  warm start: bias store %s; prior %s (%u axes, rejected %llu); bias records saved %llu, "
+      "failed %llu\n",
+      wj["bias_store"].get<std::string>().c_str(),
+      wj["prior_used"].get<bool>() ? "used"
+      : wj["no_time"].get<bool>()  ? "not used (no wall-clock time)"
+      : wj["missed"].get<bool>()   ? "not used (aligned before a DTG sample)"
+                                   : "none",
+      wj["warm_axes"].get<unsigned>(), wj["prior_rejected"].get<unsigned long long>(),
+      wj["saves"].get<unsigned long long>(), wj["save_failures"].get<unsigned long long>());
   const auto& cj = j["can"];
   std::printf(
       "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "
@@ -231,6 +253,50 @@ std::optional<lx::FileSlots> open_param_store(const Options& o) {
     return std::nullopt;
   }
   return std::optional<lx::FileSlots>(std::in_place, o.param_store, fw::Firmware::kStoreSlotBytes);
+}
+
+std::optional<lx::FileSlots> open_bias_store(const Options& o) {
+  if (o.param_store.empty()) {
+    return std::nullopt;
+  }
+  return std::optional<lx::FileSlots>(std::in_place, o.param_store, fw::Firmware::kStoreSlotBytes,
+                                      "bias");
+}
+
+StoreWriter::StoreWriter(fw::Firmware& f) : f_(f), thread_([this] { loop(); }) {}
+
+StoreWriter::~StoreWriter() { stop(); }
+
+void StoreWriter::loop() {
+  // Every 10 ms: a Save on CAN is answered within a health period (100 ms) plus the write.
+  constexpr timespec kPeriod{0, 10'000'000};
+  while (!stop_.load(std::memory_order_acquire)) {
+    f_.service_store();
+    (void)nanosleep(&kPeriod, nullptr);
+  }
+}
+
+void StoreWriter::stop() {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+  f_.service_store();  // what the last tick asked for
+}
+
+void save_bias_at_end(const Options& o, fw::Firmware& f) {
+  if (o.param_store.empty()) {
+    return;
+  }
+  const auto saved = f.save_bias();
+  if (!o.quiet) {
+    if (saved) {
+      std::printf("gimbal-fw: bias estimate saved in %s (record %u)\n", o.param_store.c_str(),
+                  *saved);
+    } else {
+      std::printf("gimbal-fw: bias estimate not saved: %s\n", fw::to_string(saved.error()));
+    }
+  }
 }
 
 int save_params_at_end(const Options& o, fw::Firmware& f) {

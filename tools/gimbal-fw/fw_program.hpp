@@ -15,6 +15,7 @@
 #include <expected>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -109,6 +110,32 @@ template <class AfterTick>
 /// The parameter store of --param-store (nullopt without it), its slots no larger than the
 /// firmware reads.
 [[nodiscard]] std::optional<platform::linux_os::FileSlots> open_param_store(const Options& o);
+
+/// The warm start's bias store in the same folder (bias0.bin, bias1.bin; nullopt without
+/// --param-store).
+[[nodiscard]] std::optional<platform::linux_os::FileSlots> open_bias_store(const Options& o);
+
+/// The platform's store writer (fw::FirmwareDevices::store_writer): a thread that calls
+/// Firmware::service_store() every 10 ms, so that no task waits for an fsync. stop() (or the
+/// destructor) joins it and writes what the last tick asked for.
+class StoreWriter {
+ public:
+  explicit StoreWriter(fw::Firmware& f);
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+  ~StoreWriter();
+  void stop();
+
+ private:
+  void loop();
+  fw::Firmware& f_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// At an orderly end (after StoreWriter::stop()): the bias estimate saved when the warm-start
+/// policy allows it (converged, a wall-clock time), and said; nothing without --param-store.
+void save_bias_at_end(const Options& o, fw::Firmware& f);
 
 /// --save-params at an orderly end: saves and says so; 1 when the save failed, else 0.
 [[nodiscard]] int save_params_at_end(const Options& o, fw::Firmware& f);

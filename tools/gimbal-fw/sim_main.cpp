@@ -22,6 +22,7 @@
 #include "gimbal/platform/linux/monotonic_clock.hpp"
 #include "gimbal/platform/linux/socketcan_bus.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
+#include "gimbal/platform/linux/wall_clock.hpp"
 #include "gimbal/scenario/config.hpp"
 #include "service.hpp"
 
@@ -72,12 +73,17 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
         fmt::format("gimbal: scenario_epoch_us={}", board.epoch_ns() / est::units::kNsPerUs));
   }
   std::optional<lx::FileSlots> store = open_param_store(o);
+  std::optional<lx::FileSlots> bias_store = open_bias_store(o);
+  lx::RealtimeWallClock wall_clock;
   fw::Firmware f({.dtg_spi = board.dtg_spi(),
                   .encoder_edges = board.encoder_edges(),
                   .can = **can,
                   .torque = board.torque(),
                   .clock = clock,
-                  .store = store ? &*store : nullptr});
+                  .store = store ? &*store : nullptr,
+                  .bias_store = bias_store ? &*bias_store : nullptr,
+                  .wall_clock = &wall_clock,
+                  .store_writer = true});
   fw::FirmwareConfig fc = sim::lockstep::firmware_config_for(world, board);
   hostcfg::apply_firmware_settings(hc.firmware, fc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
@@ -105,6 +111,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
   std::uint64_t ticks = 0;
   std::uint64_t traced = 0;
   std::uint64_t exit_ns = 0;
+  StoreWriter writer(f);
   const int rc = run_loop(f, waiter, clock, end, ticks, exit_ns, [&] {
     service.after_tick(f, clock);
     if (!board.started() && board.torque().enabled()) {
@@ -136,12 +143,14 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
     }
   });
   service.stopping();
+  writer.stop();
   const est::Vec3 b_hat = f.estimator().ekf().bias_rad_s() / est::units::kDegPerHour;
   const Eigen::Vector2d b_true = board.dtg_bias_rad_s() / est::units::kDegPerHour;
   const nlohmann::json truth = {
       {"dtg_bias_deg_h", {b_true.x(), b_true.y()}},
       {"bias_error_deg_h", {b_hat.y() - b_true.x(), b_hat.z() - b_true.y()}},
       {"scenario_time_s", board.scenario_time_s()}};
+  save_bias_at_end(o, f);
   const int rc_save = save_params_at_end(o, f);
   const int rc2 = finish(o, f, ticks, exit_ns, rec, truth);
   if (rc != 0 || rc2 != 0 || rc_save != 0) {

@@ -54,6 +54,7 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
   }
   config_ = config;
   load_saved_params(config_, min_period_ns);
+  load_saved_bias();
   inner_period_ns_ = kNsPerS / config_.rates.inner_hz;
   dtg_divider_ = dtg_poll_divider(config_);
   stall_ = StallErrorModel({.accel_max_rad_s2 = config_.missed_tick_accel_rad_s2,
@@ -158,65 +159,6 @@ const char* to_string(StoreStatus s) {
       return "unreadable";
   }
   return "?";
-}
-
-void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_period_ns) {
-  store_key_.fill('\0');
-  store_keys_loaded_ = 0;
-  if (dev_.store == nullptr) {
-    store_status_ = StoreStatus::kNoStore;
-    return;
-  }
-  ParamStore store(*dev_.store);
-  const auto loaded = store.load(store_scratch_, store_payload_);
-  if (!loaded) {
-    store_status_ = StoreStatus::kUnreadable;
-    return;
-  }
-  if (!loaded->loaded) {
-    const bool all_empty = std::all_of(loaded->slots.begin(), loaded->slots.end(),
-                                       [](SlotState s) { return s == SlotState::kEmpty; });
-    store_status_ = all_empty ? StoreStatus::kEmpty : StoreStatus::kCorrupt;
-    return;
-  }
-  FirmwareConfig merged = config;
-  const auto applied = params::apply_blob(
-      std::span<const std::uint8_t>(store_payload_).first(loaded->length), param_sections(merged));
-  const char* key = nullptr;
-  if (!applied) {
-    key = applied.error().key.data();
-  } else {
-    key = ParamService::rules_problem(merged, min_period_ns);
-  }
-  if (!applied || key != nullptr) {
-    store_status_ = StoreStatus::kRefused;
-    std::string_view k(key != nullptr ? key : "");
-    std::copy_n(k.begin(), std::min(k.size(), store_key_.size() - 1), store_key_.begin());
-    return;
-  }
-  config = merged;
-  store_status_ = StoreStatus::kLoaded;
-  store_keys_loaded_ = *applied;
-}
-
-gimbal::Result<std::uint32_t, SaveError> Firmware::save_params() {
-  if (dev_.store == nullptr) {
-    return std::unexpected(SaveError::kNoStore);
-  }
-  const auto n = params::encode_changes(param_sections(config_), param_sections(params_.defaults()),
-                                        store_payload_);
-  if (!n || *n + kStoreHeaderBytes > dev_.store->capacity()) {
-    return std::unexpected(SaveError::kTooLarge);
-  }
-  ParamStore store(*dev_.store);
-  const std::uint32_t hash = params::schema_hash();
-  const auto saved =
-      store.save(static_cast<std::uint16_t>(hash ^ (hash >> 16U)),
-                 std::span<const std::uint8_t>(store_payload_).first(*n), store_scratch_);
-  if (!saved) {
-    return std::unexpected(SaveError::kMedium);
-  }
-  return *saved;
 }
 
 void Firmware::apply_params() {
@@ -393,6 +335,8 @@ void Firmware::read_dtg(const TickInfo& tick) {
   const dtg::DtgSample s = dtg_->poll(dev_.clock.now_ns());
   inner_.dtg_valid = s.valid;
   if (s.valid) {
+    dtg_temperature_c_ = s.temperature_c;
+    dtg_temperature_known_ = true;
     held_q_rad_s_ = s.rate_y_rad_s;
     held_r_rad_s_ = s.rate_z_rad_s;
     inner_.dtg_consecutive_invalid = 0;
@@ -578,6 +522,7 @@ void Firmware::estimator_task(const TickInfo& tick) {
   // on the board, the DTG sample that paced the tick).
   const std::uint64_t now_ns = tick.deadline_ns;
   const bool coast = health_.reactions().estimator_coast;
+  offer_warm_prior();
   const est::RateIncrement inc = estimator_.take_increment(inner_.encoders.theta_m_rad);
   const EstimatorStepContext ctx{
       .encoders = inner_.encoders,
@@ -677,14 +622,7 @@ void Firmware::health_task(const TickInfo& tick) {
     }
     ++counters_.can_recoveries;
   }
-  if (param_link_.save_requested()) {
-    // The slowest task runs the store's write (docs/firmware/parameters.md, "On CAN"); one
-    // write answers every Save that waited for it.
-    const bool saved = save_params().has_value();
-    while (param_link_.save_requested()) {
-      telemetry_.publish_param_response(dev_.can, param_link_.save_response(saved));
-    }
-  }
+  run_saves(now_ns);
 }
 
 void Firmware::answer_param_request() {

@@ -119,6 +119,14 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
       config.missed_tick_accel_time_constant_s > 60.0) {
     return problem("missed_tick_accel_time_constant_s", "must be in (0, 60] s");
   }
+  const double converged = config.warm_start.converged_sigma_rad_s;
+  if (!std::isfinite(converged) || converged <= 0.0 || converged > kMaxWarmStartSigma_rad_s) {
+    return problem("warm_start.converged_sigma_deg_h", "must be in (0, 100000] deg/h");
+  }
+  if (!std::isfinite(config.warm_start.save_period_s) || config.warm_start.save_period_s < 1.0 ||
+      config.warm_start.save_period_s > 1e7) {
+    return problem("warm_start.save_period_s", "must be in [1, 1e7] s");
+  }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
   }

@@ -17,6 +17,13 @@
 
 namespace gimbal::fw::testing {
 
+/// The warm start's devices (FirmwareDevices::bias_store, wall_clock, store_writer).
+struct WarmDevices {
+  hal::NvSlots* bias_store = nullptr;
+  hal::WallClock* wall_clock = nullptr;
+  bool store_writer = false;
+};
+
 struct FirmwareOnBoard {
   std::unique_ptr<sim::lockstep::SimBoard> board;
   std::unique_ptr<sim::SimTickWaiter> waiter;
@@ -27,7 +34,8 @@ struct FirmwareOnBoard {
   std::vector<drivers::can::ParamRsp> param_responses;
 
   explicit FirmwareOnBoard(sim::SimConfig config = sim::default_config(),
-                           void (*edit)(FirmwareConfig&) = nullptr, hal::NvSlots* store = nullptr) {
+                           void (*edit)(FirmwareConfig&) = nullptr, hal::NvSlots* store = nullptr,
+                           WarmDevices warm = {}) {
     auto made = sim::lockstep::SimBoard::create(config);
     EXPECT_TRUE(made.has_value());
     board = std::move(*made);
@@ -37,7 +45,10 @@ struct FirmwareOnBoard {
                                                           .can = board->gimbal_can(),
                                                           .torque = board->torque(),
                                                           .clock = board->clock(),
-                                                          .store = store});
+                                                          .store = store,
+                                                          .bias_store = warm.bias_store,
+                                                          .wall_clock = warm.wall_clock,
+                                                          .store_writer = warm.store_writer});
     FirmwareConfig fc = sim::lockstep::firmware_config_for(config, *board);
     if (edit != nullptr) {
       edit(fc);

@@ -70,6 +70,12 @@ void read_firmware(TomlReader& r, FirmwareSettings& f) {
     r.number_in("taper_s", t.taper_s, 1.0, closed(0.0, 60.0));
     r.integer("multisine_period_samples", t.multisine_period_samples, 64, 65536);
   });
+  r.section("warm_start", [&] {
+    fw::WarmStartPolicy& w = f.warm_start;
+    r.number_in("converged_sigma_deg_h", w.converged_sigma_rad_s, est::units::kDegPerHour,
+                closed(0.01, fw::kMaxWarmStartSigma_rad_s / est::units::kDegPerHour));
+    r.number_in("save_period_s", w.save_period_s, 1.0, closed(1.0, 1e7));
+  });
 }
 
 void read_realtime(TomlReader& s, platform::linux_os::RealtimeConfig& r) {
@@ -210,6 +216,7 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
   f.guidance = s.guidance;
   f.guidance.latitude_rad = latitude;
   f.tune = s.tune;
+  f.warm_start = s.warm_start;
   fw::apply_derived(f);
 }
 
@@ -281,6 +288,10 @@ std::string host_sections_to_toml(const HostConfig& c) {
                    t.max_joint_rate_rad_s / kDeg, t.max_excursion_rad / kDeg);
   s += fmt::format("taper_s = {}\nmultisine_period_samples = {}\n", t.taper_s,
                    t.multisine_period_samples);
+  s += "\n[firmware.warm_start]\n";
+  s += fmt::format("converged_sigma_deg_h = {}\nsave_period_s = {}\n",
+                   f.warm_start.converged_sigma_rad_s / est::units::kDegPerHour,
+                   f.warm_start.save_period_s);
   const platform::linux_os::RealtimeConfig& r = c.realtime;
   s += "\n[realtime]\n";
   s += fmt::format("priority = {}\nlock_memory = {}\nprefault_stack_kib = {}\n", r.fifo_priority,

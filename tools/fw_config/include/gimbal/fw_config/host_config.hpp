@@ -49,6 +49,9 @@ struct FirmwareSettings {
   fw::HealthConfig health{};
   fw::GuidanceConfig guidance{};
   fw::TuneLimits tune{};  ///< [firmware.tune]: a tuning run's limits (docs/tuning.md)
+  /// [firmware.warm_start]: when the bias estimate is saved for the next power-on
+  /// (docs/firmware/app.md, "Warm start").
+  fw::WarmStartPolicy warm_start{};
 };
 
 /// --platform linux devices (the reference board's map by default; docs/board.md).

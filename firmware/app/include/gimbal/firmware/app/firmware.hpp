@@ -34,6 +34,7 @@
 #include "gimbal/firmware/app/param_link.hpp"
 #include "gimbal/firmware/app/param_service.hpp"
 #include "gimbal/firmware/app/stall_error.hpp"
+#include "gimbal/firmware/estimation/bias_record.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
@@ -42,6 +43,7 @@
 #include "gimbal/firmware/ins/ins_input.hpp"
 #include "gimbal/firmware/modes/mode_machine.hpp"
 #include "gimbal/firmware/scheduler/scheduler.hpp"
+#include "gimbal/firmware/store/pending_write.hpp"
 #include "gimbal/firmware/telemetry/telemetry_publisher.hpp"
 #include "gimbal/firmware/tune/tuning_run.hpp"
 #include "gimbal/hal/can_bus.hpp"
@@ -51,6 +53,7 @@
 #include "gimbal/hal/result.hpp"
 #include "gimbal/hal/spi_device.hpp"
 #include "gimbal/hal/torque_output.hpp"
+#include "gimbal/hal/wall_clock.hpp"
 
 namespace gimbal::fw {
 
@@ -63,6 +66,15 @@ struct FirmwareDevices {
   /// The parameter store (docs/firmware/store.md, parameters.md "Saved"); nullptr: the
   /// config given to start() only.
   hal::NvSlots* store = nullptr;
+  /// The bias store (docs/firmware/store.md, "The bias store"): the converged bias estimate
+  /// for the next power-on's warm start; nullptr: every start is cold.
+  hal::NvSlots* bias_store = nullptr;
+  /// The time of day across power cycles, for the warm start's elapsed time; nullptr: no warm
+  /// start and no bias save (an elapsed time nobody knows is not trusted).
+  hal::WallClock* wall_clock = nullptr;
+  /// The platform calls Firmware::service_store() from its own context (a writer thread, an
+  /// idle loop), so no task waits for a medium write; false: the health task writes itself.
+  bool store_writer = false;
 };
 
 /// What start() found in the parameter store.
@@ -79,9 +91,23 @@ enum class StoreStatus : std::uint8_t {
 [[nodiscard]] const char* to_string(StoreStatus s);
 
 enum class SaveError : std::uint8_t {
-  kNoStore,   ///< no store device
-  kTooLarge,  ///< the changed keys do not fit a slot
-  kMedium,    ///< the medium refused the write (the old record stays)
+  kNoStore,       ///< no store device
+  kTooLarge,      ///< the changed keys do not fit a slot
+  kMedium,        ///< the medium refused the write (the old record stays)
+  kNotConverged,  ///< a bias save: not aligned, or a bias sigma above the policy's
+  kNoTime,        ///< a bias save: no wall clock, or it is not set, or no DTG temperature yet
+};
+[[nodiscard]] const char* to_string(SaveError e);
+
+/// The bias warm start of this run (docs/firmware/app.md, "Warm start").
+struct WarmStartCounters {
+  bool prior_used = false;     ///< the first alignment started from the saved bias
+  std::uint8_t warm_axes = 0;  ///< how many of its axes the prior trusted (0..3)
+  bool no_time = false;        ///< a saved bias, but no wall-clock time to age it: cold
+  bool missed = false;         ///< a saved bias, but the filter aligned before a DTG sample
+  std::uint64_t saves = 0;     ///< bias records written
+  std::uint64_t save_failures = 0;
+  std::uint32_t last_sequence = 0;  ///< of the last bias record written
 };
 
 enum class StartError : std::uint8_t {
@@ -202,6 +228,16 @@ class Firmware {
   /// from the platform's own context, not from a task.
   [[nodiscard]] gimbal::Result<std::uint32_t, SaveError> save_params();
   [[nodiscard]] StoreStatus store_status() const { return store_status_; }
+  /// Saves the converged bias estimate into the bias store now (an orderly end); the same
+  /// rule as the periodic save (FirmwareConfig::warm_start). Not from a task.
+  [[nodiscard]] gimbal::Result<std::uint32_t, SaveError> save_bias();
+  /// What start() found in the bias store.
+  [[nodiscard]] StoreStatus bias_store_status() const { return bias_store_status_; }
+  [[nodiscard]] const WarmStartCounters& warm_start() const { return warm_; }
+  /// The platform's writer (FirmwareDevices::store_writer): writes the saves the tasks asked
+  /// for (a Save on CAN, the periodic bias save); returns at once when none waits. One
+  /// writer context; it may run beside the tasks.
+  void service_store();
   /// The key a refused record named (StoreStatus::kRefused), or "".
   [[nodiscard]] std::string_view store_key() const { return store_key_.data(); }
   /// The keys the saved set changed (StoreStatus::kLoaded).
@@ -235,6 +271,20 @@ class Firmware {
   void answer_param_request();
   /// The saved set over config (start()); sets store_status_.
   void load_saved_params(FirmwareConfig& config, std::uint64_t min_period_ns);
+  /// The bias store's record (start()); sets bias_store_status_ and saved_bias_.
+  void load_saved_bias();
+  /// The changed keys into out: their length, or kTooLarge.
+  [[nodiscard]] gimbal::Result<std::size_t, SaveError> encode_params(std::span<std::uint8_t> out);
+  [[nodiscard]] std::uint16_t param_schema_version() const;
+  /// The bias record of now, if the policy allows a save (health task, save_bias()).
+  [[nodiscard]] gimbal::Result<est::SavedBias, SaveError> bias_to_save();
+  /// The health task's part of the saves: Saves on CAN and the periodic bias save asked for,
+  /// written here unless the platform has a writer, their results taken and answered.
+  void run_saves(std::uint64_t now_ns);
+  /// The saved bias's prior, once, before the first alignment (estimator task).
+  void offer_warm_prior();
+  /// The wall clock's Unix time; an error without a clock, or a time that is not finite.
+  [[nodiscard]] gimbal::Result<double, hal::Error> wall_time_s();
   void handle_commands(std::uint64_t now_ns);
   [[nodiscard]] drivers::can::CmdResult tune_command(const drivers::can::CmdTune& cmd,
                                                      std::uint64_t now_ns);
@@ -276,6 +326,22 @@ class Firmware {
   StoreStatus store_status_ = StoreStatus::kNoStore;
   std::array<char, params::kNameCapacity> store_key_{};
   std::uint16_t store_keys_loaded_ = 0;
+  // Saves handed to the writer (service_store()); the scratch is the writer's alone.
+  std::array<std::uint8_t, kStoreSlotBytes> param_write_buf_{};
+  PendingWrite param_write_{param_write_buf_};
+  std::uint32_t param_saves_in_write_ = 0;  ///< Saves on CAN the write in flight answers
+  std::array<std::uint8_t, kBiasRecordBytes> bias_write_buf_{};
+  PendingWrite bias_write_{bias_write_buf_};
+  std::array<std::uint8_t, kStoreSlotBytes> writer_scratch_{};
+  // The warm start.
+  StoreStatus bias_store_status_ = StoreStatus::kNoStore;
+  std::optional<est::SavedBias> saved_bias_;
+  bool warm_prior_decided_ = false;
+  bool bias_saved_once_ = false;
+  std::uint64_t last_bias_save_ns_ = 0;
+  bool dtg_temperature_known_ = false;
+  double dtg_temperature_c_ = 0.0;
+  WarmStartCounters warm_{};
   MemberTask<&Firmware::inner_task> inner_runner_{*this};
   MemberTask<&Firmware::estimator_task> estimator_runner_{*this};
   MemberTask<&Firmware::telemetry_task> telemetry_runner_{*this};

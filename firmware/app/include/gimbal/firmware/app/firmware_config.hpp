@@ -33,6 +33,22 @@ struct TaskRates {
   std::uint32_t health_hz = 10;      ///< slow health checks and their reactions
 };
 
+/// When the firmware saves its bias estimate for the next power-on (the bias store,
+/// docs/firmware/store.md; the next start's prior: est::warm_start_prior, its model
+/// est::WarmStartModel in [estimator]).
+/// WarmStartPolicy::converged_sigma_rad_s at most (1e5 deg/h).
+inline constexpr double kMaxWarmStartSigma_rad_s = 1e5 * est::units::kDegPerHour;
+
+struct WarmStartPolicy {
+  /// Converged: both DTG axes' bias sigma below this. A save needs it, the wall clock
+  /// (hal::WallClock) and a DTG temperature.
+  double converged_sigma_rad_s = 15.0 * est::units::kDegPerHour;
+  /// The first save once converged, then one every save_period_s while it stays so; also one
+  /// with each Save on CAN and one at an orderly end.
+  double save_period_s = 600.0;
+  bool operator==(const WarmStartPolicy&) const = default;
+};
+
 struct FirmwareConfig {
   TaskRates rates;
   OverrunPolicy overrun_policy = OverrunPolicy::kSkip;
@@ -76,6 +92,7 @@ struct FirmwareConfig {
   /// false: the estimator runs and reports, but the inner loop does not subtract its bias
   /// (the paper's Fig. 4 run).
   bool bias_correction = true;
+  WarmStartPolicy warm_start{};
 };
 
 /// The first problem found: the config field and what is wrong with it (static strings).

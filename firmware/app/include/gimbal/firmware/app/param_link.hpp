@@ -56,6 +56,7 @@ class ParamLink {
                                    std::span<drivers::can::ParamRsp, kMaxFramesPerAnswer> out);
   /// A Save waits for the health task (which answers each with save_response()).
   [[nodiscard]] bool save_requested() const { return saves_pending_ != 0; }
+  [[nodiscard]] std::uint32_t saves_pending() const { return saves_pending_; }
   [[nodiscard]] drivers::can::ParamRsp save_response(bool saved);
 
   [[nodiscard]] const ParamLinkCounters& counters() const { return counters_; }
