@@ -38,7 +38,7 @@ SimDtgDevice::SimDtgDevice(const SimDtgConfig& config)
              config.seed),
       glitch_rng_(config.seed, kGlitchStream),
       period_ns_(dtg::odr_period_ns(config.odr)),
-      temperature_c_(config.temperature_c) {
+      temperature_override_(config.temperature_c) {
   if (config.errors.quantization_rad_s != 0.0) {
     sim_config_bad_ = true;
     fail(SimDtgErrorKind::kSimConfig,
@@ -141,13 +141,14 @@ void SimDtgDevice::build_frame(std::span<std::uint8_t, dtg::kFrameBytes> out) {
   }
   s |= self_test_active_ ? dtg::status::kSelfTestActive : 0U;
   s |= self_test_failed_ ? dtg::status::kSelfTestFail : 0U;
-  s |= (temperature_c_ < -40.0 || temperature_c_ > 85.0) ? dtg::status::kTemperatureFault : 0U;
+  const double temperature_c = temperature_override_.value_or(model_.temperature_c());
+  s |= (temperature_c < -40.0 || temperature_c > 85.0) ? dtg::status::kTemperatureFault : 0U;
   s |= config_mismatch() ? dtg::status::kConfigMismatch : 0U;
   s |= command_error_ ? dtg::status::kCommandError : 0U;
   s |= running_ ? dtg::status::kRunning : 0U;
   f.status = static_cast<std::uint16_t>(s);
   f.counter = counter_;
-  f.temperature_lsb = dtg::temperature_lsb(temperature_c_);
+  f.temperature_lsb = dtg::temperature_lsb(temperature_c);
   dtg::encode_data_frame(f, out);
 }
 

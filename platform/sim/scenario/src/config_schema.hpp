@@ -156,6 +156,13 @@ void visit_dtg(V& v, D& d) {
   // And 0 (off) or at least kMinQuantization_deg_s (config_validate.cpp).
   v.number("quantization_deg_s", d.quantization_rad_s, kDeg,
            at_most(kNonNegative, kMaxQuantization_deg_s));
+  // The temperature warm-up and the bias's temperature coefficient (docs/config.md).
+  constexpr Range kTemperature = closed(-40.0, 85.0);  // the DTG's rated range
+  v.vector("bias_temperature_deg_h_per_k", d.bias_temperature_rad_s_per_k, kDegH, kBias);
+  v.number("bias_reference_temperature_c", d.bias_reference_temperature_c, kOne, kTemperature);
+  v.number("temperature_start_c", d.temperature_start_c, kOne, kTemperature);
+  v.number("temperature_end_c", d.temperature_end_c, kOne, kTemperature);
+  v.number("warmup_tau_s", d.warmup_tau_s, kOne, kTau);
 }
 
 template <class V, class I>

@@ -20,6 +20,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,8 @@ struct SimDtgConfig {
   gimbal::sim::DtgConfig errors{};                     ///< quantization_rad_s must be 0
   std::uint64_t seed = 1;
   double range_rad_s = 8.0;  ///< measuring range per axis; beyond it: OVER_RANGE, clipped
-  double temperature_c = 25.0;
+  /// The temperature the frames report; unset: the DtgModel's warm-up (errors.temperature_*).
+  std::optional<double> temperature_c;
   std::uint64_t self_test_duration_ns = 10'000'000;
 };
 
@@ -88,7 +90,8 @@ class SimDtgDevice final : public hal::SpiDevice {
   void advance(std::uint64_t dt_ns, const Eigen::Vector3d& w_m_0_m_rad_s);
   [[nodiscard]] std::uint64_t time_ns() const { return time_ns_; }
   [[nodiscard]] std::uint64_t period_ns() const { return period_ns_; }
-  void set_temperature_c(double t) { temperature_c_ = t; }
+  /// From now on the frames report t (a test's fault), not the model's warm-up.
+  void set_temperature_c(double t) { temperature_override_ = t; }
 
   // Test face.
   void inject(SimDtgInjection kind, int frames = 1);
@@ -130,7 +133,7 @@ class SimDtgDevice final : public hal::SpiDevice {
   Eigen::Vector2d angle_acc_rad_ = Eigen::Vector2d::Zero();  ///< true angle in this period
   Eigen::Vector2d residual_lsb_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_measured_ = Eigen::Vector2d::Zero();
-  double temperature_c_;
+  std::optional<double> temperature_override_;
 
   // Registers and state.
   std::uint16_t odr_reg_ = 1;
