@@ -4,6 +4,7 @@ add_library(gimbal_fw_estimation
   src/fusion_estimator.cpp
   src/estimator_step.cpp
   src/bias_record.cpp
+  src/temperature_model.cpp
 )
 add_library(gimbal::fw_estimation ALIAS gimbal_fw_estimation)
 target_include_directories(gimbal_fw_estimation PUBLIC include)

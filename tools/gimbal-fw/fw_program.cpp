@@ -139,6 +139,14 @@ nlohmann::json report(const fw::Firmware& f, std::uint64_t ticks) {
                      {"saves", wc.saves},
                      {"save_failures", wc.save_failures},
                      {"bias_sigma_deg_h", {bias_sigma.x(), bias_sigma.y(), bias_sigma.z()}}};
+  const fw::TemperatureFit& tf = f.temperature_model().current_fit();
+  j["temperature_model"] = {{"applied", tf.active},
+                            {"slope_deg_h_per_k",
+                             {tf.slope_rad_s_per_k.x() / est::units::kDegPerHour,
+                              tf.slope_rad_s_per_k.y() / est::units::kDegPerHour}},
+                            {"span_k", tf.span_k},
+                            {"bins_used", tf.bins_used},
+                            {"observations", wc.model_observations}};
   return j;
 }
 
@@ -204,6 +212,14 @@ void print_report(const nlohmann::json& j) {
                                    : "none",
       wj["warm_axes"].get<unsigned>(), wj["prior_rejected"].get<unsigned long long>(),
       wj["saves"].get<unsigned long long>(), wj["save_failures"].get<unsigned long long>());
+  const auto& tj = j["temperature_model"];
+  std::printf(
+      "  DTG temperature model: %s (slope y %.2f z %.2f deg/h/K over %.1f K, %u bins); %llu "
+      "observations this run\n",
+      tj["applied"].get<bool>() ? "applied" : "not applied",
+      tj["slope_deg_h_per_k"][0].get<double>(), tj["slope_deg_h_per_k"][1].get<double>(),
+      tj["span_k"].get<double>(), tj["bins_used"].get<unsigned>(),
+      tj["observations"].get<unsigned long long>());
   const auto& cj = j["can"];
   std::printf(
       "  CAN rx: %.0f frames, rejected %.0f (stale %.0f, future %.0f, counter jumps %.0f), "

@@ -337,8 +337,10 @@ void Firmware::read_dtg(const TickInfo& tick) {
   if (s.valid) {
     dtg_temperature_c_ = s.temperature_c;
     dtg_temperature_known_ = true;
-    held_q_rad_s_ = s.rate_y_rad_s;
-    held_r_rad_s_ = s.rate_z_rad_s;
+    // The temperature model's feed-forward (0 while inactive): the EKF sees the residual.
+    dtg_feed_forward_rad_s_ = temp_model_.bias_at(s.temperature_c);
+    held_q_rad_s_ = s.rate_y_rad_s - dtg_feed_forward_rad_s_.x();
+    held_r_rad_s_ = s.rate_z_rad_s - dtg_feed_forward_rad_s_.y();
     inner_.dtg_consecutive_invalid = 0;
   } else {
     ++counters_.dtg_held_ticks;
@@ -622,6 +624,7 @@ void Firmware::health_task(const TickInfo& tick) {
     }
     ++counters_.can_recoveries;
   }
+  observe_temperature(now_ns);
   run_saves(now_ns);
 }
 

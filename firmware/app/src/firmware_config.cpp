@@ -127,6 +127,14 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
       config.warm_start.save_period_s > 1e7) {
     return problem("warm_start.save_period_s", "must be in [1, 1e7] s");
   }
+  if (!std::isfinite(config.temperature.min_span_k) || config.temperature.min_span_k < 1.0 ||
+      config.temperature.min_span_k > 100.0) {
+    return problem("temperature.min_span_k", "must be in [1, 100] K");
+  }
+  if (!std::isfinite(config.temperature.observe_period_s) ||
+      config.temperature.observe_period_s < 0.1 || config.temperature.observe_period_s > 3600.0) {
+    return problem("temperature.observe_period_s", "must be in [0.1, 3600] s");
+  }
   if (config.fatal_consecutive_overruns > 1'000'000) {
     return problem("fatal_consecutive_overruns", "must be <= 1000000 (0: never fatal)");
   }

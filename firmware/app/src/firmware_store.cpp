@@ -127,6 +127,10 @@ gimbal::Result<double, hal::Error> Firmware::wall_time_s() {
 void Firmware::load_saved_bias() {
   saved_bias_.reset();
   warm_ = WarmStartCounters{};
+  temp_model_.clear();
+  dtg_feed_forward_rad_s_.setZero();
+  observed_once_ = false;
+  last_observation_ns_ = 0;
   warm_prior_decided_ = false;
   bias_saved_once_ = false;
   last_bias_save_ns_ = 0;
@@ -145,15 +149,17 @@ void Firmware::load_saved_bias() {
     bias_store_status_ = status_without_record(*loaded);
     return;
   }
-  const auto record =
-      loaded->schema_version == kBiasRecordVersion
-          ? decode_bias_record(std::span<const std::uint8_t>(store_payload_).first(loaded->length))
-          : std::nullopt;
+  const auto record = decode_bias_record(
+      loaded->schema_version, std::span<const std::uint8_t>(store_payload_).first(loaded->length));
   if (!record) {
     bias_store_status_ = StoreStatus::kRefused;  // another version, or values no bias has
     return;
   }
-  saved_bias_ = *record;
+  saved_bias_ = record->saved;
+  temp_model_.set_bins(record->bins);
+  if (config_.temperature.compensate) {
+    warm_.model_active = temp_model_.fit(config_.temperature.min_span_k).active;
+  }
   bias_store_status_ = StoreStatus::kLoaded;
 }
 
@@ -175,13 +181,41 @@ void Firmware::offer_warm_prior() {
     warm_.no_time = true;
     return;
   }
+  // The record holds the DTG's whole bias at its temperature; the filter estimates what this
+  // run's temperature model leaves of it, which the model says is the same at any temperature.
+  est::SavedBias residual = *saved_bias_;
+  const Eigen::Vector2d model_at_save = temp_model_.bias_at(saved_bias_->temperature_c);
+  residual.bias_rad_s.y() -= model_at_save.x();
+  residual.bias_rad_s.z() -= model_at_save.y();
   const est::BiasPrior prior =
-      est::warm_start_prior(*saved_bias_, *now_s, dtg_temperature_c_, config_.estimator);
+      est::warm_start_prior(residual, *now_s, dtg_temperature_c_, config_.estimator);
   warm_.warm_axes = static_cast<std::uint8_t>(std::count(prior.warm, prior.warm + 3, true));
   if (warm_.warm_axes > 0) {
     estimator_.set_warm_prior(prior);
     warm_.prior_used = true;
   }
+}
+
+void Firmware::observe_temperature(std::uint64_t now_ns) {
+  const auto period_ns =
+      static_cast<std::uint64_t>(std::llround(config_.temperature.observe_period_s * 1e9));
+  if (!config_.temperature.compensate || !dtg_temperature_known_ || !estimator_.aligned() ||
+      (observed_once_ && now_ns - last_observation_ns_ < period_ns)) {
+    return;
+  }
+  const est::AttitudeBiasEkf& ekf = estimator_.ekf();
+  const est::Vec3 sigma = ekf.bias_sigma_rad_s();
+  const double limit = config_.warm_start.converged_sigma_rad_s;
+  if (!(sigma.y() < limit) || !(sigma.z() < limit)) {
+    return;
+  }
+  // The DTG's whole bias: what the filter tracks plus what the model took out before it.
+  const Eigen::Vector2d total(ekf.bias_rad_s().y() + dtg_feed_forward_rad_s_.x(),
+                              ekf.bias_rad_s().z() + dtg_feed_forward_rad_s_.y());
+  temp_model_.add(dtg_temperature_c_, total);
+  ++warm_.model_observations;
+  observed_once_ = true;
+  last_observation_ns_ = now_ns;
 }
 
 gimbal::Result<est::SavedBias, SaveError> Firmware::bias_to_save() {
@@ -198,7 +232,10 @@ gimbal::Result<est::SavedBias, SaveError> Firmware::bias_to_save() {
   if (!dtg_temperature_known_ || !now_s) {
     return std::unexpected(SaveError::kNoTime);
   }
-  return est::SavedBias{.bias_rad_s = ekf.bias_rad_s(),
+  // The DTG's whole bias: the filter's residual plus the temperature model's feed-forward.
+  const est::Vec3 total =
+      ekf.bias_rad_s() + est::Vec3(0.0, dtg_feed_forward_rad_s_.x(), dtg_feed_forward_rad_s_.y());
+  return est::SavedBias{.bias_rad_s = total,
                         .sigma_rad_s = sigma,
                         .temperature_c = dtg_temperature_c_,
                         .time_s = *now_s};
@@ -209,7 +246,8 @@ gimbal::Result<std::uint32_t, SaveError> Firmware::save_bias() {
   if (!saved) {
     return std::unexpected(saved.error());
   }
-  const auto record = encode_bias_record(*saved);
+  const auto record = std::span<std::uint8_t>(store_payload_).first<kBiasRecordBytes>();
+  encode_bias_record(*saved, temp_model_.bins(), record);
   ParamStore store(*dev_.bias_store);
   const auto seq = store.save(kBiasRecordVersion, record, store_scratch_);
   if (!seq) {
@@ -245,9 +283,9 @@ void Firmware::run_saves(std::uint64_t now_ns) {
   const bool due = bias_asked || !bias_saved_once_ || now_ns - last_bias_save_ns_ >= period_ns;
   if (due && bias_write_.idle()) {
     if (const auto saved = bias_to_save()) {
-      const auto record = encode_bias_record(*saved);
-      std::copy(record.begin(), record.end(), bias_write_.buffer().begin());
-      if (bias_write_.request(kBiasRecordVersion, record.size())) {
+      encode_bias_record(*saved, temp_model_.bins(),
+                         bias_write_.buffer().first<kBiasRecordBytes>());
+      if (bias_write_.request(kBiasRecordVersion, kBiasRecordBytes)) {
         bias_saved_once_ = true;
         last_bias_save_ns_ = now_ns;
       }

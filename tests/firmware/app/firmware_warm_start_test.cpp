@@ -78,9 +78,10 @@ TEST(FirmwareWarmStart, AConvergedRunSavesItsBiasAndTheNextStartBeginsFromIt) {
     const auto loaded = store.load(scratch, payload);
     ASSERT_TRUE(loaded.has_value() && loaded->loaded);
     EXPECT_EQ(loaded->schema_version, kBiasRecordVersion);
-    const auto record = decode_bias_record(payload);
+    const auto record = decode_bias_record(
+        loaded->schema_version, std::span<const std::uint8_t>(payload).first(loaded->length));
     ASSERT_TRUE(record.has_value());
-    saved = *record;
+    saved = record->saved;
     EXPECT_EQ(saved.time_s, wall.now_s);
     EXPECT_LT(saved.sigma_rad_s.y(), f.firmware->config().warm_start.converged_sigma_rad_s);
     EXPECT_LT(saved.sigma_rad_s.z(), f.firmware->config().warm_start.converged_sigma_rad_s);
@@ -146,7 +147,8 @@ TEST(FirmwareWarmStart, ACorruptOrForeignRecordStartsColdWithTheStatusSaidAndIsR
     ParamStore store(foreign);
     ASSERT_TRUE(store.save(kBiasRecordVersion + 1, encode_bias_record({}), scratch).has_value());
     ParamStore nan_store(nan_record);
-    ASSERT_TRUE(nan_store.save(kBiasRecordVersion, encode_bias_record(nan_bias), scratch));
+    ASSERT_TRUE(
+        nan_store.save(kBiasRecordVersion, encode_bias_record({.saved = nan_bias}), scratch));
   }
   struct Case {
     sim::FlashSlots* slots;
@@ -166,7 +168,9 @@ TEST(FirmwareWarmStart, ACorruptOrForeignRecordStartsColdWithTheStatusSaidAndIsR
     ParamStore store(*c.slots);
     const auto loaded = store.load(scratch, payload);
     ASSERT_TRUE(loaded.has_value() && loaded->loaded);
-    EXPECT_TRUE(decode_bias_record(payload).has_value());
+    EXPECT_TRUE(decode_bias_record(loaded->schema_version,
+                                   std::span<const std::uint8_t>(payload).first(loaded->length))
+                    .has_value());
   }
 }
 

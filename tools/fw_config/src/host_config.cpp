@@ -76,6 +76,12 @@ void read_firmware(TomlReader& r, FirmwareSettings& f) {
                 closed(0.01, fw::kMaxWarmStartSigma_rad_s / est::units::kDegPerHour));
     r.number_in("save_period_s", w.save_period_s, 1.0, closed(1.0, 1e7));
   });
+  r.section("temperature", [&] {
+    fw::TemperaturePolicy& t = f.temperature;
+    r.boolean("compensate", t.compensate);
+    r.number_in("min_span_k", t.min_span_k, 1.0, closed(1.0, 100.0));
+    r.number_in("observe_period_s", t.observe_period_s, 1.0, closed(0.1, 3600.0));
+  });
 }
 
 void read_realtime(TomlReader& s, platform::linux_os::RealtimeConfig& r) {
@@ -217,6 +223,7 @@ void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
   f.guidance.latitude_rad = latitude;
   f.tune = s.tune;
   f.warm_start = s.warm_start;
+  f.temperature = s.temperature;
   fw::apply_derived(f);
 }
 
@@ -292,6 +299,10 @@ std::string host_sections_to_toml(const HostConfig& c) {
   s += fmt::format("converged_sigma_deg_h = {}\nsave_period_s = {}\n",
                    f.warm_start.converged_sigma_rad_s / est::units::kDegPerHour,
                    f.warm_start.save_period_s);
+  s += "\n[firmware.temperature]\n";
+  s += fmt::format("compensate = {}\nmin_span_k = {}\nobserve_period_s = {}\n",
+                   f.temperature.compensate, f.temperature.min_span_k,
+                   f.temperature.observe_period_s);
   const platform::linux_os::RealtimeConfig& r = c.realtime;
   s += "\n[realtime]\n";
   s += fmt::format("priority = {}\nlock_memory = {}\nprefault_stack_kib = {}\n", r.fifo_priority,

@@ -55,7 +55,7 @@ fw::FirmwareConfig firmware_config_for(const sim::SimConfig& config, const SimBo
 std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const sim::closed_loop::RunOptions& options,
     const FirmwareFaultPlan& faults, const TickHook& hook, const CanRecording& recording,
-    const FaultHook& fault_hook) {
+    const FaultHook& fault_hook, const FirmwareSetup& setup) {
   const auto wall_start = std::chrono::steady_clock::now();
   auto made = SimBoard::create(config);
   if (!made) {
@@ -82,8 +82,13 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
                          .encoder_edges = board.encoder_edges(),
                          .can = tap ? static_cast<hal::CanBus&>(*tap) : board.gimbal_can(),
                          .torque = board.torque(),
-                         .clock = board.clock()});
-  const fw::FirmwareConfig fw_config = firmware_config_for(config, board);
+                         .clock = board.clock(),
+                         .bias_store = setup.bias_store,
+                         .wall_clock = setup.wall_clock});
+  fw::FirmwareConfig fw_config = firmware_config_for(config, board);
+  if (setup.edit) {
+    setup.edit(fw_config);
+  }
   if (auto ok = firmware.start(fw_config, waiter.min_period_ns()); !ok) {
     const fw::ConfigProblem& p = firmware.problem();
     return std::unexpected(
@@ -151,7 +156,8 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
 
     // Truth figures at t_k.
     const Eigen::Matrix3d c_0_n = board.C_0_n();
-    const Eigen::Vector2d b_true = board.dtg_bias_rad_s();
+    // The bias the EKF estimates: the DTG's, less the temperature model's feed-forward.
+    const Eigen::Vector2d b_true = board.dtg_bias_rad_s() - firmware.dtg_feed_forward_rad_s();
     const sim::closed_loop::TruthAt truth{t, c_0_n, board.motion_sample(), board.joints_true(),
                                           b_true};
     figures.observe(truth, ekf);
@@ -199,6 +205,11 @@ std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
   result.final_mode = firmware.mode();
   result.ins_samples_sent = board.ins_samples_sent();
   result.faults_applied = injector->applied();
+  if (setup.save_bias_at_end) {
+    (void)firmware.save_bias();
+  }
+  result.warm = firmware.warm_start();
+  result.temperature_fit = firmware.temperature_model().current_fit();
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

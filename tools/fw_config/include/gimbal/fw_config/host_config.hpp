@@ -52,6 +52,8 @@ struct FirmwareSettings {
   /// [firmware.warm_start]: when the bias estimate is saved for the next power-on
   /// (docs/firmware/app.md, "Warm start").
   fw::WarmStartPolicy warm_start{};
+  /// [firmware.temperature]: the DTG temperature model (docs/estimator.md, "Temperature").
+  fw::TemperaturePolicy temperature{};
 };
 
 /// --platform linux devices (the reference board's map by default; docs/board.md).

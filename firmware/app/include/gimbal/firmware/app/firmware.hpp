@@ -108,6 +108,9 @@ struct WarmStartCounters {
   std::uint64_t saves = 0;     ///< bias records written
   std::uint64_t save_failures = 0;
   std::uint32_t last_sequence = 0;  ///< of the last bias record written
+  // The DTG temperature model (docs/estimator.md, "Temperature").
+  bool model_active = false;             ///< the feed-forward of this run (fitted at start())
+  std::uint64_t model_observations = 0;  ///< added this run
 };
 
 enum class StartError : std::uint8_t {
@@ -234,6 +237,13 @@ class Firmware {
   /// What start() found in the bias store.
   [[nodiscard]] StoreStatus bias_store_status() const { return bias_store_status_; }
   [[nodiscard]] const WarmStartCounters& warm_start() const { return warm_; }
+  /// The DTG temperature model: the bins it has learnt and the fit this run applies.
+  [[nodiscard]] const TemperatureModel& temperature_model() const { return temp_model_; }
+  /// What the temperature model took out of the last DTG sample [y, z] (0 while inactive):
+  /// the EKF's bias is the DTG's minus this.
+  [[nodiscard]] const Eigen::Vector2d& dtg_feed_forward_rad_s() const {
+    return dtg_feed_forward_rad_s_;
+  }
   /// The platform's writer (FirmwareDevices::store_writer): writes the saves the tasks asked
   /// for (a Save on CAN, the periodic bias save); returns at once when none waits. One
   /// writer context; it may run beside the tasks.
@@ -278,6 +288,8 @@ class Firmware {
   [[nodiscard]] std::uint16_t param_schema_version() const;
   /// The bias record of now, if the policy allows a save (health task, save_bias()).
   [[nodiscard]] gimbal::Result<est::SavedBias, SaveError> bias_to_save();
+  /// One observation of the temperature model, every observe_period_s while converged.
+  void observe_temperature(std::uint64_t now_ns);
   /// The health task's part of the saves: Saves on CAN and the periodic bias save asked for,
   /// written here unless the platform has a writer, their results taken and answered.
   void run_saves(std::uint64_t now_ns);
@@ -341,6 +353,10 @@ class Firmware {
   std::uint64_t last_bias_save_ns_ = 0;
   bool dtg_temperature_known_ = false;
   double dtg_temperature_c_ = 0.0;
+  TemperatureModel temp_model_{};
+  Eigen::Vector2d dtg_feed_forward_rad_s_ = Eigen::Vector2d::Zero();  ///< at the last sample
+  std::uint64_t last_observation_ns_ = 0;
+  bool observed_once_ = false;
   WarmStartCounters warm_{};
   MemberTask<&Firmware::inner_task> inner_runner_{*this};
   MemberTask<&Firmware::estimator_task> estimator_runner_{*this};

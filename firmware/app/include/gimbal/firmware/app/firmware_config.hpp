@@ -49,6 +49,17 @@ struct WarmStartPolicy {
   bool operator==(const WarmStartPolicy&) const = default;
 };
 
+/// The DTG temperature model (fw::TemperatureModel; docs/estimator.md, "Temperature").
+struct TemperaturePolicy {
+  /// Learn the DTG's bias against its temperature and feed it forward.
+  bool compensate = true;
+  /// The bins must span this many kelvin before the model is applied.
+  double min_span_k = 10.0;
+  /// One observation per this period while the bias estimate has converged.
+  double observe_period_s = 1.0;
+  bool operator==(const TemperaturePolicy&) const = default;
+};
+
 struct FirmwareConfig {
   TaskRates rates;
   OverrunPolicy overrun_policy = OverrunPolicy::kSkip;
@@ -93,6 +104,7 @@ struct FirmwareConfig {
   /// (the paper's Fig. 4 run).
   bool bias_correction = true;
   WarmStartPolicy warm_start{};
+  TemperaturePolicy temperature{};
 };
 
 /// The first problem found: the config field and what is wrong with it (static strings).

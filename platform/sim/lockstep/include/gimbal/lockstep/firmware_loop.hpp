@@ -68,6 +68,15 @@ struct CanRecording {
   std::function<void(const SimBoard&)> after_tick;
 };
 
+/// The warm start's and the temperature model's devices (fw::FirmwareDevices), a change to the
+/// firmware's config, and the orderly end's bias save (as gimbal-fw's).
+struct FirmwareSetup {
+  hal::NvSlots* bias_store = nullptr;
+  hal::WallClock* wall_clock = nullptr;
+  std::function<void(fw::FirmwareConfig&)> edit;
+  bool save_bias_at_end = false;
+};
+
 struct FirmwareRunOutput {
   sim::closed_loop::RunOutput run;  ///< the same figures and series as run_closed_loop
   fw::FirmwareCounters counters;
@@ -80,11 +89,14 @@ struct FirmwareRunOutput {
   std::uint64_t ins_samples_sent = 0;
   double aligned_at_s = -1.0;    ///< scenario time of the first STABILIZE, -1 if never
   FaultCounts faults_applied{};  ///< schedule events applied, by kind
+  fw::WarmStartCounters warm{};
+  fw::TemperatureFit temperature_fit{};  ///< the fit the run applied (fitted at its start)
 };
 
 [[nodiscard]] std::expected<FirmwareRunOutput, std::string> run_closed_loop_through_firmware(
     const sim::SimConfig& config, const sim::closed_loop::RunOptions& options = {},
     const FirmwareFaultPlan& faults = {}, const TickHook& hook = {},
-    const CanRecording& recording = {}, const FaultHook& fault_hook = {});
+    const CanRecording& recording = {}, const FaultHook& fault_hook = {},
+    const FirmwareSetup& setup = {});
 
 }  // namespace gimbal::sim::lockstep
