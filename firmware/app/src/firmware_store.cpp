@@ -53,9 +53,7 @@ void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_perio
     return;
   }
   if (!loaded->loaded) {
-    const bool all_empty = std::all_of(loaded->slots.begin(), loaded->slots.end(),
-                                       [](SlotState s) { return s == SlotState::kEmpty; });
-    store_status_ = all_empty ? StoreStatus::kEmpty : StoreStatus::kCorrupt;
+    store_status_ = status_without_record(*loaded);
     return;
   }
   FirmwareConfig merged = config;
