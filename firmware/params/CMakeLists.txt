@@ -6,4 +6,4 @@ add_library(gimbal_fw_params src/param_table.cpp src/gimbal_rules.cpp src/param_
 add_library(gimbal::fw_params ALIAS gimbal_fw_params)
 target_include_directories(gimbal_fw_params PUBLIC include)
 target_link_libraries(gimbal_fw_params PUBLIC gimbal::control gimbal::estimator gimbal::hal
-  gimbal::fw_estimation PRIVATE gimbal::core_flags gimbal::warnings)
+  gimbal::fw_estimation gimbal::firmware_config PRIVATE gimbal::core_flags gimbal::warnings)

@@ -59,7 +59,7 @@
 #include "gimbal/drivers/can/crc8.hpp"
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/firmware/app/firmware.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/platform/sim/sim_clock.hpp"
 #include "gimbal/platform/sim/sim_dtg_device.hpp"
 #include "gimbal/platform/sim/sim_encoder_source.hpp"

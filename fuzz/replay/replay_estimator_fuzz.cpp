@@ -65,7 +65,7 @@
 #include "gimbal/capture/frame.hpp"
 #include "gimbal/drivers/can/codec.hpp"
 #include "gimbal/drivers/can/crc8.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/replay/capture_input.hpp"
 #include "gimbal/replay/estimator_replay.hpp"
 

@@ -19,7 +19,7 @@ namespace {
 TEST(HostConfig, EveryKeyIsOptional) {
   auto c = load_host_config_string("");
   ASSERT_TRUE(c.has_value()) << c.error();
-  EXPECT_EQ(c->firmware.telemetry_hz, 50U);
+  EXPECT_EQ(c->firmware.rates.telemetry_hz, 50U);
   EXPECT_EQ(c->realtime.fifo_priority, 0);
   EXPECT_EQ(c->board.encoder_lines.size(), 9U);
   EXPECT_EQ(c->board.can_interface, "can0");
@@ -50,7 +50,7 @@ pwm_el_channel = 3
                                    "test.toml");
   ASSERT_TRUE(c.has_value()) << c.error();
   EXPECT_EQ(c->gimbal.inner_rate_hz, 1000.0);
-  EXPECT_EQ(c->firmware.telemetry_hz, 25U);
+  EXPECT_EQ(c->firmware.rates.telemetry_hz, 25U);
   EXPECT_EQ(c->firmware.overrun_policy, fw::OverrunPolicy::kCatchUp);
   EXPECT_EQ(c->firmware.fatal_consecutive_overruns, 0U);
   EXPECT_EQ(c->firmware.health.ins_timeout_ns, 250'000'000U);
@@ -108,14 +108,14 @@ TEST(HostConfig, RefusesBadKeysNamingTheKeyAndTheLine) {
 
 TEST(HostConfig, PrintedSectionsLoadBackTheSame) {
   HostConfig c = default_host_config();
-  c.firmware.telemetry_hz = 25;
+  c.firmware.rates.telemetry_hz = 25;
   c.realtime.fifo_priority = 42;
   c.board.spi_device = "/dev/spidev1.1";
   c.firmware.tune.max_torque_N_m = 4.5;
   c.firmware.tune.max_excursion_rad = 0.05;
   auto back = load_host_config_string(host_sections_to_toml(c), "printed");
   ASSERT_TRUE(back.has_value()) << back.error();
-  EXPECT_EQ(back->firmware.telemetry_hz, 25U);
+  EXPECT_EQ(back->firmware.rates.telemetry_hz, 25U);
   EXPECT_EQ(back->realtime.fifo_priority, 42);
   EXPECT_EQ(back->board.spi_device, "/dev/spidev1.1");
   EXPECT_EQ(back->firmware.tune.max_torque_N_m, 4.5);
@@ -140,7 +140,7 @@ TEST(HostConfig, LaterFilesOverlayEarlierOnes) {
   ASSERT_TRUE(board.has_value()) << board.error();
   EXPECT_EQ(board->gimbal.controller.wn_hz, 16.5);
   EXPECT_EQ(board->gimbal.controller.xi, 0.7);
-  EXPECT_EQ(board->firmware.health_hz, 5U);
+  EXPECT_EQ(board->firmware.rates.health_hz, 5U);
   auto world = sim::load_config_files(files);
   ASSERT_TRUE(world.has_value()) << world.error();
   EXPECT_EQ(world->controller.wn_hz, 16.5);

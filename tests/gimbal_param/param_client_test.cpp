@@ -76,6 +76,7 @@ TEST(ParamClient, DescribesEveryParameterAsTheFirmwareHasIt) {
     const fw::params::ParamInfo truth = b.f.firmware->params().describe(id).value();
     EXPECT_EQ(d->name, truth.name_view()) << id;
     EXPECT_EQ(d->live, truth.live) << d->name;
+    EXPECT_EQ(d->restart, truth.restart) << d->name;
     EXPECT_EQ(d->type, static_cast<std::uint8_t>(truth.type)) << d->name;
     EXPECT_EQ(d->min, static_cast<float>(truth.range.lo)) << d->name;
   }

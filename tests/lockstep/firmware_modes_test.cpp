@@ -36,7 +36,7 @@
 #include "gimbal/drivers/can/messages.hpp"
 #include "gimbal/estimator/frames.hpp"
 #include "gimbal/estimator/rotation.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/lockstep/firmware_loop.hpp"
 #include "gimbal/lockstep/sim_board.hpp"
 #include "lockstep_test_support.hpp"

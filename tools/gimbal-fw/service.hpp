@@ -5,7 +5,7 @@
 #pragma once
 
 #include "gimbal/firmware/app/firmware.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/hal/clock.hpp"
 #include "gimbal/platform/linux/service_notifier.hpp"
 

@@ -85,7 +85,7 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
                   .wall_clock = &wall_clock,
                   .store_writer = true});
   fw::FirmwareConfig fc = sim::lockstep::firmware_config_for(world, board);
-  hostcfg::apply_firmware_settings(hc.firmware, fc);
+  hostcfg::apply_firmware_section(hc.firmware, fc);
   if (const int rc = start_firmware(f, fc, waiter.min_period_ns()); rc != 0) {
     return rc;
   }

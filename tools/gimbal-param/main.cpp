@@ -1,9 +1,9 @@
 // gimbal-param: the parameters of a running gimbal over CAN (docs/tools/gimbal-param.md).
 //   gimbal-param [--can IFACE] [--timeout-ms MS] [--attempts N] COMMAND
 //     info                     the count and the schema hash
-//     list [--values]          every parameter: id, name, type, live, range, default (value)
-//     get NAME...              NAME = value, in the file's unit
-//     set NAME=VALUE... [--stage]   checked by the firmware, applied together (Commit) unless
+//     list [--values]          every parameter: id, name, type, live/restart, range, default
+//     (value) get NAME...              NAME = value, in the file's unit set NAME=VALUE... [--stage]
+//     checked by the firmware, applied together (Commit) unless
 //                              --stage
 //     commit | revert | save
 //     dump FILE                every value as TOML ("-": standard output)
@@ -235,9 +235,9 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("list")) {
     for (const param::ParamDescription& d : cat->params) {
-      std::string line =
-          fmt::format("{:3} {:44} {:7} {:4} [{}, {}] default {}", d.id, d.name, type_name(d.type),
-                      d.live ? "live" : "-", d.min, d.max, d.default_value);
+      std::string line = fmt::format(
+          "{:3} {:46} {:7} {:7} [{}, {}] default {}", d.id, d.name, type_name(d.type),
+          d.live ? "live" : (d.restart ? "restart" : "-"), d.min, d.max, d.default_value);
       if (a.values) {
         const auto v = c.get(d.id);
         if (!v) {

@@ -129,6 +129,7 @@ std::expected<ParamDescription, ClientError> ParamClient::describe(std::uint16_t
   }
   d.type = static_cast<std::uint8_t>(words[0] & 0xFFU);
   d.live = ((words[0] >> 8U) & 1U) != 0;
+  d.restart = ((words[0] >> 9U) & 1U) != 0;
   d.min = can::param_float(words[1]);
   d.max = can::param_float(words[2]);
   d.default_value = can::param_float(words[3]);

@@ -42,7 +42,8 @@ struct ParamDescription {
   std::uint16_t id = 0;
   std::string name;
   std::uint8_t type = 0;  ///< 0 real, 1 bool, 2 integer
-  bool live = false;
+  bool live = false;      ///< in effect at the next task boundary, set in any mode
+  bool restart = false;   ///< in effect at the next start, set in any mode
   float min = 0.0F;
   float max = 0.0F;
   float default_value = 0.0F;

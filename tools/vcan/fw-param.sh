@@ -55,6 +55,11 @@ expect_output "2 applied" "set a group"
 check "get after the set" p get controller.wn_elevation_hz controller.xi
 expect_output "controller.wn_elevation_hz = 55.0" "get after the set"
 expect_output "controller.xi = 0.75" "get after the set"
+# A restart key (docs/firmware/parameters.md): taken in any mode, run from the next start.
+check "set a restart key" p set firmware.telemetry_hz=25
+expect_output "1 applied" "set a restart key"
+check "get the restart key" p get firmware.telemetry_hz
+expect_output "firmware.telemetry_hz = 25" "get the restart key"
 expect_exit 1 "an out-of-range set is refused by the firmware" p set controller.xi=-3
 expect_output "out of range" "the refusal's reason"
 expect_exit 2 "an unknown name" p set controller.no_such_key=1
@@ -74,7 +79,7 @@ wait "$fw_pid"
 echo "--- gimbal-fw"; grep -E "parameters|GMB_ParamReq" "$out/fw.log"
 # The next start runs the saved set.
 "$fw" --platform sim --duration 1 --param-store "$out/store" >"$out/fw2.log" 2>&1
-if grep -q "store loaded, 2 keys loaded" "$out/fw2.log"; then
+if grep -q "store loaded, 3 keys loaded" "$out/fw2.log"; then
   echo "fw-param: ok: the next start runs the saved set: $(grep 'parameters:' "$out/fw2.log")"
 else
   echo "fw-param: FAIL: the next start: $(grep 'parameters:' "$out/fw2.log")"

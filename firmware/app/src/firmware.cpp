@@ -179,7 +179,7 @@ void Firmware::apply_params() {
   if (next.estimator != config_.estimator || next.fusion != config_.fusion) {
     // Live keys (the noise model, the gate): the estimate kept. Any other: the estimator
     // starts again and re-aligns (allowed only in CAGE or SAFE).
-    const bool kept = change.only_live && estimator_.retune(next.estimator);
+    const bool kept = change.only_any_mode && estimator_.retune(next.estimator);
     if (!kept && !estimator_.configure(
                      {.ekf = next.estimator,
                       .fusion = next.fusion,
@@ -188,6 +188,15 @@ void Firmware::apply_params() {
       return;
     }
   }
+  if (!(next.tune == config_.tune)) {
+    // Not live: the mode is CAGE or SAFE, no run is going on.
+    if (!tune_.configure(next.tune, static_cast<double>(config_.rates.inner_hz))) {
+      ++counters_.param_apply_failures;
+      return;
+    }
+  }
+  // The restart keys (firmware_schema.hpp) are the config's from here, for get and a save;
+  // the parts read them only at start().
   config_ = next;
 }
 

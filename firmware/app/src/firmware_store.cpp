@@ -58,7 +58,7 @@ void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_perio
   }
   FirmwareConfig merged = config;
   const auto applied = params::apply_blob(
-      std::span<const std::uint8_t>(store_payload_).first(loaded->length), param_sections(merged));
+      std::span<const std::uint8_t>(store_payload_).first(loaded->length), merged);
   const char* key = nullptr;
   if (!applied) {
     key = applied.error().key.data();
@@ -85,8 +85,7 @@ gimbal::Result<std::size_t, SaveError> Firmware::encode_params(std::span<std::ui
   if (dev_.store == nullptr) {
     return std::unexpected(SaveError::kNoStore);
   }
-  const auto n =
-      params::encode_changes(param_sections(config_), param_sections(params_.defaults()), out);
+  const auto n = params::encode_changes(config_, params_.defaults(), out);
   if (!n || *n + kStoreHeaderBytes > dev_.store->capacity()) {
     return std::unexpected(SaveError::kTooLarge);
   }
@@ -133,6 +132,8 @@ void Firmware::load_saved_bias() {
   bias_saved_once_ = false;
   last_bias_save_ns_ = 0;
   dtg_temperature_known_ = false;
+  // A restart key (firmware_schema.hpp): this run learns or not as it started.
+  compensate_temperature_ = config_.temperature.compensate;
   if (dev_.bias_store == nullptr) {
     bias_store_status_ = StoreStatus::kNoStore;
     return;
@@ -155,7 +156,7 @@ void Firmware::load_saved_bias() {
   }
   saved_bias_ = record->saved;
   temp_model_.set_bins(record->bins);
-  if (config_.temperature.compensate) {
+  if (compensate_temperature_) {
     warm_.model_active = temp_model_.fit(config_.temperature.min_span_k).active;
   }
   bias_store_status_ = StoreStatus::kLoaded;
@@ -197,7 +198,7 @@ void Firmware::offer_warm_prior() {
 void Firmware::observe_temperature(std::uint64_t now_ns) {
   const auto period_ns =
       static_cast<std::uint64_t>(std::llround(config_.temperature.observe_period_s * 1e9));
-  if (!config_.temperature.compensate || !dtg_temperature_known_ || !estimator_.aligned() ||
+  if (!compensate_temperature_ || !dtg_temperature_known_ || !estimator_.aligned() ||
       (observed_once_ && now_ns - last_observation_ns_ < period_ns)) {
     return;
   }

@@ -75,7 +75,8 @@ std::size_t ParamLink::describe(const ParamService& service, const can::ParamReq
     }
     out.word = w;
   } else if (part == can::ParamDescPart::kMeta) {
-    out.word = static_cast<std::uint32_t>(info->type) | (info->live ? 1U << 8U : 0U);
+    out.word = static_cast<std::uint32_t>(info->type) | (info->live ? 1U << 8U : 0U) |
+               (info->restart ? 1U << 9U : 0U);
   } else if (part == can::ParamDescPart::kMin) {
     out.word = float_bits(info->range.lo);
   } else if (part == can::ParamDescPart::kMax) {

@@ -7,8 +7,8 @@ namespace gimbal::fw {
 using drivers::can::Mode;
 using params::ParamError;
 
-bool param_change_allowed(bool live, Mode mode) {
-  return live || mode == Mode::kCage || mode == Mode::kSafe;
+bool param_change_allowed(bool any_mode, Mode mode) {
+  return any_mode || mode == Mode::kCage || mode == Mode::kSafe;
 }
 
 const char* ParamService::rules_problem(const FirmwareConfig& c, std::uint64_t min_period_ns) {
@@ -28,19 +28,19 @@ void ParamService::start(const FirmwareConfig& defaults, const FirmwareConfig& r
   running_ = running;
   min_period_ns_ = min_period_ns;
   committed_ = false;
-  params::live_marks(live_);
+  params::any_mode_marks(any_mode_);
 }
 
 gimbal::Result<params::ParamInfo, ParamError> ParamService::describe(std::uint16_t id) const {
-  return params::describe(param_sections(staged_), id);
+  return params::describe(staged_, id);
 }
 
 gimbal::Result<double, ParamError> ParamService::get(std::uint16_t id) const {
-  return params::get(param_sections(staged_), id);
+  return params::get(staged_, id);
 }
 
 gimbal::Result<double, ParamError> ParamService::default_value(std::uint16_t id) const {
-  return params::get(param_sections(defaults_), id);
+  return params::get(defaults_, id);
 }
 
 void ParamService::count_refusal(ParamError e) {
@@ -74,19 +74,19 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
   }
   // A set that changes nothing, staged or running, is safe in any mode (a whole dump loaded
   // back in STABILIZE). A value staged in CAGE and not yet applied is a change.
-  const auto staged = params::get(param_sections(staged_), id);
-  const auto running = params::get(param_sections(running_), id);
+  const auto staged = params::get(staged_, id);
+  const auto running = params::get(running_, id);
   if (staged && running && *staged == value && *running == value) {
     committed_ = committed_ || commit;
     ++counters_.sets_accepted;
     return {};
   }
-  if (!param_change_allowed(info->live, mode)) {
+  if (!param_change_allowed(info->live || info->restart, mode)) {
     count_refusal(ParamError::kUnsafeMode);
     return std::unexpected(ParamError::kUnsafeMode);
   }
   candidate_ = staged_;
-  if (const auto r = params::set(param_sections(candidate_), id, value); !r) {
+  if (const auto r = params::set(candidate_, id, value); !r) {
     count_refusal(r.error());
     return r;
   }
@@ -101,7 +101,7 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
 }
 
 gimbal::Result<void, ParamError> ParamService::revert(Mode mode) {
-  if (!param_change_allowed(only_live_differ(defaults_, staged_), mode)) {
+  if (!param_change_allowed(only_any_mode_differ(defaults_, staged_), mode)) {
     count_refusal(ParamError::kUnsafeMode);
     return std::unexpected(ParamError::kUnsafeMode);
   }
@@ -110,13 +110,13 @@ gimbal::Result<void, ParamError> ParamService::revert(Mode mode) {
   return {};
 }
 
-bool ParamService::only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b) {
-  params::read_all(param_sections(a), values_a_);
-  params::read_all(param_sections(b), values_b_);
+bool ParamService::only_any_mode_differ(const FirmwareConfig& a, const FirmwareConfig& b) {
+  params::read_all(a, values_a_);
+  params::read_all(b, values_b_);
   const std::uint16_t n = params::param_count();
   for (std::uint16_t id = 0; id < n && id < values_a_.size(); ++id) {
     // A NaN cannot be staged; -0.0 against 0.0 is no change.
-    if (values_a_[id] != values_b_[id] && !live_[id]) {
+    if (values_a_[id] != values_b_[id] && !any_mode_[id]) {
       return false;
     }
   }
@@ -128,8 +128,8 @@ ParamChange ParamService::take(const FirmwareConfig& running, Mode mode) {
     return {};
   }
   committed_ = false;
-  const bool only_live = only_live_differ(running, staged_);
-  if (!param_change_allowed(only_live, mode)) {
+  const bool only_any_mode = only_any_mode_differ(running, staged_);
+  if (!param_change_allowed(only_any_mode, mode)) {
     ++counters_.dropped_at_apply;
     staged_ = running;
     running_ = running;
@@ -137,7 +137,7 @@ ParamChange ParamService::take(const FirmwareConfig& running, Mode mode) {
   }
   ++counters_.applied;
   running_ = staged_;
-  return {.config = &staged_, .only_live = only_live};
+  return {.config = &staged_, .only_any_mode = only_any_mode};
 }
 
 }  // namespace gimbal::fw

@@ -33,8 +33,8 @@ std::uint64_t get_le(std::span<const std::uint8_t> in, std::size_t at, std::size
 
 }  // namespace
 
-Result<std::size_t, BlobProblem> encode_changes(const ConstGimbalSections& s,
-                                                const ConstGimbalSections& defaults,
+Result<std::size_t, BlobProblem> encode_changes(const FirmwareConfig& s,
+                                                const FirmwareConfig& defaults,
                                                 std::span<std::uint8_t> out) {
   std::array<double, kMaxParams> values{};
   std::array<double, kMaxParams> base{};
@@ -71,7 +71,7 @@ Result<std::size_t, BlobProblem> encode_changes(const ConstGimbalSections& s,
 }
 
 Result<std::uint16_t, BlobProblem> apply_blob(std::span<const std::uint8_t> blob,
-                                              const GimbalSections& s) {
+                                              FirmwareConfig& s) {
   if (blob.size() < kBlobHeaderBytes || blob[0] != kBlobFormat) {
     return std::unexpected(problem(BlobError::kMalformed));
   }

@@ -7,13 +7,23 @@
 #include <type_traits>
 #include <utility>
 
+#include "gimbal/firmware/params/firmware_schema.hpp"
 #include "gimbal/firmware/params/gimbal_schema.hpp"
 
 namespace gimbal::fw::params {
 
 namespace {
 
-enum class Action : std::uint8_t { kCount, kDescribe, kGet, kSet, kFind, kHash, kReadAll, kLive };
+enum class Action : std::uint8_t {
+  kCount,
+  kDescribe,
+  kGet,
+  kSet,
+  kFind,
+  kHash,
+  kReadAll,
+  kAnyMode
+};
 
 /// One part of a key's path: a section or key name, and an element index (-1: none).
 struct PathPart {
@@ -38,7 +48,7 @@ class Cursor {
   std::string_view wanted;  ///< kFind's name
   std::uint32_t hash = 2166136261U;
   std::span<double> all_values;  ///< kReadAll's
-  std::span<bool> all_live;      ///< kLive's
+  std::span<bool> all_any_mode;  ///< kAnyMode's
 
   void leave(std::span<const std::string_view> /*keys*/) {}
 
@@ -47,6 +57,13 @@ class Cursor {
     ++live_depth_;
     fn();
     --live_depth_;
+  }
+
+  template <class F>
+  void at_restart(F&& fn) {
+    ++restart_depth_;
+    fn();
+    --restart_depth_;
   }
 
   template <class F>
@@ -59,6 +76,30 @@ class Cursor {
   template <class D>
   void number(std::string_view key, D& field, double unit, const config::Range& range) {
     leaf(key, -1, -1, ParamType::kReal, unit, range, field);
+  }
+
+  /// An integer count read and written in a coarser unit: a real in the table.
+  template <class I>
+  void integer_number(std::string_view key, I& field, double unit, const config::Range& range) {
+    leaf(key, -1, -1, ParamType::kReal, unit, range, field);
+  }
+
+  /// The index of the choice (an integer in [0, choices - 1]).
+  /// E is C or const C.
+  template <class E, class C>
+  void choice(std::string_view key, E& field, std::span<const config::Choice<C>> choices) {
+    std::size_t index = 0;
+    while (index < choices.size() && choices[index].value != field) {
+      ++index;
+    }
+    const std::size_t before = index;
+    leaf(key, -1, -1, ParamType::kInteger, 1.0,
+         config::closed(0.0, static_cast<double>(choices.size()) - 1.0), index);
+    if constexpr (!std::is_const_v<E>) {
+      if (index != before && index < choices.size()) {  // this key's set
+        field = choices[index].value;
+      }
+    }
   }
 
   template <class Vec>
@@ -109,10 +150,8 @@ class Cursor {
   static double toml_value(const D& field, double unit) {
     if constexpr (std::is_same_v<D, bool>) {
       return field ? 1.0 : 0.0;
-    } else if constexpr (std::is_integral_v<D>) {
-      return static_cast<double>(field);
     } else {
-      return static_cast<double>(field) / unit;
+      return static_cast<double>(field) / unit;  // an integer's unit is 1 unless a count's
     }
   }
 
@@ -191,9 +230,9 @@ class Cursor {
           all_values[id] = toml_value(field, unit);
         }
         return;
-      case Action::kLive:
-        if (id < all_live.size()) {
-          all_live[id] = live_depth_ > 0;
+      case Action::kAnyMode:
+        if (id < all_any_mode.size()) {
+          all_any_mode[id] = live_depth_ > 0 || restart_depth_ > 0;
         }
         return;
       case Action::kDescribe:
@@ -212,6 +251,7 @@ class Cursor {
       info.unit = unit;
       info.range = range;
       info.live = live_depth_ > 0;
+      info.restart = restart_depth_ > 0;
       return;
     }
     using T = std::remove_cv_t<D>;
@@ -235,7 +275,8 @@ class Cursor {
       if constexpr (std::is_same_v<T, bool>) {
         field = value != 0.0;
       } else if constexpr (std::is_integral_v<T>) {
-        field = static_cast<T>(value);
+        // The range (in the TOML unit) bounds value * unit inside T.
+        field = static_cast<T>(std::llround(value * unit));
       } else {
         const double si = value * unit;
         if (!std::isfinite(si) && std::isfinite(value)) {
@@ -251,29 +292,20 @@ class Cursor {
   std::array<PathPart, 4> path_{};
   std::size_t depth_ = 0;
   int live_depth_ = 0;
+  int restart_depth_ = 0;
 };
 
-template <class Model, class Est, class Fusion, class Ctl>
-void walk(Cursor& c, Model& model, Est& estimator, Fusion& fusion, Ctl& controller) {
-  config::visit_gimbal_sections(c, model, estimator, fusion, controller);
+/// Both schemas over f (const: a walk that cannot write).
+template <class Config>
+void walk(Cursor& c, Config& f) {
+  config::visit_gimbal_sections(c, f.model, f.estimator, f.fusion, f.controller);
+  config::visit_firmware(c, f);
 }
 
-void walk(Cursor& c, const GimbalSections& s) {
-  walk(c, s.model, s.estimator, s.fusion, s.controller);
-}
-
-/// A walk that cannot write: the fields are visited const.
-void walk_read_only(Cursor& c, const ConstGimbalSections& s) {
-  walk(c, s.model, s.estimator, s.fusion, s.controller);
-}
-
-/// A walk over default structs, for what does not depend on the values.
+/// A walk over a default config, for what does not depend on the values.
 void walk_defaults(Cursor& c) {
-  static const ctl::GimbalParams model{};
-  static const est::EkfConfig estimator{};
-  static const FusionConfig fusion{};
-  static const ctl::StabilizerConfig controller{};
-  walk(c, model, estimator, fusion, controller);
+  static const FirmwareConfig defaults{};
+  walk(c, defaults);
 }
 
 }  // namespace
@@ -290,37 +322,37 @@ std::uint32_t schema_hash() {
   return c.hash;
 }
 
-Result<ParamInfo, ParamError> describe(const ConstGimbalSections& s, std::uint16_t id) {
+Result<ParamInfo, ParamError> describe(const FirmwareConfig& s, std::uint16_t id) {
   Cursor c(Action::kDescribe, id);
-  walk_read_only(c, s);
+  walk(c, s);
   if (!c.found) {
     return std::unexpected(ParamError::kUnknownId);
   }
   return c.info;
 }
 
-Result<double, ParamError> get(const ConstGimbalSections& s, std::uint16_t id) {
+Result<double, ParamError> get(const FirmwareConfig& s, std::uint16_t id) {
   Cursor c(Action::kGet, id);
-  walk_read_only(c, s);
+  walk(c, s);
   if (!c.found) {
     return std::unexpected(ParamError::kUnknownId);
   }
   return c.value;
 }
 
-void read_all(const ConstGimbalSections& s, std::span<double> values) {
+void read_all(const FirmwareConfig& s, std::span<double> values) {
   Cursor c(Action::kReadAll, 0);
   c.all_values = values;
-  walk_read_only(c, s);
+  walk(c, s);
 }
 
-void live_marks(std::span<bool> live) {
-  Cursor c(Action::kLive, 0);
-  c.all_live = live;
+void any_mode_marks(std::span<bool> marks) {
+  Cursor c(Action::kAnyMode, 0);
+  c.all_any_mode = marks;
   walk_defaults(c);
 }
 
-Result<void, ParamError> set(const GimbalSections& s, std::uint16_t id, double value) {
+Result<void, ParamError> set(FirmwareConfig& s, std::uint16_t id, double value) {
   Cursor c(Action::kSet, id);
   c.value = value;
   walk(c, s);

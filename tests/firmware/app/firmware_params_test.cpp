@@ -1,6 +1,7 @@
 // The parameter service on the running firmware (docs/firmware/parameters.md): a live set is
-// applied at the next inner tick and the loop runs on; a set that is not
-// live waits for CAGE or SAFE; a group is applied together; the config file's rules refuse.
+// applied at the next inner tick and the loop runs on; a set that is not live waits for CAGE
+// or SAFE; a restart key runs from the next start; a group is applied together; the config
+// file's rules, and what the parts would refuse at start, refuse.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,6 +33,15 @@ void param_test_command_mode(FirmwareOnBoard& f, Mode m) {
     f.send_from_host(cmd);
     f.run_ticks(kParamTicksPerS / 20);
   }
+}
+
+/// A set of id refused in STABILIZE as unsafe, then the firmware commanded to CAGE.
+void expect_unsafe_then_cage(FirmwareOnBoard& f, std::uint16_t id, double value) {
+  const auto refused = f.firmware->set_param(id, value, true);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error(), ParamError::kUnsafeMode);
+  param_test_command_mode(f, Mode::kCage);
+  ASSERT_EQ(f.firmware->mode(), Mode::kCage);
 }
 
 TEST(FirmwareParams, ALiveGainChangeInStabilizeTakesEffectAtTheNextTickAndTheLoopRunsOn) {
@@ -157,6 +167,68 @@ TEST(FirmwareParams, RevertReturnsToTheStartingConfig) {
   EXPECT_EQ(f.firmware->config().controller, start.controller);
   EXPECT_EQ(f.firmware->params().default_value(id_of("controller.tau_max_a_N_m")).value(),
             start.controller.tau_max_a_N_m);
+}
+
+TEST(FirmwareParams, ARestartKeyIsTakenInAnyModeAndRunsFromTheNextStart) {
+  sim::FlashSlots flash;
+  const std::uint16_t telemetry = id_of("firmware.telemetry_hz");
+  constexpr std::size_t kTelemetryTask = 2;  // inner, estimator, telemetry, health
+  {
+    FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
+    ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+    ASSERT_STREQ(f.firmware->scheduler().task_name(kTelemetryTask), "telemetry");
+    EXPECT_EQ(f.firmware->scheduler().task_divider(kTelemetryTask), 2000U / 50U);
+    ASSERT_TRUE(f.firmware->set_param(telemetry, 25.0, true));  // in STABILIZE
+    f.tick();
+    // The config's value (get and a save show it); the scheduler keeps its grid.
+    EXPECT_EQ(f.firmware->config().rates.telemetry_hz, 25U);
+    EXPECT_EQ(f.firmware->params().get(telemetry).value(), 25.0);
+    EXPECT_EQ(f.firmware->scheduler().task_divider(kTelemetryTask), 2000U / 50U);
+    f.run_ticks(kParamTicksPerS);
+    EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+    EXPECT_EQ(f.firmware->counters().param_apply_failures, 0U);
+    ASSERT_TRUE(f.firmware->save_params().has_value());
+  }
+  FirmwareOnBoard g(sim::default_config(), nullptr, &flash);
+  EXPECT_EQ(g.firmware->store_status(), StoreStatus::kLoaded);
+  EXPECT_EQ(g.firmware->config().rates.telemetry_hz, 25U);
+  EXPECT_EQ(g.firmware->scheduler().task_divider(kTelemetryTask), 2000U / 25U);
+  EXPECT_TRUE(g.run_until(Mode::kStabilize, 400));
+}
+
+TEST(FirmwareParams, ATuningLimitWaitsForCageAndThenRuns) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  const std::uint16_t torque = id_of("firmware.tune.max_torque_N_m");
+  expect_unsafe_then_cage(f, torque, 4.5);
+  ASSERT_TRUE(f.firmware->set_param(torque, 4.5, true));
+  f.tick();
+  EXPECT_EQ(f.firmware->config().tune.max_torque_N_m, 4.5);
+  EXPECT_EQ(f.firmware->tuning().limits().max_torque_N_m, 4.5);
+  EXPECT_EQ(f.firmware->counters().param_apply_failures, 0U);
+}
+
+TEST(FirmwareParams, AFirmwareKeyAPartWouldRefuseAtStartIsRefused) {
+  // Each in its key's range, but the part that reads it at start() would refuse it: saved, it
+  // would keep the next start from running.
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  param_test_command_mode(f, Mode::kCage);
+  ASSERT_EQ(f.firmware->mode(), Mode::kCage);
+  const FirmwareConfig before = f.firmware->config();
+  for (const auto& [name, value] :
+       {std::pair{"firmware.guidance.cage_gain_1_s", 50.0},  // x 0.1 s > 1
+        std::pair{"firmware.tune.multisine_period_samples", 100.0},
+        std::pair{"firmware.telemetry_hz", 3.0},               // does not divide 2 kHz
+        std::pair{"firmware.fatal_tick_lateness_ms", 0.5}}) {  // below two periods
+    const auto r = f.firmware->set_param(id_of(name), value, true);
+    ASSERT_FALSE(r) << name;
+    EXPECT_EQ(r.error(), ParamError::kRefused) << name;
+  }
+  f.tick();
+  EXPECT_EQ(f.firmware->config().guidance.cage_gain_1_s, before.guidance.cage_gain_1_s);
+  EXPECT_EQ(f.firmware->config().rates.telemetry_hz, before.rates.telemetry_hz);
+  EXPECT_EQ(f.firmware->config().fatal_tick_lateness_ns, before.fatal_tick_lateness_ns);
 }
 
 /// A saved record by hand (another writer's).

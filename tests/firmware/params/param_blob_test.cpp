@@ -8,17 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "gimbal/config/gimbal_config.hpp"
 #include "param_blob_builder.hpp"
 
 namespace gimbal::fw::params {
 namespace {
 
+/// A firmware config that view() gives the table (as the firmware's own).
 struct BlobSections {
-  BlobSections() : config(config::default_gimbal_config()) {}
-  GimbalSections view() { return {config.plant, config.estimator, fusion, config.controller}; }
-  config::GimbalConfig config;
-  FusionConfig fusion;
+  FirmwareConfig& view() { return config; }
+  FirmwareConfig config;
 };
 
 std::uint16_t blob_id(std::string_view name) { return find(name).value(); }
@@ -31,17 +29,23 @@ TEST(ParamBlob, TheChangedKeysRoundTripAndNothingElseIsWritten) {
   ASSERT_TRUE(set(changed.view(), blob_id("controller.wn_elevation_hz"), 42.5));
   ASSERT_TRUE(set(changed.view(), blob_id("estimator.arw_deg_sqrt_h[2]"), 0.0123));
   ASSERT_TRUE(set(changed.view(), blob_id("fusion.history_steps"), 48.0));
+  ASSERT_TRUE(set(changed.view(), blob_id("firmware.health.ins_timeout_ms"), 250.0));
+  ASSERT_TRUE(set(changed.view(), blob_id("firmware.overrun_policy"), 1.0));
   std::array<std::uint8_t, 512> buf{};
   const auto n = encode_changes(changed.view(), defaults.view(), buf);
   ASSERT_TRUE(n.has_value());
-  // Header, then three entries of name + 9 bytes.
-  EXPECT_EQ(*n, kBlobHeaderBytes + 3 * 9 + std::string("controller.wn_elevation_hz").size() +
+  // Header, then five entries of name + 9 bytes.
+  EXPECT_EQ(*n, kBlobHeaderBytes + 5 * 9 + std::string("controller.wn_elevation_hz").size() +
                     std::string("estimator.arw_deg_sqrt_h[2]").size() +
-                    std::string("fusion.history_steps").size());
+                    std::string("fusion.history_steps").size() +
+                    std::string("firmware.health.ins_timeout_ms").size() +
+                    std::string("firmware.overrun_policy").size());
   BlobSections loaded;
   const auto applied = apply_blob(std::span(buf).first(*n), loaded.view());
   ASSERT_TRUE(applied.has_value());
-  EXPECT_EQ(*applied, 3U);
+  EXPECT_EQ(*applied, 5U);
+  EXPECT_EQ(loaded.config.health.ins_timeout_ns, 250'000'000U);
+  EXPECT_EQ(loaded.config.overrun_policy, OverrunPolicy::kCatchUp);
   std::array<double, kMaxParams> a{};
   std::array<double, kMaxParams> b{};
   read_all(changed.view(), a);
@@ -55,7 +59,7 @@ TEST(ParamBlob, ASetFromAnotherSchemaLoadsByName) {
   blob[1] = 0xAB;  // another schema's hash
   BlobSections s;
   ASSERT_TRUE(apply_blob(blob, s.view()).has_value());
-  EXPECT_EQ(s.fusion.history_steps, 16U);
+  EXPECT_EQ(s.config.fusion.history_steps, 16U);
   EXPECT_EQ(s.config.controller.xi, 0.9);
 }
 

@@ -85,15 +85,7 @@ std::expected<void, std::string> check_firmware(const HostConfig& c, std::string
     }
   }
   const fw::FirmwareConfig f = firmware_config_for_board(c);
-  const platform::linux_os::LinuxTickWaiter waiter;
-  if (auto ok = fw::validate(f, waiter.min_period_ns()); !ok) {
-    const fw::ConfigProblem& p = ok.error();
-    const char* key = toml_key_of_firmware_field(p.field);
-    return std::unexpected(
-        key != nullptr
-            ? fmt::format("{}: {}: {} (the firmware's {})", source, key, p.message, p.field)
-            : fmt::format("{}: the firmware's {}: {}", source, p.field, p.message));
-  }
+  // The keys fw::validate() also refuses, named here by the key that breaks them.
   if (!guidance_ok(f.guidance)) {
     using G = fw::GuidanceConfig;
     constexpr std::array<std::pair<double G::*, const char*>, 6> kKeys = {{
@@ -123,6 +115,15 @@ std::expected<void, std::string> check_firmware(const HostConfig& c, std::string
     return std::unexpected(
         fmt::format("{}: firmware.tune.multisine_period_samples: {} is not a power of two", source,
                     f.tune.multisine_period_samples));
+  }
+  const platform::linux_os::LinuxTickWaiter waiter;
+  if (auto ok = fw::validate(f, waiter.min_period_ns()); !ok) {
+    const fw::ConfigProblem& p = ok.error();
+    const char* key = toml_key_of_firmware_field(p.field);
+    return std::unexpected(
+        key != nullptr
+            ? fmt::format("{}: {}: {} (the firmware's {})", source, key, p.message, p.field)
+            : fmt::format("{}: the firmware's {}: {}", source, p.field, p.message));
   }
   return {};
 }

@@ -9,7 +9,10 @@
 #include <span>
 
 #include "gimbal/config/toml_reader.hpp"
+#include "gimbal/config/toml_writer.hpp"
 #include "gimbal/estimator/units.hpp"
+#include "gimbal/firmware/params/firmware_schema.hpp"
+#include "gimbal/firmware/params/param_table.hpp"
 #include "gimbal/fw_config/firmware_check.hpp"
 
 namespace gimbal::hostcfg {
@@ -20,69 +23,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 using config::closed;
 using config::TomlReader;
-
-constexpr std::array<config::Choice<fw::OverrunPolicy>, 2> kOverrunPolicies = {
-    config::Choice<fw::OverrunPolicy>{"skip", fw::OverrunPolicy::kSkip},
-    config::Choice<fw::OverrunPolicy>{"catch_up", fw::OverrunPolicy::kCatchUp}};
-
-void read_firmware(TomlReader& r, FirmwareSettings& f) {
-  r.integer("telemetry_hz", f.telemetry_hz, 1, 10000);
-  r.integer("health_hz", f.health_hz, 1, 10000);
-  r.choice("overrun_policy", f.overrun_policy,
-           std::span<const config::Choice<fw::OverrunPolicy>>(kOverrunPolicies));
-  r.integer("fatal_consecutive_overruns", f.fatal_consecutive_overruns, 0, 1'000'000);
-  r.number_in("fatal_tick_lateness_ms", f.fatal_tick_lateness_ms, 1.0, closed(0.0, 10'000.0));
-  r.integer("can_rx_budget_per_tick", f.can_rx_budget_per_tick, 1, 256);
-  r.boolean("publish_estimator_inputs", f.publish_estimator_inputs);
-  r.number_in("ins_max_age_ms", f.ins_max_age_ms, 1.0, closed(1.0, 1000.0));
-  r.section("health", [&] {
-    fw::HealthConfig& h = f.health;
-    double ins_timeout_ms = static_cast<double>(h.ins_timeout_ns) * 1e-6;
-    r.number_in("ins_timeout_ms", ins_timeout_ms, 1.0, closed(1.0, 10'000.0));
-    h.ins_timeout_ns = static_cast<std::uint64_t>(std::llround(ins_timeout_ms * 1e6));
-    r.integer("dtg_fatal_consecutive", h.dtg_fatal_consecutive, 1, 100'000);
-    r.integer("encoder_fatal_consecutive", h.encoder_fatal_consecutive, 1, 100'000);
-    r.number_in("encoder_fatal_uncertainty_deg", h.encoder_fatal_uncertainty_rad, kDeg,
-                closed(1e-6, 180.0));
-    r.number_in("divergence_nis", h.divergence_nis, 1.0, closed(1.0, 1e6));
-    r.integer("divergence_consecutive", h.divergence_consecutive, 1, 100'000);
-    r.number_in("max_attitude_sigma_deg", h.max_attitude_sigma_rad, kDeg, closed(1e-6, 180.0));
-  });
-  r.section("guidance", [&] {
-    fw::GuidanceConfig& g = f.guidance;
-    r.number_in("slew_max_rate_deg_s", g.slew_max_rate_rad_s, kDeg, closed(1e-3, 360.0));
-    r.number_in("slew_max_accel_deg_s2", g.slew_max_accel_rad_s2, kDeg, closed(1e-3, 36000.0));
-    r.number_in("cage_gain_1_s", g.cage_gain_1_s, 1.0, closed(1e-3, 100.0));
-    r.number_in("cage_max_rate_deg_s", g.cage_max_rate_rad_s, kDeg, closed(1e-3, 360.0));
-    r.number_in("hold_gain_1_s", g.hold_gain_1_s, 1.0, closed(1e-4, 10.0));
-    r.number_in("hold_max_rate_deg_s", g.hold_max_rate_rad_s, kDeg, closed(1e-4, 10.0));
-  });
-  r.section("tune", [&] {
-    fw::TuneLimits& t = f.tune;
-    // The ceilings are what the GMB_TuneSample frames carry (fw::kTune*Ceiling*).
-    r.number_in("max_amplitude_N_m", t.max_amplitude_N_m, 1.0,
-                closed(1e-3, fw::kTuneAmplitudeCeiling_N_m));
-    r.number_in("max_duration_s", t.max_duration_s, 1.0, closed(0.1, 1023.0));
-    r.number_in("max_torque_N_m", t.max_torque_N_m, 1.0, closed(1e-2, fw::kTuneTorqueCeiling_N_m));
-    r.number_in("max_joint_rate_deg_s", t.max_joint_rate_rad_s, kDeg,
-                closed(1e-2, fw::kTuneJointRateCeiling_rad_s / kDeg));
-    r.number_in("max_excursion_deg", t.max_excursion_rad, kDeg, closed(1e-2, 90.0));
-    r.number_in("taper_s", t.taper_s, 1.0, closed(0.0, 60.0));
-    r.integer("multisine_period_samples", t.multisine_period_samples, 64, 65536);
-  });
-  r.section("warm_start", [&] {
-    fw::WarmStartPolicy& w = f.warm_start;
-    r.number_in("converged_sigma_deg_h", w.converged_sigma_rad_s, est::units::kDegPerHour,
-                closed(0.01, fw::kMaxWarmStartSigma_rad_s / est::units::kDegPerHour));
-    r.number_in("save_period_s", w.save_period_s, 1.0, closed(1.0, 1e7));
-  });
-  r.section("temperature", [&] {
-    fw::TemperaturePolicy& t = f.temperature;
-    r.boolean("compensate", t.compensate);
-    r.number_in("min_span_k", t.min_span_k, 1.0, closed(1.0, 100.0));
-    r.number_in("observe_period_s", t.observe_period_s, 1.0, closed(0.1, 3600.0));
-  });
-}
 
 void read_realtime(TomlReader& s, platform::linux_os::RealtimeConfig& r) {
   s.integer("priority", r.fifo_priority, 0, 99);
@@ -162,7 +102,9 @@ std::expected<HostConfig, std::string> load_host_config_string(std::string_view 
   HostConfig c = base;
   TomlReader r(*root);
   config::read_gimbal(r, c.gimbal);
-  r.section("firmware", [&] { read_firmware(r, c.firmware); });
+  r.set_check_ranges(true);  // no validator walks [firmware]: its ranges, with the line
+  config::visit_firmware(r, c.firmware);
+  r.set_check_ranges(false);
   r.section("realtime", [&] { read_realtime(r, c.realtime); });
   r.section("board", [&] { read_board(r, c.board); });
   r.finish();
@@ -207,24 +149,15 @@ std::expected<HostConfig, std::string> load_host_config_files(std::span<const st
   return c;
 }
 
-void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f) {
-  f.rates.telemetry_hz = s.telemetry_hz;
-  f.rates.health_hz = s.health_hz;
-  f.overrun_policy = s.overrun_policy;
-  f.fatal_consecutive_overruns = s.fatal_consecutive_overruns;
-  f.fatal_tick_lateness_ns =
-      static_cast<std::uint64_t>(std::llround(s.fatal_tick_lateness_ms * 1e6));
-  f.can_rx_budget_per_tick = s.can_rx_budget_per_tick;
-  f.publish_estimator_inputs = s.publish_estimator_inputs;
-  f.can_rx.max_age_us = static_cast<std::uint32_t>(std::llround(s.ins_max_age_ms * 1e3));
-  f.health = s.health;
-  const double latitude = f.guidance.latitude_rad;
-  f.guidance = s.guidance;
-  f.guidance.latitude_rad = latitude;
-  f.tune = s.tune;
-  f.warm_start = s.warm_start;
-  f.temperature = s.temperature;
-  fw::apply_derived(f);
+void apply_firmware_section(const fw::FirmwareConfig& from, fw::FirmwareConfig& to) {
+  // The parameters of [firmware] (firmware_schema.hpp), through the table: no list here.
+  for (std::uint16_t id = 0; id < fw::params::param_count(); ++id) {
+    const auto info = fw::params::describe(from, id);
+    if (info && info->name_view().starts_with("firmware.")) {
+      (void)fw::params::set(to, id, fw::params::get(from, id).value_or(0.0));
+    }
+  }
+  fw::apply_derived(to);
 }
 
 fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
@@ -255,54 +188,14 @@ fw::FirmwareConfig firmware_config_for_board(const HostConfig& c) {
     e.direction = static_cast<std::int8_t>(c.board.encoder_direction[i]);
     e.offset_rad = c.board.encoder_offset_rad[i];
   }
-  apply_firmware_settings(c.firmware, f);
+  apply_firmware_section(c.firmware, f);
   return f;
 }
 
 std::string host_sections_to_toml(const HostConfig& c) {
-  const FirmwareSettings& f = c.firmware;
-  std::string s;
-  s += "[firmware]\n";
-  s += fmt::format("telemetry_hz = {}\nhealth_hz = {}\n", f.telemetry_hz, f.health_hz);
-  s += fmt::format("overrun_policy = \"{}\"\n",
-                   f.overrun_policy == fw::OverrunPolicy::kSkip ? "skip" : "catch_up");
-  s += fmt::format("fatal_consecutive_overruns = {}\ncan_rx_budget_per_tick = {}\n",
-                   f.fatal_consecutive_overruns, f.can_rx_budget_per_tick);
-  s += fmt::format("fatal_tick_lateness_ms = {}\n", f.fatal_tick_lateness_ms);
-  s += fmt::format("publish_estimator_inputs = {}\n", f.publish_estimator_inputs);
-  s += fmt::format("ins_max_age_ms = {}\n", f.ins_max_age_ms);
-  s += "\n[firmware.health]\n";
-  s += fmt::format("ins_timeout_ms = {}\n", static_cast<double>(f.health.ins_timeout_ns) * 1e-6);
-  s += fmt::format("dtg_fatal_consecutive = {}\nencoder_fatal_consecutive = {}\n",
-                   f.health.dtg_fatal_consecutive, f.health.encoder_fatal_consecutive);
-  s += fmt::format("encoder_fatal_uncertainty_deg = {}\n",
-                   f.health.encoder_fatal_uncertainty_rad / kDeg);
-  s += fmt::format("divergence_nis = {}\ndivergence_consecutive = {}\n", f.health.divergence_nis,
-                   f.health.divergence_consecutive);
-  s += fmt::format("max_attitude_sigma_deg = {}\n", f.health.max_attitude_sigma_rad / kDeg);
-  s += "\n[firmware.guidance]\n";
-  s += fmt::format("slew_max_rate_deg_s = {}\nslew_max_accel_deg_s2 = {}\n",
-                   f.guidance.slew_max_rate_rad_s / kDeg, f.guidance.slew_max_accel_rad_s2 / kDeg);
-  s += fmt::format("cage_gain_1_s = {}\ncage_max_rate_deg_s = {}\n", f.guidance.cage_gain_1_s,
-                   f.guidance.cage_max_rate_rad_s / kDeg);
-  s += fmt::format("hold_gain_1_s = {}\nhold_max_rate_deg_s = {}\n", f.guidance.hold_gain_1_s,
-                   f.guidance.hold_max_rate_rad_s / kDeg);
-  const fw::TuneLimits& t = f.tune;
-  s += "\n[firmware.tune]\n";
-  s += fmt::format("max_amplitude_N_m = {}\nmax_duration_s = {}\nmax_torque_N_m = {}\n",
-                   t.max_amplitude_N_m, t.max_duration_s, t.max_torque_N_m);
-  s += fmt::format("max_joint_rate_deg_s = {}\nmax_excursion_deg = {}\n",
-                   t.max_joint_rate_rad_s / kDeg, t.max_excursion_rad / kDeg);
-  s += fmt::format("taper_s = {}\nmultisine_period_samples = {}\n", t.taper_s,
-                   t.multisine_period_samples);
-  s += "\n[firmware.warm_start]\n";
-  s += fmt::format("converged_sigma_deg_h = {}\nsave_period_s = {}\n",
-                   f.warm_start.converged_sigma_rad_s / est::units::kDegPerHour,
-                   f.warm_start.save_period_s);
-  s += "\n[firmware.temperature]\n";
-  s += fmt::format("compensate = {}\nmin_span_k = {}\nobserve_period_s = {}\n",
-                   f.temperature.compensate, f.temperature.min_span_k,
-                   f.temperature.observe_period_s);
+  config::TomlWriter w;
+  config::visit_firmware(w, c.firmware);
+  std::string s = w.text().substr(1);  // without the blank line before [firmware]
   const platform::linux_os::RealtimeConfig& r = c.realtime;
   s += "\n[realtime]\n";
   s += fmt::format("priority = {}\nlock_memory = {}\nprefault_stack_kib = {}\n", r.fifo_priority,

@@ -14,11 +14,4 @@ namespace gimbal::config {
 /// The problem with v against r ("must be ... (got v)"), or "" when v is inside it.
 [[nodiscard]] std::string range_problem(double v, const Range& r);
 
-/// One name of an enumerated key and the value it stands for.
-template <class E>
-struct Choice {
-  std::string_view name;
-  E value;
-};
-
 }  // namespace gimbal::config

@@ -26,9 +26,14 @@ class RangeValidator {
   /// Keys another reader owns: nothing to check.
   void leave(std::span<const std::string_view> /*keys*/) {}
 
-  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  /// The schema's live and restart keys (gimbal_schema.hpp, firmware_schema.hpp): visited as
+  /// any other.
   template <class F>
   void live(F&& fn) {
+    fn();
+  }
+  template <class F>
+  void at_restart(F&& fn) {
     fn();
   }
 
@@ -41,6 +46,11 @@ class RangeValidator {
 
   void number(std::string_view key, double field, double unit, const Range& range) {
     check(path_of(key), to_toml_unit(field, unit), range);
+  }
+
+  template <class I>
+  void integer_number(std::string_view key, const I& field, double unit, const Range& range) {
+    number(key, static_cast<double>(field), unit, range);
   }
 
   template <class Vec>

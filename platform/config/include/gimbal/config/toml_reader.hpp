@@ -10,12 +10,14 @@
 //
 // number(), vector() and matrix3() check the type only: the ranges of a schema's keys are the
 // validator's (range_validator.hpp), which also checks a config built in code. number_in() and
-// the other *_in() reads check the range as they read, for keys no validator walks.
+// the other *_in() reads check the range as they read, for keys no validator walks, and so
+// does number() while set_check_ranges(true).
 // Host/board code (toml++, exceptions caught at parse()).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <expected>
@@ -73,13 +75,19 @@ class TomlReader {
   /// Reports the unknown keys of the root table (call once, after every read).
   void finish() { check_unknown(frames_.back()); }
 
-  /// A nested table: fn() reads its keys, then its unknown keys are reported. Absent: fn() is
-  /// not called.
-  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  /// The schema's live and restart keys (gimbal_schema.hpp, firmware_schema.hpp): visited as
+  /// any other.
   template <class F>
   void live(F&& fn) {
     fn();
   }
+  template <class F>
+  void at_restart(F&& fn) {
+    fn();
+  }
+
+  /// A nested table: fn() reads its keys, then its unknown keys are reported. Absent: fn() is
+  /// not called.
 
   template <class F>
   void section(std::string_view key, F&& fn) {
@@ -95,7 +103,15 @@ class TomlReader {
     enter(t, path_of(key), false, std::forward<F>(fn));
   }
 
-  void number(std::string_view key, double& field, double unit, const Range& /*range*/) {
+  /// While on, number() checks the range as number_in() does (a schema no validator walks:
+  /// gimbal-fw's [firmware], whose messages then name the line).
+  void set_check_ranges(bool on) { check_ranges_ = on; }
+
+  void number(std::string_view key, double& field, double unit, const Range& range) {
+    if (check_ranges_) {
+      number_in(key, field, unit, range);
+      return;
+    }
     if (const toml::node* n = take(key)) {
       if (auto v = toml_number(*n)) {
         field = *v * unit;
@@ -114,6 +130,18 @@ class TomlReader {
       } else {
         field = *v * unit;
       }
+    }
+  }
+
+  /// An integer count (ns, us) given as a number in a coarser unit (ms): inside range (in the
+  /// TOML unit) as it is read, so that the count cannot overflow, then rounded.
+  template <class I>
+  void integer_number(std::string_view key, I& field, double unit, const Range& range) {
+    double v = static_cast<double>(field) / unit;
+    const double before = v;
+    number_in(key, v, 1.0, range);
+    if (v != before) {
+      field = static_cast<I>(std::llround(v * unit));
     }
   }
 
@@ -319,6 +347,7 @@ class TomlReader {
   std::vector<Frame> frames_;
   std::vector<std::string> errors_;
   std::size_t dropped_ = 0;
+  bool check_ranges_ = false;
 };
 
 }  // namespace gimbal::config

@@ -27,9 +27,14 @@ class TomlWriter {
   /// Keys another reader owns: nothing to write.
   void leave(std::span<const std::string_view> /*keys*/) {}
 
-  /// The schema's live keys (gimbal_schema.hpp): visited as any other.
+  /// The schema's live and restart keys (gimbal_schema.hpp, firmware_schema.hpp): visited as
+  /// any other.
   template <class F>
   void live(F&& fn) {
+    fn();
+  }
+  template <class F>
+  void at_restart(F&& fn) {
     fn();
   }
 
@@ -54,6 +59,11 @@ class TomlWriter {
 
   void number(std::string_view key, double field, double unit, const Range& /*range*/) {
     put(key, num(field, unit));
+  }
+
+  template <class I>
+  void integer_number(std::string_view key, const I& field, double unit, const Range& range) {
+    number(key, static_cast<double>(field), unit, range);
   }
 
   template <class Vec>

@@ -3,7 +3,8 @@
 // [estimator], [fusion], [controller]) and three sections of the firmware process:
 //
 //   [firmware]   task rates beyond the inner and estimator ones, overrun policy, CAN budget,
-//                health thresholds ([firmware.health]) and guidance gains ([firmware.guidance])
+//                health, guidance, tune, warm start and temperature ([firmware.*]): the keys
+//                of firmware_schema.hpp, which are the firmware's parameters too
 //   [realtime]   SCHED_FIFO priority, mlockall, stack prefault, CPU affinity
 //   [board]      the devices of --platform linux: CAN interface, spidev, GPIO lines of the
 //                encoders, PWM channels of the amplifiers
@@ -25,36 +26,12 @@
 #include <vector>
 
 #include "gimbal/config/gimbal_config.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/platform/linux/gpiod_edge_source.hpp"
 #include "gimbal/platform/linux/pwm_torque_output.hpp"
 #include "gimbal/platform/linux/realtime.hpp"
 
 namespace gimbal::hostcfg {
-
-/// What [firmware] sets on top of the firmware config derived from the scenario.
-struct FirmwareSettings {
-  std::uint32_t telemetry_hz = 50;
-  std::uint32_t health_hz = 10;
-  fw::OverrunPolicy overrun_policy = fw::OverrunPolicy::kSkip;
-  std::uint32_t fatal_consecutive_overruns = 10;
-  /// A tick that wakes this late is a stalled loop, fatal at once (ms; 0: never).
-  double fatal_tick_lateness_ms = 100.0;
-  std::uint32_t can_rx_budget_per_tick = 16;
-  bool publish_estimator_inputs = true;
-  /// The oldest INS validity time the receiver accepts, before its receive time (ms): the
-  /// INS's latency budget. The estimator fuses late samples at their validity time while they
-  /// are inside its history ([fusion] history_steps estimator periods).
-  double ins_max_age_ms = 50.0;
-  fw::HealthConfig health{};
-  fw::GuidanceConfig guidance{};
-  fw::TuneLimits tune{};  ///< [firmware.tune]: a tuning run's limits (docs/tuning.md)
-  /// [firmware.warm_start]: when the bias estimate is saved for the next power-on
-  /// (docs/firmware/app.md, "Warm start").
-  fw::WarmStartPolicy warm_start{};
-  /// [firmware.temperature]: the DTG temperature model (docs/estimator.md, "Temperature").
-  fw::TemperaturePolicy temperature{};
-};
 
 /// --platform linux devices (the reference board's map by default; docs/board.md).
 struct BoardConfig {
@@ -72,7 +49,9 @@ struct BoardConfig {
 
 struct HostConfig {
   config::GimbalConfig gimbal;
-  FirmwareSettings firmware;
+  /// [firmware]'s keys (firmware_schema.hpp) with the defaults; its other fields are not read:
+  /// firmware_config_for_board() takes them from the gimbal's sections and [board].
+  fw::FirmwareConfig firmware;
   BoardConfig board;
   platform::linux_os::RealtimeConfig realtime;
 };
@@ -93,7 +72,8 @@ struct HostConfig {
 /// The firmware's config for --platform linux: rates and models from the gimbal's sections,
 /// drivers from [board], the rest from [firmware].
 [[nodiscard]] fw::FirmwareConfig firmware_config_for_board(const HostConfig& c);
-/// Applies [firmware] to a firmware config (after the platform filled the drivers).
-void apply_firmware_settings(const FirmwareSettings& s, fw::FirmwareConfig& f);
+/// Copies the [firmware] keys of from (firmware_schema.hpp) into to, after the platform filled
+/// the rest of it.
+void apply_firmware_section(const fw::FirmwareConfig& from, fw::FirmwareConfig& to);
 
 }  // namespace gimbal::hostcfg

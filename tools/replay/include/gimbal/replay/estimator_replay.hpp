@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/replay/capture_input.hpp"
 
 namespace gimbal::replay {

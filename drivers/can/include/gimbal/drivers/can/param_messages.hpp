@@ -40,7 +40,7 @@ inline constexpr std::uint8_t kMaxRequestOp = 7;
 enum class ParamDescPart : std::uint8_t {
   kNameFirst = 0,
   kNameLast = 11,  ///< 12 parts: 48 characters (params::kNameCapacity)
-  kMeta = 12,      ///< byte 0 type (0 real, 1 bool, 2 integer), byte 1 bit 0 live
+  kMeta = 12,      ///< byte 0 type (0 real, 1 bool, 2 integer), byte 1 bit 0 live, bit 1 restart
   kMin = 13,       ///< float32 bits
   kMax = 14,
   kDefault = 15,

@@ -30,10 +30,10 @@
 #include "gimbal/drivers/can/receiver.hpp"
 #include "gimbal/drivers/dtg/dtg_driver.hpp"
 #include "gimbal/drivers/encoder/encoder_driver.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
 #include "gimbal/firmware/app/param_link.hpp"
 #include "gimbal/firmware/app/param_service.hpp"
 #include "gimbal/firmware/app/stall_error.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/firmware/estimation/bias_record.hpp"
 #include "gimbal/firmware/estimation/estimator_step.hpp"
 #include "gimbal/firmware/estimation/fusion_estimator.hpp"
@@ -352,6 +352,7 @@ class Firmware {
   bool bias_saved_once_ = false;
   std::uint64_t last_bias_save_ns_ = 0;
   bool dtg_temperature_known_ = false;
+  bool compensate_temperature_ = false;  ///< config_.temperature.compensate at start()
   double dtg_temperature_c_ = 0.0;
   TemperatureModel temp_model_{};
   Eigen::Vector2d dtg_feed_forward_rad_s_ = Eigen::Vector2d::Zero();  ///< at the last sample

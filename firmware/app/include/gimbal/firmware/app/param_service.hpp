@@ -6,9 +6,11 @@
 //
 // - A set is checked by the config file's rules: the key's type and range (the schema's), then
 //   the whole config it makes (the cross-key rules, gimbal_rules.hpp, and fw::validate()).
-// - A key the schema marks live may change in any mode; any other only in CAGE or SAFE (and
-//   the mode is checked again when the change is applied). A set to the value it has, staged and
-//   running, is no change, accepted in any mode (a whole dump loaded back).
+// - A key the schema marks live or restart may change in any mode; any other only in CAGE or
+//   SAFE (and the mode is checked again when the change is applied). A restart key's new value
+//   is the config's (get and a save show it) but the parts keep the one they started with
+//   (firmware_schema.hpp). A set to the value it has, staged and running, is no change,
+//   accepted in any mode (a whole dump loaded back).
 // - Sets are staged until one with commit: the staged ones are then applied together, so a
 //   group (an axis's wn and xi, say) never runs half-changed.
 // - Defaults: the config the firmware started with; revert stages them all (a commit).
@@ -19,7 +21,7 @@
 #include <cstdint>
 
 #include "gimbal/drivers/can/command_messages.hpp"
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 #include "gimbal/firmware/params/param_table.hpp"
 #include "gimbal/hal/result.hpp"
 
@@ -36,18 +38,11 @@ struct ParamServiceCounters {
   std::uint64_t dropped_at_apply = 0;  ///< committed, but the mode no longer allowed them
 };
 
-/// The structs of c that hold the parameters (the table's view of a FirmwareConfig).
-[[nodiscard]] inline params::GimbalSections param_sections(FirmwareConfig& c) {
-  return {c.model, c.estimator, c.fusion, c.controller};
-}
-[[nodiscard]] inline params::ConstGimbalSections param_sections(const FirmwareConfig& c) {
-  return {c.model, c.estimator, c.fusion, c.controller};
-}
-
 /// A committed set, taken at a task boundary.
 struct ParamChange {
   const FirmwareConfig* config = nullptr;  ///< nullptr: nothing to apply
-  bool only_live = true;  ///< every key that differs from the running config is live
+  /// Every key that differs from the running config is live or restart.
+  bool only_any_mode = true;
 };
 
 class ParamService {
@@ -75,7 +70,7 @@ class ParamService {
   [[nodiscard]] gimbal::Result<void, params::ParamError> revert(drivers::can::Mode mode);
 
   /// At a task boundary: the committed change against running (the firmware's config now),
-  /// if any. A change with a key that is not live while mode is not CAGE or SAFE is dropped
+  /// if any. A change with a key neither live nor restart while mode is not CAGE or SAFE is dropped
   /// (counted), and the staged values return to the running ones.
   [[nodiscard]] ParamChange take(const FirmwareConfig& running, drivers::can::Mode mode);
 
@@ -88,8 +83,8 @@ class ParamService {
                                                  std::uint64_t min_period_ns);
 
  private:
-  /// Every key that differs between a and b is live (two walks).
-  [[nodiscard]] bool only_live_differ(const FirmwareConfig& a, const FirmwareConfig& b);
+  /// Every key that differs between a and b is live or restart (two walks).
+  [[nodiscard]] bool only_any_mode_differ(const FirmwareConfig& a, const FirmwareConfig& b);
   void count_refusal(params::ParamError e);
 
   FirmwareConfig defaults_{};
@@ -99,12 +94,12 @@ class ParamService {
   std::uint64_t min_period_ns_ = 1;
   bool committed_ = false;
   ParamServiceCounters counters_{};
-  std::array<bool, params::kMaxParams> live_{};
+  std::array<bool, params::kMaxParams> any_mode_{};
   std::array<double, params::kMaxParams> values_a_{};
   std::array<double, params::kMaxParams> values_b_{};
 };
 
-/// A parameter may change in mode: live, or the mode is CAGE or SAFE.
-[[nodiscard]] bool param_change_allowed(bool live, drivers::can::Mode mode);
+/// A parameter may change in mode: any_mode (live or restart), or the mode is CAGE or SAFE.
+[[nodiscard]] bool param_change_allowed(bool any_mode, drivers::can::Mode mode);
 
 }  // namespace gimbal::fw

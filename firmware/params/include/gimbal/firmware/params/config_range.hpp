@@ -1,11 +1,13 @@
-// The valid interval of a config number: what a schema (gimbal_schema.hpp, the scenario's)
-// gives each key, in the key's TOML unit. Portable (the firmware's parameter table checks a
-// set with it, the host's readers a file); the messages are the host's (gimbal/config/range.hpp).
+// The valid interval of a config number, and the named choices of an enumerated key: what a
+// schema (gimbal_schema.hpp, firmware_schema.hpp, the scenario's) gives each key, in the key's
+// TOML unit. Portable (the firmware's parameter table checks a set with it, the host's readers
+// a file); the messages are the host's (gimbal/config/range.hpp).
 // Namespace gimbal::config: the schema's, shared with the host readers.
 #pragma once
 
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 namespace gimbal::config {
 
@@ -52,5 +54,12 @@ inline constexpr Range kPositiveOrInf{0.0, std::numeric_limits<double>::infinity
   const bool hi_ok = r.hi_open ? v < r.hi : v <= r.hi;
   return lo_ok && hi_ok && (!std::isfinite(v) || (v >= r.sane_lo && v <= r.sane_hi));
 }
+
+/// One name of an enumerated key and the value it stands for.
+template <class E>
+struct Choice {
+  std::string_view name;
+  E value;
+};
 
 }  // namespace gimbal::config

@@ -37,14 +37,14 @@ struct BlobProblem {
 };
 
 /// The parameters of s that differ from defaults, into out; the bytes written.
-[[nodiscard]] Result<std::size_t, BlobProblem> encode_changes(const ConstGimbalSections& s,
-                                                              const ConstGimbalSections& defaults,
+[[nodiscard]] Result<std::size_t, BlobProblem> encode_changes(const FirmwareConfig& s,
+                                                              const FirmwareConfig& defaults,
                                                               std::span<std::uint8_t> out);
 
 /// Sets every entry of blob on s (as set() does: type and range); the entries applied. On a
 /// problem the entries before it are already written: give a copy, and keep it only on
 /// success.
 [[nodiscard]] Result<std::uint16_t, BlobProblem> apply_blob(std::span<const std::uint8_t> blob,
-                                                            const GimbalSections& s);
+                                                            FirmwareConfig& s);
 
 }  // namespace gimbal::fw::params

@@ -26,6 +26,7 @@ struct TuneLimits {
   double max_excursion_rad = 0.08726646259971647;  ///< 5 deg
   double taper_s = 0.5;                            ///< sweep and multisine fade in and out
   std::uint32_t multisine_period_samples = 4096;
+  bool operator==(const TuneLimits&) const = default;
 };
 
 /// The largest limits valid() takes: what the GMB_TuneSample frames carry with room to spare

@@ -1,5 +1,6 @@
-#include "gimbal/firmware/app/firmware_config.hpp"
+#include "gimbal/firmware/config/firmware_config.hpp"
 
+#include <bit>
 #include <cmath>
 
 #include "gimbal/estimator/frames.hpp"
@@ -93,6 +94,19 @@ gimbal::Result<void, ConfigProblem> validate(const FirmwareConfig& config,
     return problem("tune",
                    "a tuning limit is not finite and > 0 (taper: >= 0), or above its ceiling "
                    "(amplitude 2 N m, torque 16 N m, joint rate 1.1 rad/s)");
+  }
+  // What the parts' own configure() refuse at start(): a saved set that broke one would keep
+  // the firmware from starting.
+  if (!std::has_single_bit(config.tune.multisine_period_samples)) {
+    return problem("tune.multisine_period_samples", "must be a power of two");
+  }
+  if (!valid(config.health)) {
+    return problem("health", "refused by the health monitor (docs/firmware/health.md)");
+  }
+  if (Guidance guidance; guidance.configure(config.guidance) != GuidanceStatus::kOk) {
+    return problem("guidance",
+                   "refused by the guidance (gains times its longest step, 0.1 s, at most 1; "
+                   "docs/firmware/guidance.md)");
   }
   if (config.can_rx.max_delta_counter < 1 || config.can_rx.max_delta_counter > 14) {
     return problem("can_rx.max_delta_counter", "must be in 1..14");
