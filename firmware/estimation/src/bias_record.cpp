@@ -3,25 +3,16 @@
 #include <bit>
 #include <cmath>
 
+#include "gimbal/hal/little_endian.hpp"
+
 namespace gimbal::fw {
 
 namespace {
 
 using Bytes = std::span<std::uint8_t, kBiasRecordBytes>;
 
-void put_le(Bytes out, std::size_t at, std::uint64_t v, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    out[at + i] = static_cast<std::uint8_t>(v >> (8U * i));
-  }
-}
-
-std::uint64_t get_le(std::span<const std::uint8_t> in, std::size_t at, std::size_t n) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    v |= static_cast<std::uint64_t>(in[at + i]) << (8U * i);
-  }
-  return v;
-}
+using hal::get_le;
+using hal::put_le;
 
 void put_f64(Bytes out, std::size_t at, double v) {
   put_le(out, at, std::bit_cast<std::uint64_t>(v), 8);

@@ -4,6 +4,8 @@
 #include <bit>
 #include <string_view>
 
+#include "gimbal/hal/little_endian.hpp"
+
 namespace gimbal::fw::params {
 
 namespace {
@@ -17,19 +19,8 @@ BlobProblem problem(BlobError e, std::string_view key = {}) {
   return p;
 }
 
-void put_le(std::span<std::uint8_t> out, std::size_t at, std::uint64_t v, std::size_t bytes) {
-  for (std::size_t i = 0; i < bytes; ++i) {
-    out[at + i] = static_cast<std::uint8_t>(v >> (8U * i));
-  }
-}
-
-std::uint64_t get_le(std::span<const std::uint8_t> in, std::size_t at, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < bytes; ++i) {
-    v |= static_cast<std::uint64_t>(in[at + i]) << (8U * i);
-  }
-  return v;
-}
+using hal::get_le;
+using hal::put_le;
 
 }  // namespace
 

@@ -3,30 +3,26 @@
 #include <algorithm>
 
 #include "gimbal/firmware/store/crc32.hpp"
+#include "gimbal/hal/little_endian.hpp"
 
 namespace gimbal::fw {
 
 namespace {
 
 std::uint32_t get_u32(std::span<const std::uint8_t> b, std::size_t at) {
-  return static_cast<std::uint32_t>(b[at]) | (static_cast<std::uint32_t>(b[at + 1]) << 8U) |
-         (static_cast<std::uint32_t>(b[at + 2]) << 16U) |
-         (static_cast<std::uint32_t>(b[at + 3]) << 24U);
+  return static_cast<std::uint32_t>(hal::get_le(b, at, 4));
 }
 
 std::uint16_t get_u16(std::span<const std::uint8_t> b, std::size_t at) {
-  return static_cast<std::uint16_t>(b[at] | (b[at + 1] << 8U));
+  return static_cast<std::uint16_t>(hal::get_le(b, at, 2));
 }
 
 void put_u32(std::span<std::uint8_t> b, std::size_t at, std::uint32_t v) {
-  for (std::size_t i = 0; i < 4; ++i) {
-    b[at + i] = static_cast<std::uint8_t>(v >> (8U * i));
-  }
+  hal::put_le(b, at, v, 4);
 }
 
 void put_u16(std::span<std::uint8_t> b, std::size_t at, std::uint16_t v) {
-  b[at] = static_cast<std::uint8_t>(v);
-  b[at + 1] = static_cast<std::uint8_t>(v >> 8U);
+  hal::put_le(b, at, v, 2);
 }
 
 }  // namespace
