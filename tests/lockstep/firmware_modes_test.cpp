@@ -309,6 +309,40 @@ TEST(FirmwareHold, BoundsTheSightLineDriftOver600sWhileStabilizeDrifts) {
   EXPECT_LT(growth, noise);
 }
 
+// Issue 17, deliverable 3: HOLD with a real INS, whose attitude errors are correlated (first-
+// order Gauss-Markov at the paper's RMS). The hold follows the estimated attitude, and with it
+// whatever part of the INS's error the estimator keeps: the sight line against STABILIZE's.
+// DISABLED: it fails today, and that is the finding (docs/results.md, "HOLD with a correlated
+// INS"): with 30-s errors HOLD follows the estimator's 0.21-0.23 deg LOS error and ends worse
+// than STABILIZE. It is the harness of the fix (an estimator that knows the INS's error model,
+// deliverable 2, and a hold gain that follows its attitude sigma); run it with
+// --gtest_also_run_disabled_tests --gtest_filter='FirmwareHold.*Correlated*'.
+TEST(FirmwareHold, DISABLED_WithACorrelatedInsHoldIsNoWorseThanStabilize) {
+  SKIP_IF_REDUCED("eight 600-s runs");
+  for (const double tau_s : {30.0, 300.0}) {
+    for (const std::uint64_t seed : {4U, 5U}) {
+      sim::SimConfig c = paper(seed, 600.0);
+      c.sensors.ins.rate_hz = 100.0;
+      c.sensors.ins.euler_error_model = InsEulerErrorModel::kGaussMarkov;
+      c.sensors.ins.euler_tau_s = tau_s;
+      const LosRunFigures stab = run_stabilize(c, false, false);
+      const LosRunFigures hold = run_stabilize(c, true, false);
+      std::printf(
+          "GM %.0f s, seed %llu: LOS vs engage at 60 / 120 / 300 / 600 s: STABILIZE %.4f / %.4f / "
+          "%.4f / %.4f deg, HOLD %.4f / %.4f / %.4f / %.4f deg; max over 1-600 s: STABILIZE "
+          "%.4f, HOLD %.4f deg; HOLD RMS 300-600 s %.4f deg, estimator LOS error RMS %.4f deg\n",
+          tau_s, static_cast<unsigned long long>(seed), stab.err_0_at(60.0), stab.err_0_at(120.0),
+          stab.err_0_at(300.0), stab.err_0_at(600.0), hold.err_0_at(60.0), hold.err_0_at(120.0),
+          hold.err_0_at(300.0), hold.err_0_at(600.0), stab.max_over(stab.err_0_deg, 1.0, 600.0),
+          hold.max_over(hold.err_0_deg, 1.0, 600.0), hold.rms_over(hold.err_0_deg, 300.0, 600.0),
+          hold.est_err_rms_deg);
+      EXPECT_EQ(hold.final_mode, fw::Mode::kStabilize);
+      EXPECT_LT(hold.err_0_at(600.0), stab.err_0_at(600.0))
+          << "GM " << tau_s << " s, seed " << seed;
+    }
+  }
+}
+
 TEST(FirmwareEarthFixed, StaysOnTheGroundWhileInertialTurnsAtTheEarthRate) {
   SKIP_IF_REDUCED("four 600-s runs");
   constexpr double kEnd = 600.0;
