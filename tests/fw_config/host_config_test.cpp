@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gimbal/estimator/units.hpp"
+#include "gimbal/fw_config/firmware_check.hpp"
 #include "gimbal/scenario/config.hpp"
 
 namespace gimbal::hostcfg {
@@ -98,12 +99,24 @@ TEST(HostConfig, RefusesBadKeysNamingTheKeyAndTheLine) {
       {"[firmware.tune]\nmax_joint_rate_deg_s = 70\n", "firmware.tune.max_joint_rate_deg_s"},
       {"[firmware.tune]\nmultisine_period_samples = 1000\n",
        "firmware.tune.multisine_period_samples: 1000 is not a power of two"},
+      // A count kept in ns: a value that rounds to 0 ns would mean "never fatal".
+      {"[firmware]\nfatal_tick_lateness_ms = 1e-7\n",
+       "firmware.fatal_tick_lateness_ms (line 2): rounds to 0, which means off"},
   };
   for (const Bad& b : cases) {
     auto c = load_host_config_string(b.toml, "test.toml");
     ASSERT_FALSE(c.has_value()) << b.toml;
     EXPECT_NE(c.error().find(b.says), std::string::npos) << c.error();
   }
+}
+
+TEST(HostConfig, AFirmwareValueOutOfRangeInACodeBuiltConfigIsRefusedNamed) {
+  // What a file cannot hold (its ranges are checked as it is read) but code can set.
+  HostConfig c = default_host_config();
+  c.firmware.guidance.cage_gain_1_s = 1000.0;
+  const auto r = check_firmware(c, "code");
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().find("firmware.guidance.cage_gain_1_s"), std::string::npos) << r.error();
 }
 
 TEST(HostConfig, PrintedSectionsLoadBackTheSame) {

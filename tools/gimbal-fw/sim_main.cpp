@@ -91,7 +91,9 @@ int run_sim(const Options& o, const hostcfg::HostConfig& hc, const sim::SimConfi
   }
   // A world too slow to reach a deadline wakes the firmware at its stall limit, as a board's
   // timer would, and the scheduler judges the stall (0: the limit is off, and so is this).
-  waiter.set_wake_late_ns(fc.fatal_tick_lateness_ns);
+  // The running config's: a saved fatal_tick_lateness_ms (a restart key) is in it, fc is the
+  // file's.
+  waiter.set_wake_late_ns(f.config().fatal_tick_lateness_ns);
   auto faults =
       sim::lockstep::FaultInjector::create(board, world.faults, sim::lockstep::busy_stall(clock));
   if (!faults) {  // [faults] (docs/config.md): applied once per tick, from scenario t = 0

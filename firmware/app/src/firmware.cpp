@@ -73,7 +73,8 @@ gimbal::Result<void, StartError> Firmware::start(const FirmwareConfig& config,
     return std::unexpected(StartError::kCanFilters);
   }
 
-  dtg_.emplace(dev_.dtg_spi, config_.dtg);
+  dtg_at_start_ = config_.dtg;
+  dtg_.emplace(dev_.dtg_spi, dtg_at_start_);
   encoders_.emplace(dev_.encoder_edges, config_.encoders);
   if (!encoders_->init(now_ns)) {
     return std::unexpected(StartError::kEncoderInit);
@@ -511,8 +512,10 @@ void Firmware::restart_drivers() {
   // The DTG starts again from reset. The encoder driver is never rebuilt after start(): it
   // re-initializes itself after read errors, and a new one would count from the power-on
   // offset, wherever the joints are now (incremental encoders; without an index nothing would
-  // ever correct it). Its counts, and their uncertainty, go on.
-  dtg_.emplace(dev_.dtg_spi, config_.dtg);
+  // ever correct it). Its counts, and their uncertainty, go on. The DTG gets the config it
+  // started with: its reset threshold follows health.dtg_fatal_consecutive, a restart key that
+  // the health monitor, too, keeps from start() (firmware_schema.hpp).
+  dtg_.emplace(dev_.dtg_spi, dtg_at_start_);
   drivers_up_ = false;
   inner_.dtg_consecutive_invalid = 0;
   inner_.encoder_consecutive_invalid = 0;

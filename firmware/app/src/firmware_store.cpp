@@ -63,6 +63,7 @@ void Firmware::load_saved_params(FirmwareConfig& config, std::uint64_t min_perio
   if (!applied) {
     key = applied.error().key.data();
   } else {
+    apply_derived(merged);  // as a set over CAN does (ParamService::set)
     key = ParamService::rules_problem(merged, min_period_ns);
   }
   if (!applied || key != nullptr) {

@@ -90,6 +90,9 @@ gimbal::Result<void, ParamError> ParamService::set(std::uint16_t id, double valu
     count_refusal(r.error());
     return r;
   }
+  // The copies a key feeds (health.dtg_fatal_consecutive -> dtg.max_consecutive_faults, ...),
+  // as the file's config gets them: validate() checks they agree.
+  apply_derived(candidate_);
   if (rules_problem(candidate_, min_period_ns_) != nullptr) {
     count_refusal(ParamError::kRefused);
     return std::unexpected(ParamError::kRefused);

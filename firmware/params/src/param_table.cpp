@@ -275,8 +275,14 @@ class Cursor {
       if constexpr (std::is_same_v<T, bool>) {
         field = value != 0.0;
       } else if constexpr (std::is_integral_v<T>) {
-        // The range (in the TOML unit) bounds value * unit inside T.
-        field = static_cast<T>(std::llround(value * unit));
+        // The range (in the TOML unit) bounds value * unit inside T. A count in ns or us that
+        // is not 0 but rounds to 0 would be the keys' "off": refused.
+        const long long count = std::llround(value * unit);
+        if (value != 0.0 && count == 0) {
+          error = ParamError::kOutOfRange;
+          return;
+        }
+        field = static_cast<T>(count);
       } else {
         const double si = value * unit;
         if (!std::isfinite(si) && std::isfinite(value)) {

@@ -196,6 +196,28 @@ TEST(FirmwareParams, ARestartKeyIsTakenInAnyModeAndRunsFromTheNextStart) {
   EXPECT_TRUE(g.run_until(Mode::kStabilize, 400));
 }
 
+TEST(FirmwareParams, AHealthThresholdIsTakenWithItsDerivedCopyAndRunsFromTheNextStart) {
+  // health.dtg_fatal_consecutive feeds the DTG driver's reset threshold (apply_derived): a set
+  // and a saved set carry both, and the running driver keeps the one it started with.
+  sim::FlashSlots flash;
+  const std::uint16_t id = id_of("firmware.health.dtg_fatal_consecutive");
+  {
+    FirmwareOnBoard f(sim::default_config(), nullptr, &flash);
+    ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+    const auto r = f.firmware->set_param(id, 25.0, true);
+    ASSERT_TRUE(r.has_value()) << static_cast<int>(r.error());
+    f.tick();
+    EXPECT_EQ(f.firmware->config().health.dtg_fatal_consecutive, 25U);
+    EXPECT_EQ(f.firmware->config().dtg.max_consecutive_faults, 25U);
+    ASSERT_TRUE(f.firmware->save_params().has_value());
+  }
+  FirmwareOnBoard g(sim::default_config(), nullptr, &flash);
+  EXPECT_EQ(g.firmware->store_status(), StoreStatus::kLoaded);
+  EXPECT_EQ(g.firmware->config().health.dtg_fatal_consecutive, 25U);
+  EXPECT_EQ(g.firmware->config().dtg.max_consecutive_faults, 25U);
+  EXPECT_TRUE(g.run_until(Mode::kStabilize, 400));
+}
+
 TEST(FirmwareParams, ATuningLimitWaitsForCageAndThenRuns) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));

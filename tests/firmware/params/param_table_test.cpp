@@ -235,6 +235,10 @@ TEST(ParamTable, CountsInNanosecondsAndChoicesAreSetInTheFilesTerms) {
   ASSERT_TRUE(set(s, id_of("firmware.ins_max_age_ms"), 20.0).has_value());
   EXPECT_EQ(s.can_rx.max_age_us, 20'000U);
   EXPECT_EQ(set(s, id_of("firmware.health.ins_timeout_ms"), 1e30).error(), ParamError::kOutOfRange);
+  // Not 0 (the keys' "off") but rounding to 0 ns: refused.
+  EXPECT_EQ(set(s, id_of("firmware.fatal_tick_lateness_ms"), 1e-7).error(),
+            ParamError::kOutOfRange);
+  EXPECT_EQ(s.fatal_tick_lateness_ns, 100'000'000U);
   EXPECT_EQ(s.health.ins_timeout_ns, 12'345'679U);
   // An enumerated key: its choice's index.
   const std::uint16_t policy = id_of("firmware.overrun_policy");

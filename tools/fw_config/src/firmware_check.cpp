@@ -6,8 +6,11 @@
 #include <fmt/format.h>
 #include <utility>
 
+#include "gimbal/config/format.hpp"
+#include "gimbal/config/range_validator.hpp"
 #include "gimbal/firmware/guidance/guidance.hpp"
 #include "gimbal/firmware/health/health_monitor.hpp"
+#include "gimbal/firmware/params/firmware_schema.hpp"
 #include "gimbal/platform/linux/tick_waiter.hpp"
 
 namespace gimbal::hostcfg {
@@ -83,6 +86,14 @@ std::expected<void, std::string> check_firmware(const HostConfig& c, std::string
           "{}: {}: gimbal-fw's rates are integers: must be a whole number of Hz (got {})", source,
           key, hz));
     }
+  }
+  // [firmware]'s ranges, for a config built in code too (a file's were checked as it was read):
+  // firmware_config_for_board() copies the keys through the parameter table, which would keep
+  // the default for a value out of range.
+  config::RangeValidator ranges;
+  config::visit_firmware(ranges, c.firmware);
+  if (!ranges.errors().empty()) {
+    return std::unexpected(fmt::format("{}: {}", source, config::join_problems(ranges.errors())));
   }
   const fw::FirmwareConfig f = firmware_config_for_board(c);
   // The keys fw::validate() also refuses, named here by the key that breaks them.

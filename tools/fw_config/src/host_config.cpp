@@ -150,7 +150,8 @@ std::expected<HostConfig, std::string> load_host_config_files(std::span<const st
 }
 
 void apply_firmware_section(const fw::FirmwareConfig& from, fw::FirmwareConfig& to) {
-  // The parameters of [firmware] (firmware_schema.hpp), through the table: no list here.
+  // The parameters of [firmware] (firmware_schema.hpp), through the table: no list here. A
+  // value out of its range keeps to's: check_firmware() refuses such a config first.
   for (std::uint16_t id = 0; id < fw::params::param_count(); ++id) {
     const auto info = fw::params::describe(from, id);
     if (info && info->name_view().starts_with("firmware.")) {

@@ -149,12 +149,16 @@ TEST_F(GpioSim, ABusyLineAndAMissingLineAreRefusedWithTheLineNamed) {
   GpiodEdgeSource holder(sim.config({4}));
   ASSERT_TRUE(holder.open().has_value()) << holder.message();
   GpiodEdgeSource busy(sim.config({3, 4}));
-  EXPECT_EQ(busy.open().error(), hal::Error::kUnavailable);
+  const hal::Status busy_open = busy.open();
+  ASSERT_FALSE(busy_open.has_value());
+  EXPECT_EQ(busy_open.error(), hal::Error::kUnavailable);
   EXPECT_NE(busy.message().find("chip '" + sim.chip + "' line 4"), std::string::npos)
       << busy.message();
   EXPECT_FALSE(busy.is_open());
   GpiodEdgeSource missing(sim.config({0, sim.lines + 100}));
-  EXPECT_EQ(missing.open().error(), hal::Error::kUnavailable);
+  const hal::Status missing_open = missing.open();
+  ASSERT_FALSE(missing_open.has_value());
+  EXPECT_EQ(missing_open.error(), hal::Error::kUnavailable);
   EXPECT_NE(missing.message().find("line " + std::to_string(sim.lines + 100)), std::string::npos)
       << missing.message();
   // The first line it had requested is released again: another user gets it.
@@ -287,7 +291,19 @@ TEST_F(GpioSim, BothLinesChangingAtOnceIsCountedIllegal) {
 }
 
 TEST_F(GpioSim, PastTheKernelsSixteenEventsTheLossIsSeen) {
-  // The adapter alone: 40 edges on one line, none read until the end.
+  // The adapter alone. 10 edges unread: all kept, no overflow counted.
+  {
+    GpiodEdgeSource s(sim.config({6}));
+    ASSERT_TRUE(s.open().has_value()) << s.message();
+    for (int i = 0; i < 10; ++i) {
+      ASSERT_TRUE(sim.pull(6, i % 2 == 0));
+    }
+    EXPECT_EQ(collect(s, 10).size(), 10U);
+    EXPECT_EQ(s.overflows(), 0U);
+  }
+  // 40 edges on one line, none read until the end. The v1 uAPI says nothing of a loss: a read
+  // that finds the queue full (16) is counted as a possible overflow (a queue of exactly 16
+  // would be counted too: the count errs on the side of a loss).
   {
     GpiodEdgeSource s(sim.config({6}));
     ASSERT_TRUE(s.open().has_value()) << s.message();

@@ -134,15 +134,30 @@ class TomlReader {
   }
 
   /// An integer count (ns, us) given as a number in a coarser unit (ms): inside range (in the
-  /// TOML unit) as it is read, so that the count cannot overflow, then rounded.
+  /// TOML unit) as it is read, so that the count cannot overflow, then rounded; a value that is
+  /// not 0 but rounds to a count of 0 is refused (0 is the keys' "off").
   template <class I>
   void integer_number(std::string_view key, I& field, double unit, const Range& range) {
-    double v = static_cast<double>(field) / unit;
-    const double before = v;
-    number_in(key, v, 1.0, range);
-    if (v != before) {
-      field = static_cast<I>(std::llround(v * unit));
+    const toml::node* n = take(key);
+    if (n == nullptr) {
+      return;
     }
+    const auto v = toml_number(*n);
+    if (!v) {
+      expected(*n, key, "a number");
+      return;
+    }
+    if (std::string why = range_problem(*v, range); !why.empty()) {
+      error(*n, path_of(key), why);
+      return;
+    }
+    const long long count = std::llround(*v * unit);
+    if (*v != 0.0 && count == 0) {
+      error(*n, path_of(key),
+            "rounds to 0, which means off: give 0, or at least " + format_double(0.5 / unit));
+      return;
+    }
+    field = static_cast<I>(count);
   }
 
   template <class Vec>

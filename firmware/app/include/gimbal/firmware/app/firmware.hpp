@@ -321,6 +321,7 @@ class Firmware {
   std::uint32_t dtg_divider_ = 1;
 
   std::optional<drivers::dtg::DtgDriver> dtg_;
+  drivers::dtg::DtgDriverConfig dtg_at_start_{};  ///< what restart_drivers() rebuilds it with
   std::optional<drivers::encoder::EncoderDriver> encoders_;
   drivers::can::GimbalReceiver receiver_;
   InsInput ins_;
