@@ -2,8 +2,9 @@
 //   gimbal-param [--can IFACE] [--timeout-ms MS] [--attempts N] COMMAND
 //     info                     the count and the schema hash
 //     list [--values]          every parameter: id, name, type, live/restart, range, default
-//     (value) get NAME...              NAME = value, in the file's unit set NAME=VALUE... [--stage]
-//     checked by the firmware, applied together (Commit) unless
+//                              (value)
+//     get NAME...              NAME = value, in the file's unit
+//     set NAME=VALUE... [--stage]   checked by the firmware, applied together (Commit) unless
 //                              --stage
 //     commit | revert | save
 //     dump FILE                every value as TOML ("-": standard output)

@@ -70,8 +70,8 @@ class ParamService {
   [[nodiscard]] gimbal::Result<void, params::ParamError> revert(drivers::can::Mode mode);
 
   /// At a task boundary: the committed change against running (the firmware's config now),
-  /// if any. A change with a key neither live nor restart while mode is not CAGE or SAFE is dropped
-  /// (counted), and the staged values return to the running ones.
+  /// if any. A change with a key neither live nor restart while mode is not CAGE or SAFE is
+  /// dropped (counted), and the staged values return to the running ones.
   [[nodiscard]] ParamChange take(const FirmwareConfig& running, drivers::can::Mode mode);
 
   [[nodiscard]] const ParamServiceCounters& counters() const { return counters_; }

@@ -60,7 +60,7 @@ void visit_firmware_guidance(V& v, G& g) {
 template <class V, class T>
 void visit_firmware_tune(V& v, T& t) {
   // The ceilings are what the GMB_TuneSample frames carry (fw::kTune*Ceiling*).
-  v.number("max_amplitude_N_m", t.max_amplitude_N_m, 1.0,
+  v.number("max_amplitude_N_m", t.max_amplitude_N_m, kOne,
            closed(1e-3, fw::kTuneAmplitudeCeiling_N_m));
   v.number("max_duration_s", t.max_duration_s, kOne, closed(0.1, 1023.0));
   v.number("max_torque_N_m", t.max_torque_N_m, kOne, closed(1e-2, fw::kTuneTorqueCeiling_N_m));
