@@ -1,5 +1,6 @@
 add_library(gimbal_estimator
   src/ekf.cpp
+  src/ekf_ins_error.cpp
   src/warm_start.cpp
 )
 add_library(gimbal::estimator ALIAS gimbal_estimator)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "ekf_update_parts.hpp"
 #include "gimbal/estimator/discretization.hpp"
 
 namespace gimbal::est {
@@ -10,8 +11,6 @@ namespace {
 
 bool all_finite_positive(const Vec3& v) { return v.allFinite() && (v.array() > 0.0).all(); }
 bool all_finite_nonneg(const Vec3& v) { return v.allFinite() && (v.array() >= 0.0).all(); }
-
-void symmetrize(Mat6& p) { p = 0.5 * (p + p.transpose()).eval(); }
 
 /// Every variance finite and positive (the cheap part of covariance_healthy()).
 bool variances_valid(const Mat6& p) { return p.allFinite() && (p.diagonal().array() > 0.0).all(); }
@@ -34,14 +33,24 @@ EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
       config.innovation_gate_nis < 0.0 ||
       !all_finite_nonneg(config.warm_start.repeatability_rad_s) ||
       !all_finite_nonneg(config.warm_start.temperature_rad_s_per_k) ||
-      !(std::isfinite(config.warm_start.max_age_s) && config.warm_start.max_age_s > 0.0)) {
+      !(std::isfinite(config.warm_start.max_age_s) && config.warm_start.max_age_s > 0.0) ||
+      !all_finite_positive(config.ins_error_tau_s) ||
+      !all_finite_nonneg(config.ins_euler_white_sigma_rad) ||
+      (config.ins_error_model != InsErrorModel::kWhite &&
+       config.ins_error_model != InsErrorModel::kGaussMarkov)) {
     return EkfStatus::kBadConfig;
+  }
+  if (config.ins_error_model == InsErrorModel::kGaussMarkov &&
+      (!all_finite_positive(config.ins_euler_sigma_rad) ||
+       !all_finite_positive(config.ins_euler_white_sigma_rad))) {
+    return EkfStatus::kBadConfig;  // a state with no variance, or R singular: P not definite
   }
   config_ = config;
   w_ie_n_rad_s_ = config.earth_rate_enabled ? earth_rate_n(config.latitude_rad) : Vec3::Zero();
   q_n_ = config.arw_rad_sqrt_s.cwiseAbs2();
   q_b_ =
       2.0 * config.bias_instability_rad_s.cwiseAbs2().cwiseQuotient(config.bias_instability_tau_s);
+  q_e_ = 2.0 * config.ins_euler_sigma_rad.cwiseAbs2().cwiseQuotient(config.ins_error_tau_s);
   configured_ = true;
   return EkfStatus::kOk;
 }
@@ -56,6 +65,13 @@ EkfStatus AttitudeBiasEkf::retune(const EkfConfig& config) {
   c_n_m_ = before.c_n_m_;
   b_rad_s_ = before.b_rad_s_;
   p_ = before.p_;
+  if (config.ins_error_model == before.config_.ins_error_model) {
+    e_rad_ = before.e_rad_;
+    p_xe_ = before.p_xe_;
+    p_ee_ = before.p_ee_;
+  } else {
+    reset_ins_error();  // the states come or go: from their prior
+  }
   configured_ = true;
   initialized_ = before.initialized_;
   return EkfStatus::kOk;
@@ -82,6 +98,14 @@ EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& 
   p_.bottomRightCorner<3, 3>() = bias_sigma_rad_s.cwiseAbs2().asDiagonal();
   prior_mean_rad_s_ = b0_rad_s;
   prior_moved_var_rad2_s2_.setZero();
+  reset_ins_error();
+  if (ins_error_states()) {
+    // The first measurement's attitude carries the INS's error: dpsi = J_ins de + (encoders),
+    // so the attitude prior gains J P_ee J^T and the two are correlated by J P_ee.
+    const Mat3 j = ins_euler_jacobian_n(z);
+    p_.topLeftCorner<3, 3>() += j * p_ee_ * j.transpose();
+    p_xe_.topRows<3>() = j * p_ee_;
+  }
   initialized_ = true;
   return EkfStatus::kOk;
 }
@@ -155,9 +179,19 @@ EkfStatus AttitudeBiasEkf::propagate(const RateIncrement& inc) {
   p_next.topRightCorner<3, 3>() = new_pb;
   p_next.bottomLeftCorner<3, 3>() = new_pb.transpose();
   p_next.bottomRightCorner<3, 3>() = phi.asDiagonal() * p_bb * phi.asDiagonal() + q_bb;
-  symmetrize(p_next);
+  detail::symmetrize(p_next);
   if (!c_next.allFinite() || !variances_valid(p_next)) {
     return EkfStatus::kBadInput;  // finite inputs, a result that is not: nothing changed
+  }
+  if (ins_error_states()) {
+    const InsErrorStep ie = ins_error_step(dt, a, phi);
+    if (!ie.e_rad.allFinite() || !ie.p_xe.allFinite() || !ie.p_ee.allFinite() ||
+        !(ie.p_ee.diagonal().array() > 0.0).all()) {
+      return EkfStatus::kBadInput;
+    }
+    e_rad_ = ie.e_rad;
+    p_xe_ = ie.p_xe;
+    p_ee_ = ie.p_ee;
   }
   c_n_m_ = c_next;
   b_rad_s_ = phi.cwiseProduct(b_rad_s_);
@@ -178,6 +212,9 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   if (!initialized_) {
     return r;
   }
+  if (ins_error_states()) {
+    return update_with_ins_error(z, estimate_bias);
+  }
   const Mat3 c_mea = measured_C_n_m(z);
   if (!c_mea.allFinite()) {
     return r;
@@ -189,23 +226,13 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   const Mat3 s = p_.topLeftCorner<3, 3>() + r_n;
   r.innovation_cov_rad2 = s;
   const Eigen::LLT<Mat3> llt(s);
-  if (llt.info() != Eigen::Success) {
-    return r;
-  }
-  r.nis = r.innovation_rad.dot(llt.solve(r.innovation_rad));
-  if (!std::isfinite(r.nis) ||
-      (config_.innovation_gate_nis > 0.0 && r.nis > config_.innovation_gate_nis)) {
+  if (!detail::gate_innovation(llt, config_.innovation_gate_nis, r)) {
     return r;
   }
 
   // K = P H^T S^-1 with H = [I 0].
   const Eigen::Matrix<double, 6, 3> ph = p_.leftCols<3>();
-  // One row of K per solve: Eigen's matrix right-hand-side solve keeps a heap fallback (for
-  // dynamic sizes) that would link malloc into the board build; the vector solve has none.
-  Eigen::Matrix<double, 6, 3> k;
-  for (int i = 0; i < 6; ++i) {
-    k.row(i) = llt.solve(ph.row(i).transpose()).transpose();
-  }
+  Eigen::Matrix<double, 6, 3> k = detail::kalman_gain<6>(llt, ph);
   if (!estimate_bias) {
     // Schmidt update: the bias rows of the gain are zero, so db = 0 and, with the Joseph form
     // below, P_bb stays as it was while P_pp and P_pb follow the suboptimal gain.
@@ -222,11 +249,7 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   // through the reset Jacobian G = diag(I - [dpsi/2 x], I).
   const Vec3 dpsi = dx.head<3>();
   const Mat3 c_next = orthonormalize(exp_so3(-dpsi) * c_n_m_);
-  const Mat3 g = Mat3::Identity() - 0.5 * skew(dpsi);
-  p.topLeftCorner<3, 3>() = g * p.topLeftCorner<3, 3>() * g.transpose();
-  p.topRightCorner<3, 3>() = g * p.topRightCorner<3, 3>();
-  p.bottomLeftCorner<3, 3>() = p.topRightCorner<3, 3>().transpose();
-  symmetrize(p);
+  detail::reset_attitude_covariance<6>(p, dpsi);
   if (!dx.allFinite() || !c_next.allFinite() || !variances_valid(p)) {
     return r;  // not accepted: a result that is not finite, or a variance not positive
   }
@@ -247,6 +270,7 @@ void AttitudeBiasEkf::reset_bias() {
   p_.topRightCorner<3, 3>().setZero();
   p_.bottomLeftCorner<3, 3>().setZero();
   p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
+  p_xe_.bottomRows<3>().setZero();
 }
 
 void AttitudeBiasEkf::restart_bias_cold() {
@@ -259,6 +283,7 @@ void AttitudeBiasEkf::restart_bias_cold() {
   p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
   prior_mean_rad_s_.setZero();
   prior_moved_var_rad2_s2_.setZero();
+  reset_ins_error();
 }
 
 Vec3 AttitudeBiasEkf::bias_prior_consistency() const {
@@ -274,6 +299,14 @@ Vec3 AttitudeBiasEkf::bias_prior_consistency() const {
 bool AttitudeBiasEkf::covariance_healthy() const {
   if (!p_.allFinite() || !p_.isApprox(p_.transpose(), 1e-9)) {
     return false;
+  }
+  if (ins_error_states()) {
+    const Mat9 p = full_covariance();
+    if (!p.allFinite() || !p.isApprox(p.transpose(), 1e-9)) {
+      return false;
+    }
+    const Eigen::LLT<Mat9> llt(p);
+    return llt.info() == Eigen::Success;
   }
   const Eigen::LLT<Mat6> llt(p_);
   return llt.info() == Eigen::Success;

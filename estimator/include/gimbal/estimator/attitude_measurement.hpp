@@ -28,15 +28,21 @@ struct AttitudeMeasurement {
   return C_n_b_from_euler(z.roll_rad, z.pitch_rad, z.yaw_rad) * C_b_m(z.joints);
 }
 
-/// Covariance (in n) of the rotation error of measured_C_n_m.
-[[nodiscard]] inline Mat3 measurement_covariance_n(const AttitudeMeasurement& z,
-                                                   const Vec3& euler_sigma_rad,
-                                                   const Vec3& encoder_sigma_rad) {
+/// J_ins: the rotation error in n of measured_C_n_m per error of the INS's [roll, pitch, yaw].
+[[nodiscard]] inline Mat3 ins_euler_jacobian_n(const AttitudeMeasurement& z) {
   const Mat3 r3 = R3(z.yaw_rad);
   Mat3 j_ins;
   j_ins.col(0) = r3 * R2(z.pitch_rad).col(0);
   j_ins.col(1) = r3.col(1);
   j_ins.col(2) = Vec3::UnitZ();
+  return j_ins;
+}
+
+/// Covariance (in n) of the rotation error of measured_C_n_m.
+[[nodiscard]] inline Mat3 measurement_covariance_n(const AttitudeMeasurement& z,
+                                                   const Vec3& euler_sigma_rad,
+                                                   const Vec3& encoder_sigma_rad) {
+  const Mat3 j_ins = ins_euler_jacobian_n(z);
   const Vec3 z_a_in_m = R2(z.joints.theta_m_rad).transpose().col(2);
   Mat3 j_enc;
   j_enc.col(0) = z_a_in_m;

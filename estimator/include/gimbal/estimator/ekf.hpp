@@ -12,6 +12,12 @@
 // eq. 4); y, z are the DTG biases. The raw rate vector [p_m(eq. 4 with raw r_m), q_m, r_m]
 // carries T b with T = [1 0 -tan(theta_m); 0 1 0; 0 0 1] (or I with the coupling off).
 //
+// With EkfConfig::ins_error_model = kGaussMarkov the filter carries three more states, the
+// INS's Euler-angle errors e (roll, pitch, heading; e_true = e_hat + de), each first-order
+// Gauss-Markov. The measurement is formed from the INS angles minus e_hat, and its error in
+// n is J_ins de (attitude_measurement.hpp), so H = [I 0 -J_ins] (docs/estimator.md, "A
+// correlated INS"). covariance() stays the [dpsi, db] block either way.
+//
 // Pure: no heap, no exceptions, no clock: every call carries its own dt or sample.
 #pragma once
 
@@ -24,6 +30,8 @@ namespace gimbal::est {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Mat63 = Eigen::Matrix<double, 6, 3>;
 
 /// Integrated raw rates of m over one estimator period.
 struct RateIncrement {
@@ -110,6 +118,14 @@ class AttitudeBiasEkf {
   [[nodiscard]] const Mat6& covariance() const { return p_; }
   [[nodiscard]] Vec3 bias_sigma_rad_s() const { return p_.diagonal().tail<3>().cwiseSqrt(); }
   [[nodiscard]] Vec3 attitude_sigma_rad() const { return p_.diagonal().head<3>().cwiseSqrt(); }
+  /// The INS Euler-error states (kGaussMarkov; zero and unused with kWhite).
+  [[nodiscard]] bool ins_error_states() const {
+    return config_.ins_error_model == InsErrorModel::kGaussMarkov;
+  }
+  [[nodiscard]] const Vec3& ins_error_rad() const { return e_rad_; }
+  [[nodiscard]] Vec3 ins_error_sigma_rad() const { return p_ee_.diagonal().cwiseSqrt(); }
+  /// The whole covariance, [dpsi, db, de] (de's rows and columns zero with kWhite).
+  [[nodiscard]] Mat9 full_covariance() const;
   /// Covariance finite, symmetric and positive definite (for the health monitor).
   [[nodiscard]] bool covariance_healthy() const;
   [[nodiscard]] const EkfConfig& config() const { return config_; }
@@ -124,7 +140,23 @@ class AttitudeBiasEkf {
   Vec3 q_b_ = Vec3::Zero();                      ///< bias driving noise PSD per axis
   Vec3 prior_mean_rad_s_ = Vec3::Zero();         ///< m of bias_prior_consistency()
   Vec3 prior_moved_var_rad2_s2_ = Vec3::Zero();  ///< its predicted variance of b_hat - m
+  Vec3 e_rad_ = Vec3::Zero();                    ///< INS Euler-error estimate (kGaussMarkov)
+  Mat63 p_xe_ = Mat63::Zero();                   ///< covariance of [dpsi, db] with de
+  Mat3 p_ee_ = Mat3::Zero();                     ///< covariance of de
+  Vec3 q_e_ = Vec3::Zero();  ///< its driving noise PSD per angle, 2 sigma^2 / tau
   [[nodiscard]] UpdateResult update_impl(const AttitudeMeasurement& z, bool estimate_bias);
+  /// update_impl with the INS Euler-error states (ekf_ins_error.cpp).
+  [[nodiscard]] UpdateResult update_with_ins_error(const AttitudeMeasurement& z,
+                                                   bool estimate_bias);
+  struct InsErrorStep {
+    Vec3 e_rad;
+    Mat63 p_xe;
+    Mat3 p_ee;
+  };
+  /// One step of the INS Euler-error states over dt: their nominal value and covariance blocks,
+  /// with A = Phi_psi_b and D = Phi_b_b of this step (ekf_ins_error.cpp).
+  [[nodiscard]] InsErrorStep ins_error_step(double dt_s, const Mat3& a, const Vec3& d) const;
+  void reset_ins_error();  ///< e_hat = 0, P_ee its prior, no cross-covariance
 
   bool configured_ = false;
   bool initialized_ = false;

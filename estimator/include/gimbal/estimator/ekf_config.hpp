@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -22,6 +23,16 @@ struct WarmStartModel {
   /// A save older than this is not used (30 days).
   double max_age_s = 30.0 * 24.0 * 3600.0;
   bool operator==(const WarmStartModel&) const = default;
+};
+
+/// The model of the INS Euler-angle errors (docs/estimator.md, "A correlated INS").
+enum class InsErrorModel : std::uint8_t {
+  /// The paper's: white from message to message, ins_euler_sigma_rad; six states.
+  kWhite,
+  /// First-order Gauss-Markov per angle, stationary sigma ins_euler_sigma_rad, correlation
+  /// time ins_error_tau_s, with ins_euler_white_sigma_rad white on top: three more states,
+  /// the INS's roll, pitch and heading errors.
+  kGaussMarkov,
 };
 
 struct EkfConfig {
@@ -51,6 +62,14 @@ struct EkfConfig {
   /// encoders (psi_t, psi_m, theta_m), white, 1 sigma.
   Eigen::Vector3d ins_euler_sigma_rad = Eigen::Vector3d(0.05, 0.05, 0.2) * units::kDeg;
   Eigen::Vector3d encoder_sigma_rad = Eigen::Vector3d::Constant(0.05 * units::kDeg);
+  InsErrorModel ins_error_model = InsErrorModel::kWhite;
+  /// kGaussMarkov only: the correlation time of each angle's error (roll, pitch, heading).
+  Eigen::Vector3d ins_error_tau_s = Eigen::Vector3d::Constant(60.0);
+  /// kGaussMarkov only: white noise on top of the correlated error, 1 sigma, > 0. Without it
+  /// the measurement noise would be the encoders' alone, of rank 2 (psi_t and psi_m turn about
+  /// one axis), and one update would make the covariance singular in the direction they leave
+  /// unseen. 0.01 deg is the order of an INS message's quantization.
+  Eigen::Vector3d ins_euler_white_sigma_rad = Eigen::Vector3d::Constant(0.01 * units::kDeg);
 
   /// Model the coupling of eq. (4): the rebuilt roll rate carries -tan(theta_m) times the yaw
   /// gyro's bias error, so the x bias state is the INS-side error only (docs/estimator.md).
