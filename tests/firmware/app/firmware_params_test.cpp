@@ -155,6 +155,27 @@ TEST(FirmwareParams, ALiveNoiseChangeKeepsTheEstimate) {
   EXPECT_EQ(f.firmware->counters().aligns, aligns);
 }
 
+// The INS error model switched on the running firmware (docs/estimator.md, "A correlated
+// INS"): the three INS-error states come from their prior, the estimate and the alignment stay.
+TEST(FirmwareParams, TheInsErrorModelSwitchesOnTheRunningEstimator) {
+  FirmwareOnBoard f;
+  ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
+  f.run_ticks(5 * kParamTicksPerS);
+  const std::uint64_t aligns = f.firmware->counters().aligns;
+  ASSERT_FALSE(f.firmware->estimator().ekf().ins_error_states());
+  ASSERT_TRUE(f.firmware->set_param(id_of("estimator.ins_error_model"), 1.0, true));  // GM
+  f.tick();
+  const est::AttitudeBiasEkf& ekf = f.firmware->estimator().ekf();
+  EXPECT_TRUE(ekf.ins_error_states());
+  f.run_ticks(2 * kParamTicksPerS);
+  EXPECT_TRUE(ekf.covariance_healthy());
+  // The states moved from their prior: the updates reach them.
+  EXPECT_LT(ekf.ins_error_sigma_rad().z(), ekf.config().ins_euler_sigma_rad.z());
+  EXPECT_TRUE(f.firmware->aligned());
+  EXPECT_EQ(f.firmware->counters().aligns, aligns);
+  EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);
+}
+
 TEST(FirmwareParams, RevertReturnsToTheStartingConfig) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));

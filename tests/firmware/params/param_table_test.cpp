@@ -11,6 +11,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include <toml++/toml.h>
 
@@ -87,10 +88,17 @@ TEST(ParamTable, EveryParameterIsTheFilesKeyWithTheFilesValue) {
       continue;
     }
     if (node != nullptr && node->is_string()) {  // an enumerated key: the choice's index
-      const auto& choices = config::kOverrunPolicies;
-      ASSERT_EQ(name, "firmware.overrun_policy");
-      ASSERT_LT(value, static_cast<double>(choices.size()));
-      EXPECT_EQ(choices[static_cast<std::size_t>(value)].name, node->as_string()->get()) << name;
+      const auto index = static_cast<std::size_t>(value);
+      std::string_view choice;
+      if (name == "firmware.overrun_policy") {
+        ASSERT_LT(index, config::kOverrunPolicies.size());
+        choice = config::kOverrunPolicies[index].name;
+      } else {
+        ASSERT_EQ(name, "estimator.ins_error_model");
+        ASSERT_LT(index, config::kInsErrorModels.size());
+        choice = config::kInsErrorModels[index].name;
+      }
+      EXPECT_EQ(choice, node->as_string()->get()) << name;
       ++compared;
       continue;
     }

@@ -12,8 +12,10 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string_view>
 
+#include "gimbal/estimator/ekf_config.hpp"
 #include "gimbal/estimator/units.hpp"
 #include "gimbal/firmware/params/config_range.hpp"
 
@@ -95,6 +97,10 @@ void visit_plant(V& v, P& p) {
   v.number("g_m_s2", p.g_m_s2, kOne, at_most(kNonNegative, kMaxGravity_m_s2));
 }
 
+inline constexpr std::array<Choice<est::InsErrorModel>, 2> kInsErrorModels = {
+    Choice<est::InsErrorModel>{"white", est::InsErrorModel::kWhite},
+    Choice<est::InsErrorModel>{"gauss_markov", est::InsErrorModel::kGaussMarkov}};
+
 template <class V, class E>
 void visit_estimator(V& v, E& e) {
   v.boolean("earth_rate_enabled", e.earth_rate_enabled);
@@ -113,6 +119,13 @@ void visit_estimator(V& v, E& e) {
              at_most(kPositive, kMaxEulerSigma_deg));
     v.vector("encoder_sigma_deg", e.encoder_sigma_rad, kDeg,
              at_most(kPositive, kMaxEncoderSigma_deg));
+    // The INS error model (docs/estimator.md, "A correlated INS"): a change of the model
+    // starts the INS-error states from their prior.
+    v.choice("ins_error_model", e.ins_error_model,
+             std::span<const Choice<est::InsErrorModel>>(kInsErrorModels));
+    v.vector("ins_error_tau_s", e.ins_error_tau_s, kOne, kTau);
+    v.vector("ins_euler_white_sigma_deg", e.ins_euler_white_sigma_rad, kDeg,
+             at_most(kPositive, kMaxEulerSigma_deg));
   });
   v.boolean("model_roll_coupling", e.model_roll_coupling);
   v.live([&] {
