@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <numbers>
 #include <vector>
 
@@ -311,36 +312,58 @@ TEST(FirmwareHold, BoundsTheSightLineDriftOver600sWhileStabilizeDrifts) {
 
 // Issue 17, deliverable 3: HOLD with a real INS, whose attitude errors are correlated (first-
 // order Gauss-Markov at the paper's RMS). The hold follows the estimated attitude, and with it
-// whatever part of the INS's error the estimator keeps: the sight line against STABILIZE's.
-// DISABLED: it fails today, and that is the finding (docs/results.md, "HOLD with a correlated
-// INS"): with 30-s errors HOLD follows the estimator's 0.21-0.23 deg LOS error and ends worse
-// than STABILIZE. It is the harness of the fix (an estimator that knows the INS's error model,
-// deliverable 2, and a hold gain that follows its attitude sigma); run it with
-// --gtest_also_run_disabled_tests --gtest_filter='FirmwareHold.*Correlated*'.
-TEST(FirmwareHold, DISABLED_WithACorrelatedInsHoldIsNoWorseThanStabilize) {
-  SKIP_IF_REDUCED("eight 600-s runs");
+// whatever part of the INS's error the estimator keeps. With the paper's six-state filter, which
+// takes the INS's error for white, HOLD ends worse than STABILIZE (docs/results.md, "HOLD with a
+// correlated INS"; filter = kWhite below gives those figures); with the nine-state filter told
+// the INS's model it is better at 600 s in every run, and its largest error over the run is
+// smaller in RMS over the seeds. Not in every run: with 30-s errors, seed 8's STABILIZE stays
+// within 0.58 deg by chance while HOLD follows the estimator's 0.19-deg RMS error to 0.73 deg.
+void hold_against_stabilize(est::InsErrorModel filter, std::initializer_list<std::uint64_t> seeds) {
+  const bool nine = filter == est::InsErrorModel::kGaussMarkov;
   for (const double tau_s : {30.0, 300.0}) {
-    for (const std::uint64_t seed : {4U, 5U}) {
+    double stab_max_sq = 0.0;
+    double hold_max_sq = 0.0;
+    for (const std::uint64_t seed : seeds) {
       sim::SimConfig c = paper(seed, 600.0);
       c.sensors.ins.rate_hz = 100.0;
       c.sensors.ins.euler_error_model = InsEulerErrorModel::kGaussMarkov;
       c.sensors.ins.euler_tau_s = tau_s;
+      c.estimator.ins_error_model = filter;
+      c.estimator.ins_error_tau_s = Vec3::Constant(tau_s);
       const LosRunFigures stab = run_stabilize(c, false, false);
       const LosRunFigures hold = run_stabilize(c, true, false);
       std::printf(
-          "GM %.0f s, seed %llu: LOS vs engage at 60 / 120 / 300 / 600 s: STABILIZE %.4f / %.4f / "
-          "%.4f / %.4f deg, HOLD %.4f / %.4f / %.4f / %.4f deg; max over 1-600 s: STABILIZE "
-          "%.4f, HOLD %.4f deg; HOLD RMS 300-600 s %.4f deg, estimator LOS error RMS %.4f deg\n",
-          tau_s, static_cast<unsigned long long>(seed), stab.err_0_at(60.0), stab.err_0_at(120.0),
-          stab.err_0_at(300.0), stab.err_0_at(600.0), hold.err_0_at(60.0), hold.err_0_at(120.0),
-          hold.err_0_at(300.0), hold.err_0_at(600.0), stab.max_over(stab.err_0_deg, 1.0, 600.0),
-          hold.max_over(hold.err_0_deg, 1.0, 600.0), hold.rms_over(hold.err_0_deg, 300.0, 600.0),
-          hold.est_err_rms_deg);
+          "%s states, GM %.0f s, seed %llu: LOS vs engage at 60 / 120 / 300 / 600 s: STABILIZE "
+          "%.4f / %.4f / %.4f / %.4f deg, HOLD %.4f / %.4f / %.4f / %.4f deg; max over 1-600 "
+          "s: STABILIZE %.4f, HOLD %.4f deg; HOLD RMS 300-600 s %.4f deg, estimator LOS error "
+          "RMS %.4f deg\n",
+          nine ? "nine" : "six", tau_s, static_cast<unsigned long long>(seed), stab.err_0_at(60.0),
+          stab.err_0_at(120.0), stab.err_0_at(300.0), stab.err_0_at(600.0), hold.err_0_at(60.0),
+          hold.err_0_at(120.0), hold.err_0_at(300.0), hold.err_0_at(600.0),
+          stab.max_over(stab.err_0_deg, 1.0, 600.0), hold.max_over(hold.err_0_deg, 1.0, 600.0),
+          hold.rms_over(hold.err_0_deg, 300.0, 600.0), hold.est_err_rms_deg);
       EXPECT_EQ(hold.final_mode, fw::Mode::kStabilize);
-      EXPECT_LT(hold.err_0_at(600.0), stab.err_0_at(600.0))
-          << "GM " << tau_s << " s, seed " << seed;
+      EXPECT_LT(hold.err_0_at(600.0), stab.err_0_at(600.0)) << "GM " << tau_s << " s, " << seed;
+      stab_max_sq += std::pow(stab.max_over(stab.err_0_deg, 1.0, 600.0), 2);
+      hold_max_sq += std::pow(hold.max_over(hold.err_0_deg, 1.0, 600.0), 2);
     }
+    const double n = static_cast<double>(seeds.size());
+    std::printf(
+        "GM %.0f s: RMS over the seeds of the largest error: STABILIZE %.4f, HOLD %.4f deg\n",
+        tau_s, std::sqrt(stab_max_sq / n), std::sqrt(hold_max_sq / n));
+    EXPECT_LT(hold_max_sq, stab_max_sq) << "GM " << tau_s << " s";
   }
+}
+
+TEST(FirmwareHold, WithACorrelatedInsAndTheNineStateFilterHoldIsNoWorseThanStabilize) {
+  SKIP_IF_REDUCED("eight 600-s runs");
+  hold_against_stabilize(est::InsErrorModel::kGaussMarkov, {4U, 5U});
+}
+
+// The same on four more seeds (about 1.5 min); run it with --gtest_also_run_disabled_tests
+// --gtest_filter='FirmwareHold.*Correlated*'.
+TEST(FirmwareHold, DISABLED_WithACorrelatedInsAndTheNineStateFilterOnMoreSeeds) {
+  hold_against_stabilize(est::InsErrorModel::kGaussMarkov, {6U, 7U, 8U, 9U});
 }
 
 TEST(FirmwareEarthFixed, StaysOnTheGroundWhileInertialTurnsAtTheEarthRate) {
