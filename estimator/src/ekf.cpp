@@ -40,10 +40,16 @@ EkfStatus AttitudeBiasEkf::configure(const EkfConfig& config) {
        config.ins_error_model != InsErrorModel::kGaussMarkov)) {
     return EkfStatus::kBadConfig;
   }
-  if (config.ins_error_model == InsErrorModel::kGaussMarkov &&
-      (!all_finite_positive(config.ins_euler_sigma_rad) ||
-       !all_finite_positive(config.ins_euler_white_sigma_rad))) {
-    return EkfStatus::kBadConfig;  // a state with no variance, or R singular: P not definite
+  if (config.ins_error_model == InsErrorModel::kGaussMarkov) {
+    // A state with no variance, or R singular, or a driving noise that is not finite: P would
+    // not stay definite. Squares, since a tiny sigma's square underflows to 0.
+    const Vec3 q_e =
+        2.0 * config.ins_euler_sigma_rad.cwiseAbs2().cwiseQuotient(config.ins_error_tau_s);
+    if (!all_finite_positive(config.ins_euler_sigma_rad.cwiseAbs2()) ||
+        !all_finite_positive(config.ins_euler_white_sigma_rad.cwiseAbs2()) ||
+        !all_finite_positive(q_e)) {
+      return EkfStatus::kBadConfig;
+    }
   }
   config_ = config;
   w_ie_n_rad_s_ = config.earth_rate_enabled ? earth_rate_n(config.latitude_rad) : Vec3::Zero();
@@ -70,7 +76,10 @@ EkfStatus AttitudeBiasEkf::retune(const EkfConfig& config) {
     p_xe_ = before.p_xe_;
     p_ee_ = before.p_ee_;
   } else {
-    reset_ins_error();  // the states come or go: from their prior
+    // The states come or go, from their prior. Coming: the six-state filter took the INS's
+    // error for attitude, so its attitude error is J de, as at the first alignment.
+    reset_ins_error();
+    correlate_attitude_with_ins_error(j_ins_last_);
   }
   configured_ = true;
   initialized_ = before.initialized_;
@@ -99,13 +108,9 @@ EkfStatus AttitudeBiasEkf::initialize(const AttitudeMeasurement& z, const Vec3& 
   prior_mean_rad_s_ = b0_rad_s;
   prior_moved_var_rad2_s2_.setZero();
   reset_ins_error();
-  if (ins_error_states()) {
-    // The first measurement's attitude carries the INS's error: dpsi = J_ins de + (encoders),
-    // so the attitude prior gains J P_ee J^T and the two are correlated by J P_ee.
-    const Mat3 j = ins_euler_jacobian_n(z);
-    p_.topLeftCorner<3, 3>() += j * p_ee_ * j.transpose();
-    p_xe_.topRows<3>() = j * p_ee_;
-  }
+  // The first measurement's attitude carries the INS's error: dpsi = J_ins de + (encoders).
+  j_ins_last_ = ins_euler_jacobian_n(z);
+  correlate_attitude_with_ins_error(j_ins_last_);
   initialized_ = true;
   return EkfStatus::kOk;
 }
@@ -221,6 +226,7 @@ UpdateResult AttitudeBiasEkf::update_impl(const AttitudeMeasurement& z, bool est
   }
   // Eqs. (25)-(26): M = C_hat C_mea^T = exp([dpsi - dpsi_mea] x) to first order.
   r.innovation_rad = log_so3(c_n_m_ * c_mea.transpose());
+  j_ins_last_ = ins_euler_jacobian_n(z);
   const Mat3 r_n =
       measurement_covariance_n(z, config_.ins_euler_sigma_rad, config_.encoder_sigma_rad);
   const Mat3 s = p_.topLeftCorner<3, 3>() + r_n;
@@ -283,7 +289,19 @@ void AttitudeBiasEkf::restart_bias_cold() {
   p_.bottomRightCorner<3, 3>() = config_.bias_prior_rad_s.cwiseAbs2().asDiagonal();
   prior_mean_rad_s_.setZero();
   prior_moved_var_rad2_s2_.setZero();
-  reset_ins_error();
+  if (ins_error_states()) {
+    // The INS errors kept: the bias's and theirs no longer correlated, the attitude's prior on
+    // top of the part of its error they explain (so the 9x9 stays definite: its Schur
+    // complement is the prior).
+    p_xe_.bottomRows<3>().setZero();
+    const Mat3 p_pe = p_xe_.topRows<3>();
+    const Eigen::LLT<Mat3> llt(p_ee_);
+    Mat3 explained;
+    for (int i = 0; i < 3; ++i) {  // P_pe P_ee^-1 P_ep, one vector solve per column
+      explained.col(i) = p_pe * llt.solve(p_pe.row(i).transpose());
+    }
+    p_.topLeftCorner<3, 3>() += 0.5 * (explained + explained.transpose());
+  }
 }
 
 Vec3 AttitudeBiasEkf::bias_prior_consistency() const {

@@ -39,6 +39,13 @@ void AttitudeBiasEkf::reset_ins_error() {
   }
 }
 
+void AttitudeBiasEkf::correlate_attitude_with_ins_error(const Mat3& j_ins) {
+  if (ins_error_states()) {
+    p_.topLeftCorner<3, 3>() += j_ins * p_ee_ * j_ins.transpose();
+    p_xe_.topRows<3>() = j_ins * p_ee_;
+  }
+}
+
 AttitudeBiasEkf::InsErrorStep AttitudeBiasEkf::ins_error_step(double dt_s, const Mat3& a,
                                                               const Vec3& d) const {
   Vec3 e_phi;
@@ -74,6 +81,7 @@ UpdateResult AttitudeBiasEkf::update_with_ins_error(const AttitudeMeasurement& z
   }
   r.innovation_rad = log_so3(c_n_m_ * c_mea.transpose());
   const Mat3 j = ins_euler_jacobian_n(corrected);
+  j_ins_last_ = j;
   const Mat3 r_n = measurement_covariance_n(corrected, config_.ins_euler_white_sigma_rad,
                                             config_.encoder_sigma_rad);
   const Mat9 p9 = full_covariance();

@@ -117,9 +117,14 @@ TEST(EkfInsError, ConfigureRefusesAModelItCannotRun) {
   c = gauss_markov_config(30.0);
   c.ins_error_model = static_cast<InsErrorModel>(7);
   EXPECT_EQ(ekf.configure(c), EkfStatus::kBadConfig);
-  // The white model does not look at the Gauss-Markov keys' sigma: zero is its own business.
+  c = gauss_markov_config(30.0);
+  c.ins_euler_white_sigma_rad.y() = 1e-200;  // its square underflows: R singular again
+  EXPECT_EQ(ekf.configure(c), EkfStatus::kBadConfig);
+  c = gauss_markov_config(1e-320);  // subnormal: 2 sigma^2 / tau is infinite
+  EXPECT_EQ(ekf.configure(c), EkfStatus::kBadConfig);
+  // The white model does not use the white part: 0 is accepted there.
   c = EkfConfig{};
-  c.ins_error_tau_s = Vec3::Constant(30.0);
+  c.ins_euler_white_sigma_rad = Vec3::Zero();
   EXPECT_EQ(ekf.configure(c), EkfStatus::kOk);
 }
 
@@ -137,11 +142,18 @@ TEST(EkfInsError, AModelSwitchOnARunningFilterStartsTheStatesFromTheirPrior) {
   EXPECT_TRUE(ekf.ins_error_rad().isZero(0.0));
   const Mat6 p6 = ekf.covariance();
   const Mat3 c = ekf.C_n_m();
+  const Vec3 b = ekf.bias_rad_s();
   ASSERT_EQ(ekf.retune(c9), EkfStatus::kOk);
-  EXPECT_EQ(ekf.covariance(), p6);
   EXPECT_EQ(ekf.C_n_m(), c);
+  EXPECT_EQ(ekf.bias_rad_s(), b);
   EXPECT_EQ(ekf.ins_error_sigma_rad(), c9.ins_euler_sigma_rad);
-  EXPECT_TRUE((ekf.full_covariance().topRightCorner<6, 3>().isZero(0.0)));
+  // The six-state filter took the INS's error for attitude: its attitude error is J de, as at
+  // the first alignment. The bias's covariance unchanged and not correlated with de.
+  const Mat9 p9 = ekf.full_covariance();
+  EXPECT_EQ((p9.block<3, 3>(3, 3)), (p6.bottomRightCorner<3, 3>()));
+  EXPECT_TRUE((p9.block<3, 3>(3, 6).isZero(0.0)));
+  EXPECT_FALSE((p9.block<3, 3>(0, 6).isZero(0.0)));
+  EXPECT_GT((p9.topLeftCorner<3, 3>().trace()), (p6.topLeftCorner<3, 3>().trace()));
   EXPECT_TRUE(ekf.covariance_healthy());
   for (int k = 0; k < 400; ++k) {
     ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
@@ -152,6 +164,33 @@ TEST(EkfInsError, AModelSwitchOnARunningFilterStartsTheStatesFromTheirPrior) {
   ASSERT_EQ(ekf.retune(EkfConfig{}), EkfStatus::kOk);  // and back: the states gone
   EXPECT_TRUE(ekf.full_covariance().bottomRows<3>().isZero(0.0));
   EXPECT_TRUE(ekf.ins_error_rad().isZero(0.0));
+}
+
+// A cold restart of the bias keeps the INS-error states: they are not the bias's.
+TEST(EkfInsError, ABiasColdRestartKeepsTheInsErrorStates) {
+  const EkfConfig c9 = gauss_markov_config(30.0);
+  testing::EkfTruthSim sim(c9, 5, {0.1, 0.2, 0.3}, Vec3(0.01, 0.0, 0.02), Vec3::Zero());
+  AttitudeBiasEkf ekf;
+  ASSERT_EQ(ekf.configure(c9), EkfStatus::kOk);
+  ASSERT_EQ(ekf.initialize(sim.measure()), EkfStatus::kOk);
+  for (int k = 0; k < 400; ++k) {
+    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
+    static_cast<void>(ekf.update(sim.measure()));
+  }
+  const Vec3 e = ekf.ins_error_rad();
+  const Mat9 before = ekf.full_covariance();
+  ekf.restart_bias_cold();
+  const Mat9 after = ekf.full_covariance();
+  EXPECT_EQ(ekf.ins_error_rad(), e);
+  EXPECT_EQ((after.bottomRightCorner<3, 3>()), (before.bottomRightCorner<3, 3>()));
+  EXPECT_EQ((after.block<3, 3>(0, 6)), (before.block<3, 3>(0, 6)));
+  EXPECT_TRUE((after.block<3, 3>(3, 6).isZero(0.0)));
+  EXPECT_TRUE(ekf.bias_rad_s().isZero(0.0));
+  EXPECT_TRUE(ekf.covariance_healthy());
+  // The attitude's prior on top of what the INS errors explain.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(after(i, i), c9.attitude_prior_rad(i) * c9.attitude_prior_rad(i));
+  }
 }
 
 // The attitude-only (Schmidt) update leaves the bias and the INS errors, with their covariance.

@@ -156,7 +156,8 @@ TEST(FirmwareParams, ALiveNoiseChangeKeepsTheEstimate) {
 }
 
 // The INS error model switched on the running firmware (docs/estimator.md, "A correlated
-// INS"): the three INS-error states come from their prior, the estimate and the alignment stay.
+// INS"): the three INS-error states come from their prior, correlated with the attitude as at
+// an alignment; the estimate and the alignment stay, and the updates reach the new states.
 TEST(FirmwareParams, TheInsErrorModelSwitchesOnTheRunningEstimator) {
   FirmwareOnBoard f;
   ASSERT_TRUE(f.run_until(Mode::kStabilize, 400));
@@ -167,10 +168,11 @@ TEST(FirmwareParams, TheInsErrorModelSwitchesOnTheRunningEstimator) {
   f.tick();
   const est::AttitudeBiasEkf& ekf = f.firmware->estimator().ekf();
   EXPECT_TRUE(ekf.ins_error_states());
+  EXPECT_TRUE(ekf.ins_error_rad().isZero(0.0));
+  EXPECT_FALSE((ekf.full_covariance().block<3, 3>(0, 6).isZero(0.0)));
   f.run_ticks(2 * kParamTicksPerS);
   EXPECT_TRUE(ekf.covariance_healthy());
-  // The states moved from their prior: the updates reach them.
-  EXPECT_LT(ekf.ins_error_sigma_rad().z(), ekf.config().ins_euler_sigma_rad.z());
+  EXPECT_FALSE(ekf.ins_error_rad().isZero(0.0));
   EXPECT_TRUE(f.firmware->aligned());
   EXPECT_EQ(f.firmware->counters().aligns, aligns);
   EXPECT_EQ(f.firmware->mode(), Mode::kStabilize);

@@ -104,8 +104,10 @@ class AttitudeBiasEkf {
   /// sqrt(1 - P_bb/P_bb,0) e / sigma_0. 0 on an axis no update has moved yet.
   [[nodiscard]] Vec3 bias_prior_consistency() const;
   /// A cold start from here (what a warm start falls back on when the updates contradict its
-  /// prior; docs/estimator.md, "Warm start"): the bias 0 with the cold prior, the attitude kept
-  /// with its prior covariance, no cross-covariance, as initialize() leaves them.
+  /// prior; docs/estimator.md, "Warm start"): the bias 0 with the cold prior and no cross-
+  /// covariance, the attitude kept with its prior covariance, as initialize() leaves them. The
+  /// INS-error states (kGaussMarkov) are not the bias's: they are kept with their covariance, and
+  /// the attitude's prior gains the part they explain, P_pe P_ee^-1 P_ep.
   void restart_bias_cold();
 
   /// Raw rate vector minus the effective bias T b_hat (what the inner loop should use).
@@ -144,6 +146,9 @@ class AttitudeBiasEkf {
   Mat63 p_xe_ = Mat63::Zero();                   ///< covariance of [dpsi, db] with de
   Mat3 p_ee_ = Mat3::Zero();                     ///< covariance of de
   Vec3 q_e_ = Vec3::Zero();  ///< its driving noise PSD per angle, 2 sigma^2 / tau
+  /// J_ins of the last measurement (either model): how a switch to kGaussMarkov on the running
+  /// filter correlates the attitude with the new states, as initialize() does.
+  Mat3 j_ins_last_ = Mat3::Zero();
   [[nodiscard]] UpdateResult update_impl(const AttitudeMeasurement& z, bool estimate_bias);
   /// update_impl with the INS Euler-error states (ekf_ins_error.cpp).
   [[nodiscard]] UpdateResult update_with_ins_error(const AttitudeMeasurement& z,
@@ -157,6 +162,9 @@ class AttitudeBiasEkf {
   /// with A = Phi_psi_b and D = Phi_b_b of this step (ekf_ins_error.cpp).
   [[nodiscard]] InsErrorStep ins_error_step(double dt_s, const Mat3& a, const Vec3& d) const;
   void reset_ins_error();  ///< e_hat = 0, P_ee its prior, no cross-covariance
+  /// After reset_ins_error(), the attitude's error taken to be J de plus the rest: the
+  /// attitude's covariance gains J P_ee J^T and P_pe = J P_ee (kGaussMarkov only).
+  void correlate_attitude_with_ins_error(const Mat3& j_ins);
 
   bool configured_ = false;
   bool initialized_ = false;

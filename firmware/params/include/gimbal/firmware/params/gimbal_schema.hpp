@@ -123,9 +123,11 @@ void visit_estimator(V& v, E& e) {
     // starts the INS-error states from their prior.
     v.choice("ins_error_model", e.ins_error_model,
              std::span<const Choice<est::InsErrorModel>>(kInsErrorModels));
-    v.vector("ins_error_tau_s", e.ins_error_tau_s, kOne, kTau);
+    // Lower limits: a time constant below 1 ms, or a white part below 1e-4 deg, would bring back
+    // the singular covariance the white part is there to prevent (docs/estimator.md).
+    v.vector("ins_error_tau_s", e.ins_error_tau_s, kOne, sane(kPositive, 1e-3, kMaxTau_s));
     v.vector("ins_euler_white_sigma_deg", e.ins_euler_white_sigma_rad, kDeg,
-             at_most(kPositive, kMaxEulerSigma_deg));
+             sane(kPositive, 1e-4, kMaxEulerSigma_deg));
   });
   v.boolean("model_roll_coupling", e.model_roll_coupling);
   v.live([&] {
