@@ -147,7 +147,8 @@ TEST(CorrelatedIns, TheInsErrorStatesAreConsistentAndBeatThePapersFilter) {
   print("nine states", augmented);
   ASSERT_EQ(paper.size(), 1U);
   ASSERT_EQ(augmented.size(), 1U);
-  // Consistent: 2 x 8 seeds x 30 records of err^2/P average 1; 0.5..2 allows their correlation.
+  // Consistent: 2 x 8 seeds x about 300 records (5 Hz over 60 s) of err^2/P average 1; 0.5..2
+  // allows their correlation over time.
   EXPECT_GT(augmented[0].normalised_error, 0.5);
   EXPECT_LT(augmented[0].normalised_error, 2.0);
   // The paper's filter is not: it believes the INS's error white.
@@ -159,7 +160,7 @@ TEST(CorrelatedIns, TheInsErrorStatesAreConsistentAndBeatThePapersFilter) {
 // The campaign of docs/estimator.md ("A correlated INS"), 50 seeds: GM 30 and 300 s with the six-
 // and the nine-state filter (told the true model: the bound) to 600 s, figures at 120 and 600 s;
 // then the nine-state one told a time constant or a sigma 3x wrong, to 120 s. DISABLED for its
-// length (about 25 min on 2 cores); run it with
+// length (about 8 min on 2 cores); run it with
 // --gtest_also_run_disabled_tests --gtest_filter='CorrelatedIns.DISABLED_Campaign'.
 TEST(CorrelatedIns, DISABLED_Campaign) {
   constexpr int kSeeds = 50;
@@ -183,9 +184,14 @@ TEST(CorrelatedIns, DISABLED_Campaign) {
       print(name, run_ensemble(correlated(120.0, tau_s, InsErrorModel::kGaussMarkov, tau_s, f),
                                kSeeds, short_times));
     }
+    // Issue 17's figure, within 15 % of the bound at each time. On 50 seeds one cell (GM 300 s
+    // at 600 s, y) fails it by sampling spread, +17 %; DISABLED_TheSlowCaseOn200Seeds shows it.
+    // And consistent over the seeds and the run's second half.
     for (std::size_t i = 0; i < bound.size(); ++i) {
       EXPECT_LT(bound[i].rms_y_deg_h, 1.15 * bound[i].sigma_y_deg_h) << tau_s << " s, " << i;
       EXPECT_LT(bound[i].rms_z_deg_h, 1.15 * bound[i].sigma_z_deg_h) << tau_s << " s, " << i;
+      EXPECT_GT(bound[i].normalised_error, 0.8) << tau_s << " s, " << i;
+      EXPECT_LT(bound[i].normalised_error, 1.25) << tau_s << " s, " << i;
     }
   }
 }

@@ -318,7 +318,8 @@ TEST(FirmwareHold, BoundsTheSightLineDriftOver600sWhileStabilizeDrifts) {
 // the INS's model it is better at 600 s in every run, and its largest error over the run is
 // smaller in RMS over the seeds. Not in every run: with 30-s errors, seed 8's STABILIZE stays
 // within 0.58 deg by chance while HOLD follows the estimator's 0.19-deg RMS error to 0.73 deg.
-void hold_against_stabilize(est::InsErrorModel filter, std::initializer_list<std::uint64_t> seeds) {
+void hold_against_stabilize(est::InsErrorModel filter, std::initializer_list<std::uint64_t> seeds,
+                            bool check_hold_better = true) {
   const bool nine = filter == est::InsErrorModel::kGaussMarkov;
   for (const double tau_s : {30.0, 300.0}) {
     double stab_max_sq = 0.0;
@@ -343,7 +344,9 @@ void hold_against_stabilize(est::InsErrorModel filter, std::initializer_list<std
           stab.max_over(stab.err_0_deg, 1.0, 600.0), hold.max_over(hold.err_0_deg, 1.0, 600.0),
           hold.rms_over(hold.err_0_deg, 300.0, 600.0), hold.est_err_rms_deg);
       EXPECT_EQ(hold.final_mode, fw::Mode::kStabilize);
-      EXPECT_LT(hold.err_0_at(600.0), stab.err_0_at(600.0)) << "GM " << tau_s << " s, " << seed;
+      if (check_hold_better) {
+        EXPECT_LT(hold.err_0_at(600.0), stab.err_0_at(600.0)) << "GM " << tau_s << " s, " << seed;
+      }
       stab_max_sq += std::pow(stab.max_over(stab.err_0_deg, 1.0, 600.0), 2);
       hold_max_sq += std::pow(hold.max_over(hold.err_0_deg, 1.0, 600.0), 2);
     }
@@ -351,7 +354,9 @@ void hold_against_stabilize(est::InsErrorModel filter, std::initializer_list<std
     std::printf(
         "GM %.0f s: RMS over the seeds of the largest error: STABILIZE %.4f, HOLD %.4f deg\n",
         tau_s, std::sqrt(stab_max_sq / n), std::sqrt(hold_max_sq / n));
-    EXPECT_LT(hold_max_sq, stab_max_sq) << "GM " << tau_s << " s";
+    if (check_hold_better) {
+      EXPECT_LT(hold_max_sq, stab_max_sq) << "GM " << tau_s << " s";
+    }
   }
 }
 
@@ -364,6 +369,12 @@ TEST(FirmwareHold, WithACorrelatedInsAndTheNineStateFilterHoldIsNoWorseThanStabi
 // --gtest_filter='FirmwareHold.*Correlated*'.
 TEST(FirmwareHold, DISABLED_WithACorrelatedInsAndTheNineStateFilterOnMoreSeeds) {
   hold_against_stabilize(est::InsErrorModel::kGaussMarkov, {6U, 7U, 8U, 9U});
+}
+
+// The paper's six-state filter on the same runs, for docs/results.md's first table: HOLD ends
+// worse than STABILIZE with 30-s errors, so only the mode is checked (about 40 s).
+TEST(FirmwareHold, DISABLED_WithACorrelatedInsAndTheSixStateFilter) {
+  hold_against_stabilize(est::InsErrorModel::kWhite, {4U, 5U}, false);
 }
 
 TEST(FirmwareEarthFixed, StaysOnTheGroundWhileInertialTurnsAtTheEarthRate) {
