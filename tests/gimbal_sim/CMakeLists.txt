@@ -4,7 +4,7 @@
 if(NOT TARGET gimbal-sim)
   return()
 endif()
-foreach(case shell_out numbers exclusive seed_overflow statuses)
+foreach(case shell_out numbers exclusive seed_overflow statuses overlays)
   add_test(NAME gimbal_sim_command_line_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/command_line_test.sh $<TARGET_FILE:gimbal-sim> ${case}
                    "$<TARGET_PROPERTY:gimbal-sim,CROSSCOMPILING_EMULATOR>"

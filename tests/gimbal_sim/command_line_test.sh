@@ -2,9 +2,10 @@
 # gimbal-sim's command line (docs: README "gimbal-sim"): every bad command line is exit 2 with
 # a message, before anything runs; the --out folder never reaches a shell.
 # Usage: command_line_test.sh <gimbal-sim> <case> [emulator and its arguments (cross build)]
-#   cases: shell_out, numbers, exclusive, seed_overflow, statuses
+#   cases: shell_out, numbers, exclusive, seed_overflow, statuses, overlays
 set -uo pipefail
 sim=$1 case=$2
+configs=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../tools/configs" && pwd)  # before the cd below
 emu=()
 for a in "${@:3}"; do [[ -n $a ]] && emu+=("$a"); done
 tmp=$(mktemp -d)
@@ -96,6 +97,20 @@ case $case in
     expect 2 --config --config "$tmp/missing.toml"  # ValidationError, 105
     expect 2 --bias-estimation --bias-estimation maybe
     expect 2 extra-positional extra-positional
+    ;;
+  overlays)
+    # tools/configs/: the correlated INS and the nine-state estimator load together, and the
+    # effective config says so.
+    if ! "${emu[@]}" "$sim" --config "$configs/correlated_ins_gm30.toml" \
+        --config "$configs/nine_state_filter_gm30.toml" --print-config >"$tmp/stdout" 2>"$tmp/stderr"; then
+      echo "FAIL: gimbal-sim --print-config with the overlays of tools/configs"
+      sed 's/^/  stderr: /' "$tmp/stderr" | head -5
+      fail=1
+    fi
+    for want in 'euler_error_model = "gauss_markov"' 'ins_error_model = "gauss_markov"' \
+        'euler_tau_s = 30.0'; do
+      grep -qF -- "$want" "$tmp/stdout" || { echo "FAIL: the effective config has no '$want'"; fail=1; }
+    done
     ;;
   *) echo "unknown case $case"; exit 2 ;;
 esac
