@@ -25,7 +25,10 @@ add_test(NAME gimbal_fw_run_end
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_end_test.py $<TARGET_FILE:gimbal-fw-sim>
                  "$<TARGET_PROPERTY:gimbal-fw-sim,CROSSCOMPILING_EMULATOR>"
          COMMAND_EXPAND_LISTS)
-set_tests_properties(gimbal_fw_run_end PROPERTIES TIMEOUT 180)
+# RUN_SERIAL: the latency it bounds is one tick of a deliberately slow loop, and a test sharing
+# the core doubles that tick (under qemu-aarch64 and ctest -j2: 115 ms once, against 3-78 ms
+# alone); the 100-ms limit is the firmware's, not the neighbour's.
+set_tests_properties(gimbal_fw_run_end PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 # --param-store: an empty store, a saved record loaded by the next run, a corrupt store reported
 # and run past (docs/firmware/parameters.md, "Saved"), bad store options exit 2.
 add_test(NAME gimbal_fw_param_store
