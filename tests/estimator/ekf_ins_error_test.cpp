@@ -21,6 +21,14 @@ EkfConfig gauss_markov_config(double tau_s) {
   return c;
 }
 
+/// steps x (5-ms propagation, one update) of the truth through the filter.
+void run_filter(AttitudeBiasEkf& ekf, testing::EkfTruthSim& sim, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
+    static_cast<void>(ekf.update(sim.measure()));
+  }
+}
+
 struct InsErrorMc {
   double nees9_mean = 0.0;         ///< the nine-state filter, over runs and checkpoints after 5 s
   double nees6_of_paper = 0.0;     ///< the six-state filter on the same data
@@ -134,10 +142,7 @@ TEST(EkfInsError, AModelSwitchOnARunningFilterStartsTheStatesFromTheirPrior) {
   AttitudeBiasEkf ekf;
   ASSERT_EQ(ekf.configure(EkfConfig{}), EkfStatus::kOk);
   ASSERT_EQ(ekf.initialize(sim.measure()), EkfStatus::kOk);
-  for (int k = 0; k < 400; ++k) {
-    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
-    static_cast<void>(ekf.update(sim.measure()));
-  }
+  ASSERT_NO_FATAL_FAILURE(run_filter(ekf, sim, 400));
   EXPECT_TRUE(ekf.full_covariance().bottomRows<3>().isZero(0.0));  // white: never touched
   EXPECT_TRUE(ekf.ins_error_rad().isZero(0.0));
   const Mat6 p6 = ekf.covariance();
@@ -155,10 +160,7 @@ TEST(EkfInsError, AModelSwitchOnARunningFilterStartsTheStatesFromTheirPrior) {
   EXPECT_FALSE((p9.block<3, 3>(0, 6).isZero(0.0)));
   EXPECT_GT((p9.topLeftCorner<3, 3>().trace()), (p6.topLeftCorner<3, 3>().trace()));
   EXPECT_TRUE(ekf.covariance_healthy());
-  for (int k = 0; k < 400; ++k) {
-    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
-    static_cast<void>(ekf.update(sim.measure()));
-  }
+  ASSERT_NO_FATAL_FAILURE(run_filter(ekf, sim, 400));
   EXPECT_FALSE((ekf.full_covariance().topRightCorner<6, 3>().isZero(0.0)));
   EXPECT_TRUE(ekf.covariance_healthy());
   ASSERT_EQ(ekf.retune(EkfConfig{}), EkfStatus::kOk);  // and back: the states gone
@@ -173,10 +175,7 @@ TEST(EkfInsError, ABiasColdRestartKeepsTheInsErrorStates) {
   AttitudeBiasEkf ekf;
   ASSERT_EQ(ekf.configure(c9), EkfStatus::kOk);
   ASSERT_EQ(ekf.initialize(sim.measure()), EkfStatus::kOk);
-  for (int k = 0; k < 400; ++k) {
-    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
-    static_cast<void>(ekf.update(sim.measure()));
-  }
+  ASSERT_NO_FATAL_FAILURE(run_filter(ekf, sim, 400));
   const Vec3 e = ekf.ins_error_rad();
   const Mat9 before = ekf.full_covariance();
   ekf.restart_bias_cold();
@@ -200,10 +199,7 @@ TEST(EkfInsError, AnAttitudeOnlyUpdateLeavesTheBiasAndTheInsErrors) {
   AttitudeBiasEkf ekf;
   ASSERT_EQ(ekf.configure(c9), EkfStatus::kOk);
   ASSERT_EQ(ekf.initialize(sim.measure()), EkfStatus::kOk);
-  for (int k = 0; k < 200; ++k) {
-    ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
-    static_cast<void>(ekf.update(sim.measure()));
-  }
+  ASSERT_NO_FATAL_FAILURE(run_filter(ekf, sim, 200));
   ASSERT_EQ(ekf.propagate(sim.step(0.005)), EkfStatus::kOk);
   const Mat9 propagated = ekf.full_covariance();
   const Vec3 b = ekf.bias_rad_s();
